@@ -1,0 +1,1 @@
+"""rotormj.case"""
