@@ -1,1 +1,5 @@
-"""rotormj.frf"""
+"""Frequency response functions: the immutable container and its file formats."""
+
+from rotormj.frf.core import FRF
+
+__all__ = ["FRF"]
