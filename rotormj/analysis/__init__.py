@@ -1,1 +1,1 @@
-"""rotormj.analysis"""
+"""Linear analyses on any assembled LinearSystem: modal, Campbell, FRF, unbalance."""

@@ -1,0 +1,167 @@
+"""Campbell diagram with mode tracking, and critical speeds.
+
+Branches are followed across speeds by the modal assurance criterion (an assignment between
+the shapes of neighbouring speeds), not by sorting, so that crossing forward and backward
+branches keep their identity.  Critical speeds are where a branch crosses the 1x line,
+interpolated between grid speeds and then refined on the synchronous eigenproblem
+(speed = frequency), whose roots are the critical speeds exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from rotormj.analysis.modal import modal_analysis, modal_basis
+from rotormj.analysis.pencil import synchronous_pencil
+from rotormj.system import LinearSystem
+
+
+def _ro(a):
+    a = np.array(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    speed_rpm: float
+    speed_rad_s: float
+    frequency_hz: float
+    branch: int
+    whirl: str
+    damping_ratio: float
+
+    def as_dict(self) -> dict:
+        return {"speed_rpm": self.speed_rpm, "frequency_hz": self.frequency_hz, "branch": self.branch,
+                "whirl": self.whirl, "damping_ratio": self.damping_ratio}
+
+
+@dataclass(frozen=True)
+class CampbellResult:
+    """Tracked branches over speed.
+
+    Attributes
+    ----------
+    speeds_rad_s : ndarray, shape (ns,)
+    frequency_hz, damping_ratio, whirl_ratio : ndarray, shape (ns, n_branches)
+    whirl : list of list of str, (ns, n_branches)
+    critical_speeds : tuple of CriticalSpeed
+        1x crossings, ascending speed.
+    """
+
+    speeds_rad_s: np.ndarray
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    whirl_ratio: np.ndarray
+    whirl: tuple
+    critical_speeds: tuple
+
+    @property
+    def speeds_rpm(self) -> np.ndarray:
+        return self.speeds_rad_s * 30 / np.pi
+
+    def to_dict(self) -> dict:
+        return {
+            "speeds_rpm": self.speeds_rpm.tolist(),
+            "branches": [{"frequency_hz": self.frequency_hz[:, b].tolist(),
+                          "damping_ratio": self.damping_ratio[:, b].tolist(),
+                          "whirl": [w[b] for w in self.whirl]} for b in range(self.frequency_hz.shape[1])],
+            "critical_speeds_rpm": [c.speed_rpm for c in self.critical_speeds],
+            "critical_speeds": [c.as_dict() for c in self.critical_speeds],
+        }
+
+
+def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    num = np.abs(a.conj().T @ b) ** 2
+    return num / np.outer(np.sum(np.abs(a) ** 2, 0), np.sum(np.abs(b) ** 2, 0))
+
+
+def synchronous_roots(system: LinearSystem, max_speed_rad_s: float) -> np.ndarray:
+    """Speeds w > 0 (rad/s) with det(K + j w C - w^2 (M - j G)) = 0, real part, ascending.
+
+    For an undamped system these are real: the critical speeds.  With damping the roots are
+    complex; their real parts are returned (a damped critical speed).
+    """
+    mu = synchronous_pencil(system).mu
+    # undamped: mu real; keep roots near the real axis (|Im| < 20 % of Re: lightly damped)
+    sel = (mu.real > 0) & (mu.real <= max_speed_rad_s * 1.0000001) & (np.abs(mu.imag) < 0.2 * np.abs(mu.real))
+    return np.sort(mu.real[sel])
+
+
+def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n_basis: int | None = None,
+             progress: Callable[[int, int], None] | None = None) -> CampbellResult:
+    """Campbell diagram: ``n_modes`` tracked branches at each speed.
+
+    Parameters
+    ----------
+    system : LinearSystem
+    speeds_rad_s : array, shape (ns,)
+        Increasing spin speeds, rad/s.
+    n_modes : int
+        Branches to track (the lowest at the first speed).
+    n_basis : int, optional
+        Size of the pseudo-modal basis (real modes at rest) the eigenproblems are solved in;
+        default ``max(6 n_modes, 48)``; ``0`` solves the full system at every speed.  With the
+        default the tracked frequencies of the reference pump agree with the full solution to
+        better than 1e-6 relative (tests/analysis/test_campbell.py).  The critical speeds are
+        refined on the full synchronous problem either way.
+    progress : callable(done, total), optional
+    """
+    speeds = np.asarray(speeds_rad_s, dtype=float)
+    ns = speeds.size
+    n_cand = min(2 * n_modes + 4, system.n)
+    freq = np.full((ns, n_modes), np.nan)
+    zeta = np.full((ns, n_modes), np.nan)
+    ratio = np.full((ns, n_modes), np.nan)
+    whirl = []
+    prev = None
+    nb = max(6 * n_modes, 48) if n_basis is None else n_basis
+    basis = modal_basis(system, nb) if 0 < nb < system.n else None
+    for k, w in enumerate(speeds):
+        r = modal_analysis(system, w, n_modes=n_cand, basis=basis)
+        shapes = r.shapes
+        if prev is None:
+            pick = np.arange(min(n_modes, shapes.shape[1]))
+        else:
+            mac = _mac(prev, shapes)
+            # a little frequency proximity breaks MAC ties between nearly identical shapes
+            df = np.abs(freq[k - 1][:, None] - r.frequency_hz[None, :]) / np.maximum(freq[k - 1][:, None], 1.0)
+            rows, cols = linear_sum_assignment(-(mac - 0.1 * df))
+            pick = cols[np.argsort(rows)]
+        m = pick.size
+        freq[k, :m] = r.frequency_hz[pick]
+        zeta[k, :m] = r.damping_ratio[pick]
+        ratio[k, :m] = r.whirl_ratio[pick]
+        whirl.append(tuple(r.whirl[i] for i in pick) + ("",) * (n_modes - m))
+        prev = shapes[:, pick]
+        if progress:
+            progress(k + 1, ns)
+    crit = _crossings(speeds, freq, zeta, whirl, system)
+    return CampbellResult(_ro(speeds), _ro(freq), _ro(zeta), _ro(ratio), tuple(whirl), tuple(crit))
+
+
+def _crossings(speeds, freq, zeta, whirl, system) -> list[CriticalSpeed]:
+    roots = synchronous_roots(system, speeds[-1]) if speeds.size else np.array([])
+    out = []
+    g = freq - speeds[:, None] / (2 * np.pi)
+    for b in range(freq.shape[1]):
+        for k in range(speeds.size - 1):
+            g0, g1 = g[k, b], g[k + 1, b]
+            if not (np.isfinite(g0) and np.isfinite(g1)) or g0 * g1 > 0 or g0 == g1 or g1 == 0:
+                continue
+            t = g0 / (g0 - g1)
+            w = speeds[k] + t * (speeds[k + 1] - speeds[k])
+            # refine on the exact synchronous root nearest the interpolated crossing
+            if roots.size:
+                j = int(np.argmin(np.abs(roots - w)))
+                if abs(roots[j] - w) <= max(0.02 * w, speeds[k + 1] - speeds[k]):
+                    w = roots[j]
+            out.append(CriticalSpeed(float(w * 30 / np.pi), float(w), float(w / (2 * np.pi)), b,
+                                     whirl[k][b] if t < 0.5 else whirl[k + 1][b],
+                                     float(zeta[k, b] + t * (zeta[k + 1, b] - zeta[k, b]))))
+    out.sort(key=lambda c: c.speed_rad_s)
+    return out

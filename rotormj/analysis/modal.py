@@ -1,0 +1,158 @@
+"""Modal analysis at a spin speed: damped natural frequencies, damping, whirl, shapes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sl
+
+from rotormj.system import LinearSystem
+
+# A mode whose orbit at its largest node is flatter than this (|forward - backward| radius
+# over their sum) is called planar.
+PLANAR_TOL = 1e-3
+
+
+def _ro(a):
+    a = np.array(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Modes of one spin speed, ascending damped natural frequency.
+
+    Attributes
+    ----------
+    speed_rad_s : float
+    eigenvalues : complex ndarray, shape (n_modes,)
+        lambda = -zeta w_n + j w_d (1/s), Im >= 0.
+    frequency_hz : ndarray, shape (n_modes,)
+        Damped natural frequency Im(lambda) / 2 pi.
+    damping_ratio, log_dec : ndarray, shape (n_modes,)
+    whirl : tuple of str
+        ``"forward"``, ``"backward"`` or ``"planar"`` (from the orbit of the node with the largest motion).
+    whirl_ratio : ndarray, shape (n_modes,)
+        (r_f - r_b) / (r_f + r_b) at that node: +1 circular forward, -1 circular backward.
+    shapes : complex ndarray, shape (n_dof, n_modes)
+        Displacement eigenvectors, normalised to unit largest translation (phase 0 there).
+    """
+
+    speed_rad_s: float
+    eigenvalues: np.ndarray
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    log_dec: np.ndarray
+    whirl: tuple
+    whirl_ratio: np.ndarray
+    shapes: np.ndarray
+
+    def as_dicts(self) -> list[dict]:
+        return [{"frequency_hz": float(f), "damping_ratio": float(z), "log_dec": float(d), "whirl": w}
+                for f, z, d, w in zip(self.frequency_hz, self.damping_ratio, self.log_dec, self.whirl)]
+
+
+def state_matrix(system: LinearSystem, speed_rad_s: float) -> np.ndarray:
+    """First-order form x' = A x with x = [q; q']."""
+    return _state(system.M, system.C, system.G, system.K, speed_rad_s)
+
+
+def _state(M, C, G, K, speed_rad_s):
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -Minv @ K
+    A[n:, n:] = -Minv @ (C + speed_rad_s * G)
+    return A
+
+
+def _yz_pairs(system: LinearSystem):
+    """Indices of (y, z) translation pairs of every node that has both."""
+    idx = {lab: i for i, lab in enumerate(system.labels)}
+    iy, iz = [], []
+    for lab, i in idx.items():
+        if lab.endswith(".y") and lab[:-2] + ".z" in idx:
+            iy.append(i)
+            iz.append(idx[lab[:-2] + ".z"])
+    return np.array(iy, dtype=int), np.array(iz, dtype=int)
+
+
+def whirl_of(shapes: np.ndarray, system: LinearSystem, lam_imag: np.ndarray):
+    """Whirl direction of each mode from the orbit of its largest-moving translational node."""
+    iy, iz = _yz_pairs(system)
+    vy, vz = shapes[iy], shapes[iz]
+    # r(t) = y + j z = rf e^{jwt} + rb e^{-jwt}: |rf| = |vy + j vz| / 2, |rb| = |vy - j vz| / 2 (w > 0)
+    rf = np.abs(vy + 1j * vz) / 2
+    rb = np.abs(vy - 1j * vz) / 2
+    k = np.argmax(rf + rb, axis=0)
+    cols = np.arange(shapes.shape[1])
+    f, b = rf[k, cols], rb[k, cols]
+    ratio = (f - b) / np.maximum(f + b, 1e-300)
+    ratio = np.where(lam_imag < 0, -ratio, ratio)
+    whirl = tuple("planar" if abs(r) < PLANAR_TOL else ("forward" if r > 0 else "backward") for r in ratio)
+    return whirl, ratio
+
+
+def modal_basis(system: LinearSystem, n_basis: int) -> np.ndarray:
+    """The ``n_basis`` lowest real modes of (K_sym, M), mass-normalised, shape (n, n_basis).
+
+    A Galerkin basis for the pseudo-modal reduction of the spinning system: gyroscopic and
+    damping couplings between these modes are kept; modes above the basis are dropped.
+    """
+    ks = 0.5 * (system.K + system.K.T)
+    nb = min(n_basis, system.n)
+    _, phi = sl.eigh(ks, system.M, subset_by_index=(0, nb - 1), check_finite=False)
+    return phi
+
+
+def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int | None = None,
+                   min_frequency_hz: float = 1e-3, basis: np.ndarray | None = None) -> ModalResult:
+    """Damped modes of ``system`` spinning at ``speed_rad_s`` (rad/s).
+
+    Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body and
+    overdamped roots (below ``min_frequency_hz``) are dropped.
+
+    Parameters
+    ----------
+    basis : ndarray, shape (n, nb), optional
+        Pseudo-modal reduction basis (see :func:`modal_basis`); default: the full system.
+        At rest without damping and with symmetric K the modes are the real ones of
+        (K, M), so their whirl is planar.
+    """
+    n = system.n
+    sym = np.allclose(system.K, system.K.T, rtol=0, atol=1e-12 * np.max(np.abs(system.K)))
+    if speed_rad_s == 0 and not np.any(system.C) and sym and basis is None:
+        w2, phi = sl.eigh(system.K, system.M, check_finite=False)
+        ok = w2 > (2 * np.pi * min_frequency_hz) ** 2
+        lam = 1j * np.sqrt(w2[ok])
+        V = phi[:, ok].astype(complex)
+    else:
+        if basis is None:
+            A = state_matrix(system, speed_rad_s)
+        else:
+            A = _state(*(basis.T @ X @ basis for X in (system.M, system.C, system.G, system.K)), speed_rad_s)
+        lam, V = sl.eig(A, check_finite=False)
+        nq = A.shape[0] // 2
+        keep = lam.imag > 2 * np.pi * min_frequency_hz
+        lam, V = lam[keep], V[:nq, keep]
+        if basis is not None:
+            V = basis @ V
+    order = np.argsort(lam.imag)
+    lam, V = lam[order], V[:, order]
+    if n_modes is not None:
+        lam, V = lam[:n_modes], V[:, :n_modes]
+    wn = np.abs(lam)
+    zeta = -lam.real / np.maximum(wn, 1e-300) + 0.0  # + 0.0 turns -0.0 into 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        logdec = np.where(zeta < 1, 2 * np.pi * zeta / np.sqrt(np.maximum(1 - zeta**2, 1e-300)), np.inf)
+    # normalise each shape: largest translation = 1 at phase 0
+    trans = np.array([lab.endswith((".y", ".z")) for lab in system.labels])
+    k = np.argmax(np.abs(V[trans]), axis=0)
+    piv = V[trans][k, np.arange(V.shape[1])]
+    V = V / piv
+    whirl, ratio = whirl_of(V, system, lam.imag)
+    return ModalResult(float(speed_rad_s), _ro(lam), _ro(lam.imag / (2 * np.pi)), _ro(zeta), _ro(logdec),
+                       whirl, _ro(ratio), _ro(V))

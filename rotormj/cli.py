@@ -1,0 +1,328 @@
+"""Command-line interface: a thin layer over the library.
+
+Every command takes an optional CASE file (default: the built-in reference pump).  With
+``--json`` exactly one JSON document goes to stdout and nothing else; progress and messages
+go to stderr.  Bad input exits with code 2 and a one-line message, no traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import click
+import numpy as np
+
+from rotormj import __version__
+from rotormj.errors import RotormjError
+
+# Options that take several values after one flag (``--speed-rpm 0 1800 3600``); click takes
+# one value per flag, so main() rewrites them to repeated flags before click parses.
+MULTI_VALUE_OPTIONS = ("--speed-rpm", "--orbit-rpm")
+RPM = math.pi / 30.0
+
+
+def _expand_multi(argv: list[str]) -> list[str]:
+    out, i = [], 0
+    while i < len(argv):
+        a = argv[i]
+        out.append(a)
+        if a in MULTI_VALUE_OPTIONS:
+            i += 1
+            first = True
+            while i < len(argv):
+                try:
+                    float(argv[i])
+                except ValueError:
+                    break
+                if not first:
+                    out.append(a)
+                out.append(argv[i])
+                first = False
+                i += 1
+            continue
+        i += 1
+    return out
+
+
+def _err(msg: str):
+    click.echo(f"error: {msg}", err=True)
+    sys.exit(2)
+
+
+def _load(case_path):
+    from rotormj.case.loader import load_case
+
+    return load_case(case_path)
+
+
+def _emit(doc: dict):
+    click.echo(json.dumps(doc, indent=1, allow_nan=False, default=_json_default))
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def _stderr_console():
+    from rich.console import Console
+
+    return Console(stderr=True)
+
+
+def _progress(description: str, quiet: bool):
+    """A rich progress bar on stderr, yielding a callback(done, total)."""
+    from contextlib import contextmanager
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    @contextmanager
+    def cm():
+        if quiet:
+            yield lambda done, total: None
+            return
+        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                      TimeRemainingColumn(), console=_stderr_console(), transient=True) as p:
+            task = p.add_task(description, total=None)
+
+            def cb(done, total):
+                p.update(task, completed=done, total=total)
+
+            yield cb
+
+    return cm()
+
+
+case_argument = click.argument("case", required=False, type=click.Path(dir_okay=False))
+json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout, nothing else.")
+model_option = click.option("--model", default="auto", show_default=True,
+                            type=click.Choice(["auto", "rotor", "improved", "full"]),
+                            help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
+                                 "auto: improved if the case has a [support], else rotor.")
+
+
+class _Group(click.Group):
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except RotormjError as e:
+            _err(str(e))
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="rotormj")
+def cli():
+    """rotormj: rotor vibration analysis on flexible supports.
+
+    Every command defaults to the built-in reference pump case.
+    """
+
+
+# --------------------------------------------------------------------------- modal
+@cli.command()
+@case_argument
+@click.option("--speed-rpm", multiple=True, type=float, help="Spin speeds, rpm (several after one flag: --speed-rpm 0 1800 3600).")
+@click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
+@model_option
+@json_option
+def modal(case, speed_rpm, modes, model, as_json):
+    """Damped natural frequencies, damping and whirl at spin speeds."""
+    from rotormj.analysis.modal import modal_analysis
+    from rotormj.models import build_system
+
+    c = _load(case)
+    sys_ = build_system(c, model)
+    speeds = list(speed_rpm) or [0.0]
+    results = [modal_analysis(sys_, s * RPM, n_modes=modes) for s in speeds]
+    doc = {"case": c.name, "model": sys_.name, "speeds_rpm": speeds, "modes": [r.as_dicts() for r in results]}
+    if as_json:
+        _emit(doc)
+        return
+    from rich.table import Table
+
+    from rich.console import Console
+
+    t = Table(title=f"{c.name}: natural frequencies (Hz)")
+    t.add_column("mode")
+    for s in speeds:
+        t.add_column(f"{s:g} rpm")
+    for k in range(modes):
+        row = [str(k)]
+        for r in results:
+            if k < r.frequency_hz.size:
+                row.append(f"{r.frequency_hz[k]:.2f} {r.whirl[k][:3]} z={r.damping_ratio[k]:.3g}")
+            else:
+                row.append("")
+        t.add_row(*row)
+    Console().print(t)
+
+
+# --------------------------------------------------------------------------- campbell
+@cli.command()
+@case_argument
+@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
+@click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
+@click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
+@click.option("--plot", type=click.Path(dir_okay=False), help="Write the Campbell diagram PNG here.")
+@model_option
+@json_option
+def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
+    """Campbell diagram with tracked modes and 1x critical speeds."""
+    from rotormj.analysis.campbell import campbell as run
+    from rotormj.models import build_system
+
+    c = _load(case)
+    sys_ = build_system(c, model)
+    with _progress("Campbell", as_json) as cb:
+        r = run(sys_, np.linspace(from_rpm, to_rpm, n_speeds) * RPM, n_modes=modes, progress=cb)
+    doc = {"case": c.name, "model": sys_.name, **r.to_dict()}
+    if plot:
+        from rotormj.plots import plot_campbell
+
+        plot_campbell(r, plot, c.rated_speed_rpm, f"{c.name}: Campbell diagram")
+        doc["plot"] = str(plot)
+    if as_json:
+        _emit(doc)
+        return
+    click.echo(f"critical speeds (1x): " + (", ".join(f"{x.speed_rpm:.1f} rpm ({x.whirl})" for x in r.critical_speeds) or "none in range"))
+    if plot:
+        click.echo(f"plot: {plot}")
+
+
+# --------------------------------------------------------------------------- frf
+def _freq_grid(to_hz: float, lines: int) -> np.ndarray:
+    # no 0 Hz line: free-free substructures are singular there
+    return np.linspace(to_hz / lines, to_hz, lines)
+
+
+def _frf_doc(frf, speed_label):
+    pairs = []
+    for i, o in enumerate(frf.outputs):
+        for j, n in enumerate(frf.inputs):
+            h = frf.h[:, i, j]
+            pairs.append({"output": o, "input": n, "real": h.real.tolist(), "imag": h.imag.tolist(),
+                          "magnitude_m_per_n": np.abs(h).tolist(), "phase_deg": np.degrees(np.angle(h)).tolist(),
+                          "peaks": _peaks(frf.freq_hz, np.abs(h), "frequency_hz", "magnitude_m_per_n")})
+    return {"freq_hz": frf.freq_hz.tolist(), "speed_rpm": speed_label, "pairs": pairs}
+
+
+def _peaks(x, y, xname, yname):
+    from scipy.signal import find_peaks
+
+    k, _ = find_peaks(y)
+    return [{xname: float(x[i]), yname: float(y[i])} for i in k]
+
+
+def _write_csv(frf, path):
+    from rotormj.frf.io import write_csv
+
+    write_csv(frf, path)
+
+
+@cli.command()
+@case_argument
+@click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s).")
+@click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s).")
+@click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--lines", default=1000, show_default=True, type=click.IntRange(2))
+@click.option("--speed-rpm", default=0.0, show_default=True, type=float)
+@click.option("--synchronous", is_flag=True, help="Spin speed equal to the excitation frequency.")
+@click.option("--plot", type=click.Path(dir_okay=False))
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
+@model_option
+@json_option
+def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, as_json):
+    """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
+    from rotormj.analysis.frf import receptance
+    from rotormj.models import build_system
+
+    c = _load(case)
+    sys_ = build_system(c, model)
+    r = receptance(sys_, _freq_grid(to_hz, lines), list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous)
+    doc = {"case": c.name, "model": sys_.name, **_frf_doc(r, "synchronous" if synchronous else speed_rpm)}
+    if csv_path:
+        _write_csv(r, csv_path)
+        doc["csv"] = str(csv_path)
+    if plot:
+        from rotormj.plots import plot_frfs
+
+        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot,
+                  f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed_rpm:g} rpm'}")
+        doc["plot"] = str(plot)
+    if as_json:
+        _emit(doc)
+        return
+    for p in doc["pairs"]:
+        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} m/N)" for q in p["peaks"]) or "none"
+        click.echo(f"{p['output']} / {p['input']}: static {p['magnitude_m_per_n'][0]:.4g} m/N; peaks: {pk}")
+
+
+# --------------------------------------------------------------------------- unbalance
+@cli.command()
+@case_argument
+@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
+@click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
+@click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
+@click.option("--plot", type=click.Path(dir_okay=False))
+@model_option
+@json_option
+def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
+    """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
+    from rotormj.analysis.unbalance import unbalance_response
+    from rotormj.models import build_system
+
+    c = _load(case)
+    sys_ = build_system(c, model)
+    st = list(stations) or [d.name for d in c.disks] + [b.name for b in c.bearings]
+    lo = max(from_rpm, to_rpm / n_speeds)
+    speeds = np.linspace(lo, to_rpm, n_speeds) * RPM
+    r = unbalance_response(sys_, c.unbalances, speeds, st)
+    doc = {"case": c.name, "model": sys_.name, **r.to_dict()}
+    doc["peaks"] = {s: {d: _peaks(r.speeds_rpm, np.abs(x), "speed_rpm", "amplitude_m")
+                        for d, x in zip(("y", "z"), r.at(s))} for s in st}
+    if plot:
+        from rotormj.plots import plot_unbalance
+
+        curves = []
+        for s in st[:2]:
+            y, z = r.at(s)
+            curves += [(f"{s}.y", r.speeds_rpm, y), (f"{s}.z", r.speeds_rpm, z)]
+        plot_unbalance(curves, plot, f"{c.name}: unbalance response", rated_speed_rpm=c.rated_speed_rpm)
+        doc["plot"] = str(plot)
+    if as_json:
+        _emit(doc)
+        return
+    for s in st:
+        for d in ("y", "z"):
+            pk = doc["peaks"][s][d]
+            txt = ", ".join(f"{p['speed_rpm']:.0f} rpm: {p['amplitude_m'] * 1e6:.2f} um" for p in pk) or "no peak in range"
+            click.echo(f"{s}.{d}: {txt}")
+
+
+# --------------------------------------------------------------------------- demo
+@cli.command()
+@case_argument
+@click.option("--out", "out_dir", default="logs/demo", show_default=True, type=click.Path(file_okay=False))
+@click.option("--quick", is_flag=True, help="Coarser grids (used by the tests).")
+def demo(case, out_dir, quick):
+    """Run the method on a case (default: the reference pump) and write plots and a report."""
+    from rotormj.demo import run_demo
+
+    run_demo(case, Path(out_dir), quick=quick, console=_stderr_console())
+
+
+def main(argv: list[str] | None = None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
+
+
+if __name__ == "__main__":
+    main()

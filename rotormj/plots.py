@@ -1,0 +1,89 @@
+"""Matplotlib figures (Agg backend; PNG files).  Units at the edge: rpm, Hz, um, dB, degrees."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _save(fig, path) -> Path:
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(p, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return p
+
+
+def plot_campbell(result, path, rated_speed_rpm: float | None = None, title: str = "") -> Path:
+    """Campbell diagram: tracked branches (solid forward, dashed backward), 1x line, criticals."""
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    rpm = result.speeds_rpm
+    for b in range(result.frequency_hz.shape[1]):
+        f = result.frequency_hz[:, b]
+        fwd = np.array([w[b] == "forward" for w in result.whirl])
+        ax.plot(rpm, f, "-" if fwd.mean() >= 0.5 else "--", color=f"C{b % 10}",
+                label=f"mode {b} ({'fwd' if fwd.mean() >= 0.5 else 'bwd'})")
+    ax.plot(rpm, rpm / 60, "k-", lw=1.2, label="1x")
+    for c in result.critical_speeds:
+        ax.plot(c.speed_rpm, c.frequency_hz, "ko", mfc="none", ms=8)
+        ax.annotate(f"{c.speed_rpm:.0f} rpm", (c.speed_rpm, c.frequency_hz), textcoords="offset points",
+                    xytext=(5, -12), fontsize=8)
+    if rated_speed_rpm:
+        ax.axvline(rated_speed_rpm, color="grey", ls=":", label=f"rated {rated_speed_rpm:.0f} rpm")
+    ax.set_xlabel("spin speed (rpm)")
+    ax.set_ylabel("natural frequency (Hz)")
+    ax.set_xlim(rpm[0], rpm[-1])
+    ax.set_ylim(0, max(np.nanmax(result.frequency_hz) * 1.05, rpm[-1] / 60 * 1.05))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    ax.set_title(title or "Campbell diagram")
+    return _save(fig, path)
+
+
+def plot_frfs(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, title: str = "", style=None) -> Path:
+    """Magnitude (dB re 1 m/N) and phase of several FRFs: ``curves`` = [(label, freq_hz, h)]."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for i, (label, f, h) in enumerate(curves):
+        ls = (style or {}).get(label, "-" if i == 0 else "--")
+        with np.errstate(divide="ignore"):
+            a1.plot(f, 20 * np.log10(np.abs(h)), ls, label=label, lw=1.2)
+        a2.plot(f, np.degrees(np.angle(h)), ls, lw=1.0)
+    a1.set_ylabel("|H| (dB re 1 m/N)")
+    a2.set_ylabel("phase (deg)")
+    a2.set_xlabel("frequency (Hz)")
+    a2.set_yticks([-180, -90, 0, 90, 180])
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    a1.legend(fontsize=8)
+    a1.set_title(title)
+    return _save(fig, path)
+
+
+def plot_unbalance(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, title: str = "",
+                   criticals_rpm: Sequence[float] = (), rated_speed_rpm: float | None = None) -> Path:
+    """Bode plot of unbalance responses: ``curves`` = [(label, speed_rpm, complex amplitude m)]."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for i, (label, rpm, x) in enumerate(curves):
+        ls = "-" if i % 2 == 0 else "--"
+        a1.semilogy(rpm, np.abs(x) * 1e6, ls, label=label, lw=1.2)
+        a2.plot(rpm, np.degrees(np.angle(x)), ls, lw=1.0)
+    for c in criticals_rpm:
+        for a in (a1, a2):
+            a.axvline(c, color="k", ls=":", lw=0.8)
+    if rated_speed_rpm:
+        a1.axvline(rated_speed_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_speed_rpm:.0f} rpm")
+    a1.set_ylabel("amplitude (um, 0-peak)")
+    a2.set_ylabel("phase (deg)")
+    a2.set_xlabel("spin speed (rpm)")
+    a2.set_yticks([-180, -90, 0, 90, 180])
+    for a in (a1, a2):
+        a.grid(alpha=0.3, which="both")
+    a1.legend(fontsize=8)
+    a1.set_title(title)
+    return _save(fig, path)

@@ -1,0 +1,82 @@
+"""Mesher: nodes at every section end, disk, bearing, unbalance and station."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotormj.case.schema import Case
+
+# Default target element length as a fraction of the shaft length.  With 40 elements over
+# the shaft the first four modes of the reference pump are within 0.01 % of a 4x finer mesh
+# (tests/rotor/test_assembly.py::test_default_mesh_converged); the case-file key
+# ``elements`` overrides it per section.
+DEFAULT_ELEMENTS_PER_SHAFT = 40
+MERGE_TOL_M = 1e-9
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """Shaft nodes and elements.
+
+    Attributes
+    ----------
+    node_x_m : ndarray, shape (n_nodes,)
+    element_nodes : ndarray of int, shape (n_el, 2)
+    element_section : ndarray of int, shape (n_el,)
+        Index into ``case.shaft`` of each element.
+    station_node : dict str -> int
+        Node index of each named station (disks, bearings, unbalances, stations).
+    """
+
+    node_x_m: np.ndarray
+    element_nodes: np.ndarray
+    element_section: np.ndarray
+    station_node: dict
+
+
+def mesh_case(case: Case, elements_per_shaft: int = DEFAULT_ELEMENTS_PER_SHAFT) -> Mesh:
+    """Place nodes: every section end and named position is a node; sections are subdivided.
+
+    A section with ``elements = n`` in the case gets at least n elements (more if named
+    positions fall inside it); otherwise each interval between fixed nodes gets
+    ``ceil(length / (shaft_length / elements_per_shaft))`` elements.
+    """
+    total = case.length_m
+    h_max = total / elements_per_shaft
+    named = case.named_positions()
+    xs, secs = [], []
+    for s in case.shaft:
+        fixed = [s.start_m, s.end_m] + [x for x in named.values() if s.start_m + MERGE_TOL_M < x < s.end_m - MERGE_TOL_M]
+        fixed = np.unique(np.round(np.array(fixed), 12))
+        if s.elements is not None:
+            # user count: spread over the section, then split at named positions
+            grid = np.linspace(s.start_m, s.end_m, s.elements + 1)
+            pts = np.unique(np.concatenate([grid, fixed]))
+            # remove points too close to a fixed one (avoid sliver elements)
+            keep = [pts[0]]
+            for p in pts[1:]:
+                if p - keep[-1] > 1e-6 * s.length_m or p in fixed:
+                    if p - keep[-1] <= 1e-6 * s.length_m:
+                        keep[-1] = p
+                    else:
+                        keep.append(p)
+            pts = np.array(keep)
+        else:
+            pts = [fixed[0]]
+            for a, b in zip(fixed[:-1], fixed[1:]):
+                n = max(1, int(np.ceil((b - a) / h_max - 1e-9)))
+                pts.extend(np.linspace(a, b, n + 1)[1:])
+            pts = np.array(pts)
+        for a, b in zip(pts[:-1], pts[1:]):
+            xs.append((a, b))
+            secs.append(s.index)
+    node_x = [xs[0][0]] + [b for _, b in xs]
+    node_x = np.array(node_x)
+    el = np.column_stack([np.arange(len(xs)), np.arange(1, len(xs) + 1)])
+    station_node = {}
+    for name, x in named.items():
+        i = int(np.argmin(np.abs(node_x - x)))
+        station_node[name] = i
+    return Mesh(node_x, el, np.array(secs, dtype=int), station_node)
