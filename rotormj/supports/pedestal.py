@@ -23,9 +23,10 @@ import math
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
+import scipy.linalg
 
 from rotormj.errors import RotormjError
-from rotormj.supports.structure import StructureModel, structure_modes
+from rotormj.supports.structure import StructureModel
 
 __all__ = [
     "PedestalParams",
@@ -259,8 +260,6 @@ def modal_damping_matrix(M: np.ndarray, K: np.ndarray, zeta: float) -> np.ndarra
     C : array, shape (n, n)
         Classical damping: ``Phi^T C Phi = diag(2 zeta w_r)`` for the mass-normalised modes.
     """
-    import scipy.linalg
-
     lam, phi = scipy.linalg.eigh(K, M)
     w = np.sqrt(np.clip(lam, 0.0, None))
     mp = M @ phi
@@ -280,7 +279,9 @@ class PedestalParams:
     Each pedestal is a portal frame across the shaft: two box-section legs at
     ``y = +-leg_spacing_y_m / 2`` clamped to the baseplate, joined at the shaft centre height
     by a box-section saddle (cross-head) that carries the bearing housing at its centre.  The
-    casing, a stiff box beam along x, joins the two saddle centres.
+    casing, a stiff box beam along x, joins the two saddle centres.  The defaults are the
+    tuned reference pump support (first combined-FRF resonances 101.7 Hz in y, 212 Hz in
+    z); :func:`pedestal_support` documents the tuning and the resulting modes.
 
     Attributes
     ----------

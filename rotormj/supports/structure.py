@@ -112,9 +112,12 @@ class StructureModel:
         if len(set(ports)) != len(ports):
             raise StructureError(f"ports: duplicate labels in {list(ports)}")
         try:
-            np.linalg.cholesky(M)
+            # scipy's LAPACK, like the eigensolver: numpy and scipy wheels bundle separate
+            # BLAS thread pools, and the first call after switching pools was measured at
+            # ~0.2 s on a loaded 2-core machine, 1000x the factorisation itself.
+            scipy.linalg.cholesky(M, check_finite=False)
         except np.linalg.LinAlgError:
-            w = np.linalg.eigvalsh(M)
+            w = scipy.linalg.eigvalsh(M, check_finite=False)
             raise StructureError(f"M: not positive definite (smallest eigenvalue {w[0]:.3g})") from None
         object.__setattr__(self, "M", _readonly(M))
         object.__setattr__(self, "K", _readonly(K))
