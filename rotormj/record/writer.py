@@ -166,8 +166,25 @@ def graceful_signals(*, raise_interrupt: bool = True) -> Iterator[SignalFlag]:
 # --------------------------------------------------------------------------------------------
 # MCAP container
 # --------------------------------------------------------------------------------------------
+class _Lane:
+    """An open chunk: its records, message index entries and time range."""
+
+    def __init__(self):
+        self.parts: list[bytes] = []
+        self.length = 0
+        # channel id -> list of (log_time array, offset array), concatenated at close
+        self.index: dict[int, list[tuple[np.ndarray, np.ndarray]]] = defaultdict(list)
+        self.t0: int | None = None
+        self.t1 = 0
+
+
 class _McapFile:
-    """A chunked, zstd-compressed, indexed MCAP file with a vectorised message path."""
+    """A chunked, zstd-compressed, indexed MCAP file with a vectorised message path.
+
+    Channels registered with ``lane=1`` (the batched channel) get chunks of their own, closed
+    together with the main ones: `read_log` then decompresses only the batched data (~40 % of
+    the file) and Foxglove only the per-sample data.
+    """
 
     def __init__(self, path: Path, *, chunk_size: int, compression_level: int, fsync: bool):
         self._f = open(path, "wb")
@@ -177,6 +194,7 @@ class _McapFile:
         self._rb = RecordBuilder()
         self._schemas: dict[int, Schema] = {}
         self._channels: dict[int, Channel] = {}
+        self._lane_of: dict[int, int] = {}
         self._chunk_indexes: list[ChunkIndex] = []
         self._attachment_indexes: list[AttachmentIndex] = []
         self._metadata_indexes: list[MetadataIndex] = []
@@ -191,17 +209,12 @@ class _McapFile:
         self.closed = False
 
     def _reset_chunk(self):
-        self._parts: list[bytes] = []
-        self._chunk_len = 0
-        # channel id -> list of (log_time array, offset array), concatenated at close
-        self._index: dict[int, list[tuple[np.ndarray, np.ndarray]]] = defaultdict(list)
-        self._chunk_t0: int | None = None
-        self._chunk_t1 = 0
+        self._lanes = [_Lane(), _Lane()]
 
     @property
     def chunk_bytes(self) -> int:
-        """Uncompressed size of the open chunk, bytes."""
-        return self._chunk_len
+        """Uncompressed size of the open chunks, bytes."""
+        return sum(lane.length for lane in self._lanes)
 
     def _write_record(self, record) -> tuple[int, int]:
         offset = self._f.tell()
@@ -218,8 +231,11 @@ class _McapFile:
             self._schemas[schema_id] = schema
         return schema_id
 
-    def add_channel(self, topic: str, encoding: str, schema_id: int, metadata: dict) -> int:
+    def add_channel(
+        self, topic: str, encoding: str, schema_id: int, metadata: dict, lane: int = 0
+    ) -> int:
         channel_id = len(self._channels) + 1
+        self._lane_of[channel_id] = lane
         channel = Channel(
             id=channel_id,
             topic=topic,
@@ -259,28 +275,28 @@ class _McapFile:
         """Hand what is written so far to the OS (the open chunk stays in memory)."""
         self._f.flush()
 
-    def _note_times(self, channel_id: int, times: np.ndarray, offsets: np.ndarray):
+    def _append(self, channel_id: int, data: bytes, times: np.ndarray, rel_offsets: np.ndarray):
+        lane = self._lanes[self._lane_of.get(channel_id, 0)]
         lo, hi = int(times.min()), int(times.max())
-        self._index[channel_id].append((times, offsets))
-        self._chunk_t0 = lo if self._chunk_t0 is None else min(self._chunk_t0, lo)
-        self._chunk_t1 = max(self._chunk_t1, hi)
-        self._t_min = lo if self._t_min is None else min(self._t_min, lo)
-        self._t_max = max(self._t_max, hi)
-        self._msg_counts[channel_id] += len(times)
-        self._n_messages += len(times)
+        with _critical():
+            lane.index[channel_id].append((times, lane.length + rel_offsets))
+            lane.parts.append(data)
+            lane.length += len(data)
+            lane.t0 = lo if lane.t0 is None else min(lane.t0, lo)
+            lane.t1 = max(lane.t1, hi)
+            self._t_min = lo if self._t_min is None else min(self._t_min, lo)
+            self._t_max = max(self._t_max, hi)
+            self._msg_counts[channel_id] += len(times)
+            self._n_messages += len(times)
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, sequence: int = 0):
         """Append one message to the open chunk (log time = publish time, ns)."""
         head = _MSG_HEAD.pack(
             Opcode.MESSAGE, 22 + len(data), channel_id, sequence & 0xFFFFFFFF, log_time, log_time
         )
-        with _critical():
-            offset = self._chunk_len
-            self._parts += [head, data]
-            self._chunk_len += len(head) + len(data)
-            self._note_times(
-                channel_id, np.array([log_time], np.uint64), np.array([offset], np.uint64)
-            )
+        self._append(
+            channel_id, head + data, np.array([log_time], np.uint64), np.zeros(1, np.uint64)
+        )
 
     def add_fixed_messages(
         self, channel_id: int, log_times: np.ndarray, sequence0: int, payloads: np.ndarray
@@ -306,24 +322,30 @@ class _McapFile:
         rec["h"]["lt"] = log_times
         rec["h"]["pt"] = log_times
         rec["d"] = payloads
-        data = rec.tobytes()
-        with _critical():
-            offsets = self._chunk_len + np.arange(n, dtype=np.uint64) * np.uint64(rec.itemsize)
-            self._parts.append(data)
-            self._chunk_len += len(data)
-            self._note_times(channel_id, log_times, offsets)
+        offsets = np.arange(n, dtype=np.uint64) * np.uint64(rec.itemsize)
+        self._append(channel_id, rec.tobytes(), np.asarray(log_times, np.uint64), offsets)
 
     def close_chunk(self, sync: bool = False):
-        """Compress and write the open chunk and its message indexes, then flush.
+        """Compress and write the open chunks and their message indexes, then flush.
 
         Parameters
         ----------
         sync : bool
             Also ``os.fsync`` the file (if the file was opened with ``fsync=True``).
         """
-        if not self._parts:
+        if not self.chunk_bytes:
             return
-        raw = b"".join(self._parts)
+        with _critical():  # both lanes or neither, and never one twice
+            for lane in self._lanes:
+                if lane.parts:
+                    self._write_chunk(lane)
+            self._reset_chunk()
+        self._f.flush()
+        if sync and self._fsync:
+            os.fsync(self._f.fileno())
+
+    def _write_chunk(self, lane: _Lane):
+        raw = b"".join(lane.parts)
         comp = self._zstd.compress(raw)
         crc = zlib.crc32(raw)
         compression = b"zstd"
@@ -331,12 +353,12 @@ class _McapFile:
         # records length u64, records.
         body_len = 8 + 8 + 8 + 4 + 4 + len(compression) + 8 + len(comp)
         head = struct.pack(
-            "<BQQQQII", Opcode.CHUNK, body_len, self._chunk_t0, self._chunk_t1, len(raw), crc,
+            "<BQQQQII", Opcode.CHUNK, body_len, lane.t0, lane.t1, len(raw), crc,
             len(compression),
         ) + compression + struct.pack("<Q", len(comp))
         index_blobs = []
-        for channel_id in sorted(self._index):
-            pairs = self._index[channel_id]
+        for channel_id in sorted(lane.index):
+            pairs = lane.index[channel_id]
             times = np.concatenate([p[0] for p in pairs])
             offsets = np.concatenate([p[1] for p in pairs])
             entries = np.empty((len(times), 2), "<u8")
@@ -359,8 +381,8 @@ class _McapFile:
                 pos += len(blob)
             self._chunk_indexes.append(
                 ChunkIndex(
-                    message_start_time=self._chunk_t0,
-                    message_end_time=self._chunk_t1,
+                    message_start_time=lane.t0,
+                    message_end_time=lane.t1,
                     chunk_start_offset=chunk_start,
                     chunk_length=index_start - chunk_start,
                     message_index_offsets=offsets,
@@ -370,10 +392,6 @@ class _McapFile:
                     uncompressed_size=len(raw),
                 )
             )
-            self._reset_chunk()
-        self._f.flush()
-        if sync and self._fsync:
-            os.fsync(self._f.fileno())
 
     def finish(self):
         """Close the open chunk, write the summary section and footer, and close the file."""
@@ -484,7 +502,8 @@ class Recorder:
         Close, write and fsync the open chunk whenever the simulated time crosses a multiple of
         this, s; this bounds what a crash (SIGKILL, power loss) loses.  ``None``: only by size.
     compression_level : int
-        zstd level (3 is zstd's default: ~100 MB/s, which is plenty here).
+        zstd level.  1 (the default) compresses simulated signals ~20 % less than zstd's usual
+        3 but twice as fast, which keeps recording within ~10 % of the simulation time.
     fsync : bool
         ``os.fsync`` at each time-triggered flush and at `finish`.
 
@@ -508,7 +527,7 @@ class Recorder:
         batch_size: int = 500,
         chunk_size: int = 1024 * 1024,
         flush_interval_s: float | None = 1.0,
-        compression_level: int = 3,
+        compression_level: int = 1,
         fsync: bool = True,
     ):
         if not (batched or per_sample):
@@ -550,6 +569,7 @@ class Recorder:
                 MessageEncoding.Protobuf,
                 sid,
                 self.layout.channel_metadata("state_batch"),
+                lane=1,
             )
         self._json_schemas: dict[str, int] = {}
         self._json_channels: dict[str, int] = {}

@@ -204,8 +204,18 @@ def test_chunks_close_at_flush_interval_boundaries(tmp_path):
             t_last = t[min(lo + 3_333, len(t)) - 1]
             assert report.samples == int(np.sum(t < np.floor(t_last)))
     with open(path, "rb") as f:
-        ranges = [(c.message_start_time, c.message_end_time) for c in make_reader(f).get_summary().chunk_indexes]
-    assert [(a / 1e9, b / 1e9) for a, b in ranges] == [(0.0, 0.9999), (1.0, 1.9999), (2.0, 2.4999)]
+        chunks = make_reader(f).get_summary().chunk_indexes
+    # per-sample channel 1 and batched channel 2 have chunks of their own, closed together
+    for channel_id in (1, 2):
+        ranges = [
+            (c.message_start_time / 1e9, c.message_end_time / 1e9)
+            for c in chunks
+            if channel_id in c.message_index_offsets
+        ]
+        assert [(np.floor(a), np.floor(b)) for a, b in ranges] == [(0, 0), (1, 1), (2, 2)]
+        assert [a for a, _ in ranges] == [0.0, 1.0, 2.0]
+        if channel_id == 1:
+            assert ranges == [(0.0, 0.9999), (1.0, 1.9999), (2.0, 2.4999)]
 
 
 def test_recover_of_a_complete_file_keeps_everything(tmp_path):
