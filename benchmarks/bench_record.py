@@ -4,7 +4,7 @@ Run: python benchmarks/bench_record.py [n_samples]
 
 The data imitate a run-up: 40 smooth signals (sines of slowly rising frequency, distinct
 amplitudes and phases) plus float64 round-off noise, 10,000 samples per simulated second,
-written in blocks of 1,000 samples as the simulator would.  "cost @10k/s" is the share of one
+written in blocks of 1,000 samples as the simulator would.  Each figure is the best of 3 runs.  "cost @10k/s" is the share of one
 wall second spent recording when the simulator produces 10,000 samples per wall second
 (the budget is 15 %).
 """
@@ -119,7 +119,8 @@ def main():
         ]
         for label, name, m, fn in cases:
             path = tmp / name
-            dt = fn(path, t[:m], v[:m])
+            # best of 3: the machine is shared, the minimum is the least disturbed run
+            dt = min(fn(path, t[:m], v[:m]) for _ in range(3))
             rate = m / dt
             size = path.stat().st_size / m * 10_000 / 1e6
             print(f"{label:52s} {rate:11,.0f} {100 * RATE / rate:11.1f}% {size:15.2f}")
@@ -128,9 +129,11 @@ def main():
             ("read_log, per-sample channel (file with both)", "both.mcap", "per_sample"),
             ("read_log, per-sample channel (per-sample only)", "ps.mcap", "per_sample"),
         ]:
-            t0 = time.perf_counter()
-            log = read_log(tmp / name, source=source)
-            dt = time.perf_counter() - t0
+            dt = np.inf
+            for _ in range(3):
+                t0 = time.perf_counter()
+                log = read_log(tmp / name, source=source)
+                dt = min(dt, time.perf_counter() - t0)
             assert np.array_equal(log.t_s, t) and np.array_equal(log[NAMES[-1]], v[:, -1])
             print(f"{label:52s} {n / dt:11,.0f} samples/s read ({dt:.3f} s for {n})")
 
