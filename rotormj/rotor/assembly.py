@@ -116,7 +116,8 @@ def rotor_system(case: Case, *, attached: LinearSystem | None = None,
                 T = np.eye(2)
             K[np.ix_(idx, idx)] += T.T @ b.k_n_per_m @ T
             C[np.ix_(idx, idx)] += T.T @ b.c_n_s_per_m @ T
-            for d in ("y", "z"):
-                aliases.setdefault(f"{b.name}.housing.{d}", housings[b.name][0 if d == "y" else 1]) if b.name in housings else None
+            if b.name in housings:
+                aliases[f"{b.name}.housing.y"] = labels[h_idx[0]]
+                aliases[f"{b.name}.housing.z"] = labels[h_idx[1]]
     return LinearSystem(M, C, G, K, tuple(labels), aliases, mesh.node_x_m,
                         name or (case.name if attached is None else f"{case.name} + {attached.name}"))

@@ -1,0 +1,112 @@
+"""Impedance coupling of two substructures from their FRFs (seed paper eqs. 13-24).
+
+Compatibility X_c1 = X_c2 and equilibrium F_c1 + F_c2 = F_c give, for substructure 1 (the
+rotor, DOFs r1 and c) and 2 (the support, DOFs c and r2):
+
+    H_A = blockdiag(H1, H2) - L (H1_cc + H2_cc)^-1 R,
+    L = [H1_r1c; H1_cc; -H2_r2c]   (column blocks),
+    R = [H1_cr1, H1_cc, -H2_cr2]   (row blocks).
+
+Equation 24 as printed uses R = L^T, which holds only for reciprocal substructures; a spinning
+rotor is gyroscopic (H1(Omega)^T = H1(-Omega)), so the general form is used.  Only the rows
+and columns that the requested outputs and inputs need are touched, and the DOFs are ordered
+once so that the frequency loop is a pair of batched LAPACK calls.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from rotormj.errors import DOFError, FRFError
+from rotormj.frf.core import FRF
+
+
+def _pos(labels: Sequence[str], lab: str, what: str) -> int:
+    try:
+        return labels.index(lab)
+    except ValueError:
+        raise DOFError(f"{what}: DOF {lab!r} missing; it has {', '.join(labels)}") from None
+
+
+def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str], inputs: Sequence[str],
+           *, transpose_form: bool = False) -> FRF:
+    """Coupled receptance of substructures 1 and 2 joined at ``interface``.
+
+    Parameters
+    ----------
+    h1, h2 : FRF
+        Receptances of the two free substructures on the same frequency axis.  ``h1`` must
+        contain the rows of its requested outputs and of the interface, and the columns of
+        its requested inputs and of the interface (likewise ``h2``).
+    interface : mapping label_in_h1 -> label_in_h2
+        The coupled DOF pairs.  In the result a coupled DOF carries its ``h1`` label.
+    outputs, inputs : sequence of str
+        DOF labels of the coupled system: labels of ``h1`` (including interface labels) or
+        non-interface labels of ``h2``.
+    transpose_form : bool
+        Use eq. 24 exactly as printed (R = L^T).  Wrong for gyroscopic substructures; kept
+        only so that tests can show it.
+
+    Returns
+    -------
+    FRF, shape (nf, len(outputs), len(inputs)).
+    """
+    if h1.freq_hz.shape != h2.freq_hz.shape or not np.allclose(h1.freq_hz, h2.freq_hz, rtol=1e-12, atol=0):
+        raise FRFError("couple: the two substructures' FRFs must share one frequency axis (interpolate one first)")
+    c1 = list(interface.keys())
+    c2 = [interface[k] for k in c1]
+    if not c1:
+        raise DOFError("couple: empty interface; nothing to couple (use the block-diagonal FRFs directly)")
+    o1, i1 = list(h1.outputs), list(h1.inputs)
+    o2, i2 = list(h2.outputs), list(h2.inputs)
+    r2_names = set(o2) | set(i2)
+    clash = (set(o1) | set(i1)) & (r2_names - set(c2))
+    side = {}
+    for lab in list(outputs) + list(inputs):
+        in1 = lab in o1 or lab in i1
+        in2 = lab in r2_names and lab not in c2
+        if in1 and in2 or lab in clash:
+            raise DOFError(f"couple: DOF {lab!r} is in both substructures; rename one (it is not an interface DOF)")
+        if not (in1 or in2):
+            raise DOFError(f"couple: DOF {lab!r} is in neither substructure")
+        side[lab] = 1 if in1 else 2
+
+    # ordered once: row/column positions into the two FRF arrays
+    rc1 = [_pos(o1, c, "h1 rows (interface)") for c in c1]
+    cc1 = [_pos(i1, c, "h1 columns (interface)") for c in c1]
+    rc2 = [_pos(o2, c, "h2 rows (interface)") for c in c2]
+    cc2 = [_pos(i2, c, "h2 columns (interface)") for c in c2]
+    nf, nc = h1.nf, len(c1)
+    Z = h1.h[:, rc1][:, :, cc1] + h2.h[:, rc2][:, :, cc2]             # (nf, nc, nc)
+
+    out_1 = [k for k, lab in enumerate(outputs) if side[lab] == 1]
+    out_2 = [k for k, lab in enumerate(outputs) if side[lab] == 2]
+    in_1 = [k for k, lab in enumerate(inputs) if side[lab] == 1]
+    in_2 = [k for k, lab in enumerate(inputs) if side[lab] == 2]
+    ro1 = [_pos(o1, outputs[k], "h1 rows") for k in out_1]
+    ro2 = [_pos(o2, outputs[k], "h2 rows") for k in out_2]
+    ci1 = [_pos(i1, inputs[k], "h1 columns") for k in in_1]
+    ci2 = [_pos(i2, inputs[k], "h2 columns") for k in in_2]
+
+    no, ni = len(outputs), len(inputs)
+    L = np.empty((nf, no, nc), dtype=complex)
+    R = np.empty((nf, nc, ni), dtype=complex)
+    if transpose_form:
+        # eq. 24 as printed: right factor = left factor transposed (reciprocal substructures only)
+        L[:, out_1] = h1.h[:, ro1][:, :, cc1]
+        L[:, out_2] = -h2.h[:, ro2][:, :, cc2]
+        R[:, :, in_1] = np.swapaxes(h1.h[:, [_pos(o1, inputs[k], "h1 rows") for k in in_1]][:, :, cc1], 1, 2)
+        R[:, :, in_2] = -np.swapaxes(h2.h[:, [_pos(o2, inputs[k], "h2 rows") for k in in_2]][:, :, cc2], 1, 2)
+    else:
+        L[:, out_1] = h1.h[:, ro1][:, :, cc1]
+        L[:, out_2] = -h2.h[:, ro2][:, :, cc2]
+        R[:, :, in_1] = h1.h[:, rc1][:, :, ci1]
+        R[:, :, in_2] = -h2.h[:, rc2][:, :, ci2]
+    H = np.zeros((nf, no, ni), dtype=complex)
+    H[np.ix_(np.arange(nf), out_1, in_1)] = h1.h[:, ro1][:, :, ci1]
+    H[np.ix_(np.arange(nf), out_2, in_2)] = h2.h[:, ro2][:, :, ci2]
+    H -= L @ np.linalg.solve(Z, R)
+    meta = {"coupled": f"{h1.meta.get('system', 'h1')} + {h2.meta.get('system', 'h2')}", **h1.meta}
+    return FRF(h1.freq_hz, H, tuple(outputs), tuple(inputs), meta=meta)

@@ -1,0 +1,68 @@
+"""The rotor's FRF with its bearings' outer ends (housings) free: substructure 1 of the coupling."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from rotormj.analysis.frf import receptance
+from rotormj.case.schema import Case
+from rotormj.errors import DOFError
+from rotormj.frf.core import FRF
+from rotormj.rotor.assembly import rotor_system
+
+
+def housing_labels(case: Case) -> list[str]:
+    """``<bearing>.housing.y``, ``<bearing>.housing.z`` for every bearing, bearing by bearing."""
+    return [f"{b.name}.housing.{d}" for b in case.bearings for d in ("y", "z")]
+
+
+def rotor_housing_frf(case: Case, freq_hz: np.ndarray, outputs: Sequence[str], inputs: Sequence[str], *,
+                      speed_rad_s: float = 0.0, synchronous: bool = False, **kw) -> FRF:
+    """Receptance of the free rotor with its bearings, the housings being the free outer ends.
+
+    The housing is massless: a force f on it passes through the bearing to the journal, so
+
+        H[h, x] = H_ff[j, x],  H[x, h] = H_ff[x, j],  H[h, h'] = H_ff[j, j'] + delta (K_b + j w C_b)^-1
+
+    with H_ff the free-free rotor (no bearings) and j the journal of bearing b.  This is exact
+    and avoids massless DOFs in the mass matrix.  The free-free rotor is singular at 0 Hz.
+
+    Parameters
+    ----------
+    outputs, inputs : sequence of str
+        Rotor DOF labels and/or housing labels ``<bearing>.housing.<y|z>``.
+    speed_rad_s, synchronous : see :func:`rotormj.analysis.frf.receptance`.
+    **kw : passed to :func:`rotormj.rotor.assembly.rotor_system` (mesh density, shear...).
+    """
+    freq_hz = np.asarray(freq_hz, dtype=float)
+    if freq_hz[0] <= 0:
+        raise DOFError("rotor_housing_frf: the free rotor is singular at 0 Hz; start the frequency axis above 0")
+    free = rotor_system(case, bearings=False, **kw)
+    bear = {b.name: b for b in case.bearings}
+
+    def shaft_label(lab: str) -> str:
+        parts = lab.split(".")
+        if len(parts) == 3 and parts[1] == "housing":
+            if parts[0] not in bear or parts[2] not in ("y", "z"):
+                raise DOFError(f"unknown housing DOF {lab!r}; available: {', '.join(housing_labels(case))}")
+            return f"{parts[0]}.{parts[2]}"
+        return lab
+
+    so = [shaft_label(x) for x in outputs]
+    si = [shaft_label(x) for x in inputs]
+    ff = receptance(free, freq_hz, so, si, speed_rad_s=speed_rad_s, synchronous=synchronous, method="direct")
+    h = np.array(ff.h)
+    jw = 2j * np.pi * freq_hz
+    for a, lo in enumerate(outputs):
+        for c, li in enumerate(inputs):
+            po, pi = lo.split("."), li.split(".")
+            if len(po) == 3 and po[1] == "housing" and len(pi) == 3 and pi[1] == "housing" and po[0] == pi[0]:
+                b = bear[po[0]]
+                kb = b.k_n_per_m[None] + jw[:, None, None] * b.c_n_s_per_m[None]
+                flex = np.linalg.inv(kb)  # (nf, 2, 2)
+                h[:, a, c] += flex[:, "yz".index(po[2]), "yz".index(pi[2])]
+    meta = dict(ff.meta)
+    meta["system"] = f"{case.name} rotor (housings free)"
+    return FRF(freq_hz, h, tuple(outputs), tuple(inputs), meta=meta)

@@ -1,0 +1,140 @@
+"""The case's ``[support]``: its FRFs at the bearings, its structure model, its chains.
+
+Sources (``[support] source = ...``):
+
+- ``"chains"``: serial chains per bearing and direction (eq. 25), e.g. Table 4.
+- ``"modal"``: natural frequencies, modal damping and mass-normalised mode-shape values at
+  the bearing DOFs (eqs. 5-6), with optional residual flexibility.
+- ``"frf"``: a file of measured or computed FRFs (CSV, UFF58, npz) at the bearing DOFs.
+- ``"pedestal"``: the built-in FE model of the pump's casing and pedestals.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rotormj.case.schema import Case, SupportSpec
+from rotormj.errors import CaseError, RotormjError
+from rotormj.frf.core import FRF
+from rotormj.supports.chains import Chain, chain_receptance
+
+
+def port_labels(case: Case) -> list[str]:
+    """Support DOFs at the bearings: ``<bearing>.y`` for every bearing, then ``<bearing>.z``."""
+    return [f"{b.name}.{d}" for d in ("y", "z") for b in case.bearings]
+
+
+def _spec(case: Case) -> SupportSpec:
+    if case.support is None:
+        raise CaseError("support", "the case has no [support] table")
+    return case.support
+
+
+def case_chains(case: Case) -> dict[str, Chain]:
+    """The chains given in the case (``source = "chains"``), keyed ``<bearing>.<y|z>``."""
+    spec = _spec(case)
+    if spec.source != "chains":
+        raise CaseError("support.source", f"expected 'chains' for given chains, got {spec.source!r}")
+    return {c.label: Chain(c.mass_kg, c.stiffness_n_per_m, c.damping_n_s_per_m) for c in spec.chains}
+
+
+def pedestal_params(case: Case):
+    """:class:`PedestalParams` from the case's ``[support.pedestal]`` overrides."""
+    from rotormj.supports.pedestal import PedestalParams
+
+    over = dict(_spec(case).pedestal)
+    try:
+        return PedestalParams(**over)
+    except TypeError as e:
+        import dataclasses
+        import difflib
+
+        names = [f.name for f in dataclasses.fields(PedestalParams)]
+        bad = [k for k in over if k not in names]
+        if bad:
+            close = difflib.get_close_matches(bad[0], names, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise CaseError(f"support.pedestal.{bad[0]}", f"unknown pedestal parameter{hint}") from None
+        raise CaseError("support.pedestal", str(e)) from None
+
+
+def support_structure(case: Case):
+    """The support's :class:`StructureModel` where one exists (``pedestal``), else None."""
+    spec = _spec(case)
+    if spec.source == "pedestal":
+        from rotormj.supports.pedestal import pedestal_support
+
+        return pedestal_support(pedestal_params(case))
+    return None
+
+
+def support_frf(case: Case, freq_hz: np.ndarray) -> FRF:
+    """Receptance of the support at the bearing DOFs (``port_labels(case)``), shape (nf, 2 nb, 2 nb)."""
+    spec = _spec(case)
+    freq_hz = np.asarray(freq_hz, dtype=float)
+    ports = port_labels(case)
+    if spec.source == "chains":
+        chains = case_chains(case)
+        h = np.zeros((freq_hz.size, len(ports), len(ports)), dtype=complex)
+        for i, p in enumerate(ports):
+            h[:, i, i] = chain_receptance(chains[p], freq_hz)
+        return FRF(freq_hz, h, tuple(ports), tuple(ports), meta={"system": "support chains"})
+    if spec.source == "pedestal":
+        from rotormj.supports.structure import structure_receptance
+
+        s = support_structure(case)
+        return structure_receptance(s, freq_hz, ports, ports)
+    if spec.source == "modal":
+        return modal_support_frf(spec.modal, freq_hz, ports)
+    if spec.source == "frf":
+        from rotormj.frf.io import read_frf
+
+        data = read_frf(spec.frf_file)
+        missing = [p for p in ports if p not in data.outputs or p not in data.inputs]
+        if missing:
+            raise CaseError("support.file", f"{spec.frf_file}: no FRF rows/columns for {', '.join(missing)} "
+                            f"(the file has outputs {list(data.outputs)}, inputs {list(data.inputs)})")
+        lo, hi = data.freq_hz[0], data.freq_hz[-1]
+        if freq_hz[0] < lo or freq_hz[-1] > hi:
+            raise CaseError("support.file", f"{spec.frf_file}: covers {lo:g}..{hi:g} Hz, but {freq_hz[0]:g}..{freq_hz[-1]:g} Hz "
+                            "was asked for; the support FRF cannot be extrapolated")
+        return data.select(ports, ports).interpolate(freq_hz)
+    raise RotormjError(f"support.source {spec.source!r} not handled")
+
+
+def modal_support_frf(modal: dict, freq_hz: np.ndarray, ports: list[str]) -> FRF:
+    """Eq. 6: H_jk = sum_r phi_jr phi_kr / (w_r^2 - w^2 + 2 j zeta_r w_r w) (+ residual flexibility)."""
+    dofs = list(modal["dofs"])
+    missing = [p for p in ports if p not in dofs]
+    if missing:
+        raise CaseError("support.modal.dofs", f"no mode-shape values for {', '.join(missing)}")
+    idx = [dofs.index(p) for p in ports]
+    wr = 2 * np.pi * np.asarray(modal["frequency_hz"])
+    zr = np.asarray(modal["damping_ratio"])
+    phi = np.asarray(modal["shapes"])[:, idx]        # (n_modes, n_ports)
+    w = 2 * np.pi * np.asarray(freq_hz)
+    den = wr[None] ** 2 - w[:, None] ** 2 + 2j * zr[None] * wr[None] * w[:, None]   # (nf, nm)
+    h = np.einsum("mi,fm,mj->fij", phi, 1.0 / den, phi)
+    if modal.get("residual_flexibility_m_per_n") is not None:
+        h = h + np.asarray(modal["residual_flexibility_m_per_n"])[np.ix_(idx, idx)][None]
+    return FRF(freq_hz, h, tuple(ports), tuple(ports), meta={"system": "support (modal)"})
+
+
+def combined_frf(frf: FRF, bearings: list[str], direction: str, combine: str = "coupled") -> dict[str, np.ndarray]:
+    """Per bearing, the FRF a chain is fitted to (eq. 12).
+
+    ``coupled`` (m = 1): H_bb + sum of H_b,other over the other bearings (in-phase forces);
+    ``driving`` (m = 0): H_bb.
+    """
+    out = {}
+    for b in bearings:
+        lab = f"{b}.{direction}"
+        h = frf.values(lab, lab)
+        if combine == "coupled":
+            for o in bearings:
+                if o != b:
+                    h = h + frf.values(lab, f"{o}.{direction}")
+        elif combine != "driving":
+            raise CaseError("support.combine", f"expected 'coupled' or 'driving', got {combine!r}")
+        out[lab] = h
+    return out
