@@ -18,8 +18,10 @@ read_npz, write_npz
 
 from __future__ import annotations
 
+import gc
 import math
 import re
+import warnings
 from os import PathLike
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -664,7 +666,12 @@ def write_uff(frf: FRF, path: str | PathLike, node_labels: Mapping[int, str] | N
     if p.exists():
         p.unlink()
     try:
-        pyuff.UFF(str(p)).write_sets(sets, mode="overwrite")
+        with warnings.catch_warnings():
+            # pyuff's binary 58b writer leaves file objects open; close them here, silently
+            warnings.simplefilter("ignore", ResourceWarning)
+            pyuff.UFF(str(p)).write_sets(sets, mode="overwrite")
+            if binary:
+                gc.collect()
     except Exception as e:
         raise FRFError(f"{p}: pyuff could not write the file ({e})") from None
     return {n: st for st, n in nodes.items()}
