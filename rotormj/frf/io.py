@@ -24,7 +24,7 @@ import re
 import warnings
 from os import PathLike
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Mapping
 
 import numpy as np
 
