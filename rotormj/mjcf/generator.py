@@ -1,0 +1,460 @@
+"""MuJoCo model of a case, built with :class:`mujoco.MjSpec` (no XML templates).
+
+The shaft is a chain of ``N`` rigid segment bodies joined by bending hinges; disks are rigid
+bodies fixed to the segment that contains them; the unbalance is an eccentric point mass; the
+bearings are spatial tendons (true linear springs and dashpots) from the shaft to the top mass
+of each support chain (nested slider bodies) or to ground; a velocity servo drives the spin.
+
+Model layout (names are a contract for :mod:`rotormj.sim`)
+----------------------------------------------------------
+- Bodies ``seg0 .. seg{N-1}`` from the drive end.  ``seg0`` (child of the world, origin at
+  its centre) carries the joints ``root_y``, ``root_z`` (slides), ``root_ry``, ``root_rz``
+  (tilt hinges) and, last, ``spin`` (hinge about x), so the whole chain spins and the
+  gyroscopic effects come out of the rigid-body dynamics.  ``seg{i}`` (i >= 1) is a child of
+  ``seg{i-1}`` with its origin at the joint point (the boundary between the two segments) and
+  two bending hinges ``seg{i}_ry``, ``seg{i}_rz`` about its own y and z axes; the bending is
+  isotropic in the rotating frame.
+- Hinge stiffness between segments i-1 and i: ``1 / integral(dx / EI(x))`` over the span from
+  the centre of segment i-1 to the centre of segment i (``EI / l`` for a uniform shaft), so a
+  step in diameter inside the span is treated exactly as a series flexibility.
+- Segment mass, centre of mass, diametral inertia about the centre of mass and polar inertia
+  are integrated exactly over the stepped sections the segment covers.
+- Segment boundaries are chosen so that every disk and bearing is at the centre of a segment
+  (with a concentrated inertia on a hinge some modes converge only as 1/N; mid-segment all
+  converge as 1/N^2).
+- Disk ``<name>``: body fixed to its segment (mass, Id, Ip).  Unbalance ``<name>``: a point
+  mass ``m_u`` at radius ``e`` with ``m_u e = U`` at angle ``phase`` from +y towards +z (at
+  spin angle 0), so the rotating force comes out of the dynamics.  ``m_u`` is 1e-3 of the
+  host's mass (the disk at that position, else the segment) and is subtracted from a disk at
+  the same position (its mass and the point mass's inertia contribution ``m_u e^2`` to Ip,
+  ``m_u e^2 / 2`` to Id), so mass and mean inertias are unchanged.  Without a disk there the
+  point mass is added.
+- Sites on the shaft axis at every station (disks, bearings, unbalances, user stations),
+  named after them; ``<bearing>.lever.<d>`` on the chain's top mass (or the world).
+- Bearing ``<bearing>.<d>`` (d = y, z): spatial tendon from the shaft site to a site on the
+  chain's top mass set off by ``lever_m`` along -d (a zero-length tendon has no direction),
+  ``springlength = lever_m``, stiffness ``k_dd``, damping ``c_dd``.  Cross-coupled bearing
+  coefficients cannot be represented and are refused.
+- Support chain ``<bearing>.<d>``: nested slider bodies ``<bearing>.chain{N}.<d>`` (child of
+  the world, slide ``k_N`` to ground) .. ``<bearing>.chain1.<d>`` (innermost, at the bearing,
+  slide ``k_1`` relative to m2); joint stiffness ``k_i`` and damping ``c_i``.  The joint
+  coordinates are relative displacements, which is exact for a serial chain.
+- Actuator ``spin_servo``: velocity servo on ``spin`` (force = kv (ctrl - spin velocity)).
+- Sensors (read by :mod:`rotormj.sim`): ``spin.pos``, ``spin.vel``; ``<station>.pos``,
+  ``<station>.vel`` (framepos / framelinvel of the site, world frame = stationary frame);
+  ``<bearing>.<d>.len``, ``<bearing>.<d>.lenvel`` (tendon length and velocity);
+  ``<bearing>.chain1.<d>.pos``, ``.vel`` (top mass of the chain).
+
+Damping only where it is stationary: bearing and support dashpots.  ``rotating_damping``
+(beta, s) adds joint damping ``beta * k`` on the spinning bending hinges: this is rotating
+(internal) damping and destabilises forward whirl above the first critical speed; it is off
+by default and offered only to study that effect.  Gravity is off by default.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Mapping
+
+import mujoco
+import numpy as np
+
+from rotormj.case.schema import Case
+from rotormj.errors import CaseError, RotormjError
+
+# Default segment count (when neither the caller nor [simulation] segments gives one): the
+# smallest N for which every mode below 1.5x the case's top speed (max of [runup] stop_rpm and
+# the rated speed), at rest and at that speed, is within 0.5 % of the FE model without shear
+# (rotormj.sim.linearize.choose_segments).  For the reference pump (top speed 6000 rpm, modes
+# below 150 Hz) this is N = 8 both on grounded bearings (worst 0.38 %) and on the Table 4
+# chains (worst 0.36 %); N = 13 gives 0.1 %.  DEFAULT_SEGMENTS is the fallback if the search
+# fails.
+DEFAULT_SEGMENTS = 16
+LEVER_M = 1.0             # bearing tendon lever length (m)
+UNBALANCE_MASS_FRACTION = 1e-3
+SERVO_TIME_CONSTANT_S = 5e-4  # spin servo: kv = J_polar / tau
+DIRS = ("y", "z")
+
+
+# ----------------------------------------------------------------------------- geometry
+def _section_at(case: Case, x: float):
+    for s in case.shaft:
+        if x <= s.end_m + 1e-12:
+            return s
+    return case.shaft[-1]
+
+
+def _pieces(case: Case, a: float, b: float):
+    """(section, x0, x1) of the shaft sections covering [a, b]."""
+    out = []
+    for s in case.shaft:
+        x0, x1 = max(a, s.start_m), min(b, s.end_m)
+        if x1 > x0 + 1e-15:
+            out.append((s, x0, x1))
+    return out
+
+
+def segment_inertia(case: Case, a: float, b: float):
+    """Exact mass, centre of mass, diametral inertia about it, and polar inertia of [a, b]."""
+    m = mx = 0.0
+    parts = []
+    for s, x0, x1 in _pieces(case, a, b):
+        rho = s.material.density_kg_m3
+        ln = x1 - x0
+        mi = rho * s.area_m2 * ln
+        r2 = (s.outer_diameter_m**2 + s.inner_diameter_m**2) / 4  # (ro^2 + ri^2)
+        parts.append((mi, 0.5 * (x0 + x1), ln, r2))
+        m += mi
+        mx += mi * 0.5 * (x0 + x1)
+    xc = mx / m
+    ip = sum(mi * r2 / 2 for mi, _, _, r2 in parts)
+    idia = sum(mi * r2 / 4 + mi * ln**2 / 12 + mi * (xm - xc) ** 2 for mi, xm, ln, r2 in parts)
+    return m, xc, idia, ip
+
+
+def flexibility_integral(case: Case, a: float, b: float) -> float:
+    """integral of dx / EI(x) from a to b (1 / (N m^2) m)."""
+    return sum((x1 - x0) / (s.material.youngs_modulus_pa * s.second_moment_m4) for s, x0, x1 in _pieces(case, a, b))
+
+
+def segment_boundaries(case: Case, n: int) -> np.ndarray:
+    """N + 1 boundaries from 0 to L with every disk and bearing at the centre of a segment.
+
+    Each such point gets a segment of length up to L / N centred on it (shorter if another
+    point or a shaft end is closer); the gaps between are filled with near-uniform segments,
+    the remaining count shared in proportion to the gaps' lengths (at least one each).
+    """
+    length = case.length_m
+    h = length / n
+    pts = sorted({round(p, 12) for p in [d.position_m for d in case.disks] + [b.position_m for b in case.bearings]})
+    pts = [p for p in pts if 1e-9 < p < length - 1e-9]
+    if len(pts) > n:
+        raise CaseError("simulation.segments", f"{n} segments cannot centre {len(pts)} disks and bearings; use more")
+    half = []
+    for i, p in enumerate(pts):
+        lim = [h / 2, p, length - p]
+        if i > 0:
+            lim.append((p - pts[i - 1]) / 2)
+        if i + 1 < len(pts):
+            lim.append((pts[i + 1] - p) / 2)
+        half.append(min(lim))
+    # gaps between centred segments
+    edges = [0.0]
+    for p, a in zip(pts, half):
+        edges += [p - a, p + a]
+    edges.append(length)
+    gaps = [(edges[2 * i], edges[2 * i + 1]) for i in range(len(pts) + 1)]
+    glen = np.array([g1 - g0 for g0, g1 in gaps])
+    nonzero = glen > 1e-9 * length
+    n_free = n - len(pts)
+    if n_free < int(nonzero.sum()):
+        raise CaseError("simulation.segments", f"{n} segments are too few for this shaft's disks and bearings")
+    counts = np.where(nonzero, 1, 0)
+    rest = n_free - counts.sum()
+    if rest > 0 and glen.sum() > 0:
+        for _ in range(rest):  # greedy: give a segment to the gap with the longest pieces
+            i = int(np.argmax(np.where(nonzero, glen / np.maximum(counts, 1), -1)))
+            counts[i] += 1
+    out = list(edges)
+    for (g0, g1), c in zip(gaps, counts):
+        if c:
+            out += list(np.linspace(g0, g1, c + 1))
+    out = np.sort(np.array(out))
+    keep = np.r_[True, np.diff(out) > 1e-9 * length]  # merge duplicated points (empty gaps)
+    out = out[keep]
+    out[-1] = length
+    if out.size != n + 1:
+        raise RotormjError(f"segment_boundaries: internal error, {out.size - 1} segments instead of {n}")
+    return out
+
+
+def resolve_chains(case: Case, chains=None) -> dict:
+    """The support chains to attach: label ``"<bearing>.<y|z>"`` -> object with ``mass_kg``,
+    ``stiffness_n_per_m``, ``damping_n_s_per_m``; empty: bearings on rigid ground."""
+    if chains is not None:
+        return dict(chains)
+    if case.support is None:
+        return {}
+    if case.support.source == "chains":
+        return {c.label: c for c in case.support.chains}
+    try:
+        from rotormj.supports.fitting import support_chains
+    except ImportError as e:  # pragma: no cover
+        raise RotormjError(f"support source {case.support.source!r}: chain fitting unavailable ({e})") from None
+    return dict(support_chains(case))
+
+
+def default_segments(case: Case, chains=None) -> int:
+    """The default segment count (see :data:`DEFAULT_SEGMENTS`)."""
+    from rotormj.sim.linearize import choose_segments
+
+    try:
+        return choose_segments(case, chains)[0]
+    except RotormjError:
+        return DEFAULT_SEGMENTS
+
+
+def _arr(v):
+    return [float(v), 0.0, 0.0]
+
+
+# ----------------------------------------------------------------------------- builder
+def build_spec(case: Case, segments: int | None = None, gravity: bool | None = None, chains: Mapping | None = None,
+               rotating_damping: float = 0.0, *, timestep_s: float | None = None, unbalance: bool = True,
+               lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True) -> mujoco.MjSpec:
+    """Build the MuJoCo model of ``case``.
+
+    Parameters
+    ----------
+    case : Case
+    segments : int, optional
+        Number of rigid shaft segments N; default ``case.simulation.segments`` or
+        :data:`DEFAULT_SEGMENTS`.
+    gravity : bool, optional
+        Gravity along -z; default ``case.simulation.gravity`` (False).
+    chains : mapping label -> Chain or ChainSpec, optional
+        Support chains per bearing direction (``"ib.y"``...); default the case's own; a
+        bearing direction without a chain is grounded.
+    rotating_damping : float
+        beta (s) of joint damping ``beta k`` on the spinning bending hinges: rotating damping,
+        destabilising above the first critical; 0 by default.
+    timestep_s : float, optional
+        Stored in the model (the simulator chooses its own unless told).
+    unbalance : bool
+        Include the unbalance masses (False: a balanced rotor, for linearisation).
+    lever_m : float
+        Bearing tendon lever length (m).
+    servo_kv : float, optional
+        Spin servo gain (N m s/rad); default polar inertia / 0.5 ms.
+    visual : bool
+        Add non-colliding, massless geoms for viewing.
+    """
+    n = segments or case.simulation.segments
+    if n is None:
+        n = default_segments(case, chains)
+    n = int(n)
+    if n < 2:
+        raise CaseError("simulation.segments", f"need at least 2 segments, got {n}")
+    gravity = case.simulation.gravity if gravity is None else gravity
+    chains = resolve_chains(case, chains)
+    bnames = {b.name for b in case.bearings}
+    for lab in chains:
+        b, _, d = lab.rpartition(".")
+        if b not in bnames or d not in DIRS:
+            raise CaseError("support.chains", f"chain {lab!r}: no bearing direction of that name")
+    if rotating_damping < 0:
+        raise RotormjError(f"rotating_damping: must be >= 0, got {rotating_damping:g}")
+
+    xb = segment_boundaries(case, n)
+    xc = 0.5 * (xb[:-1] + xb[1:])
+
+    spec = mujoco.MjSpec()
+    spec.modelname = "rotormj_" + "".join(ch if ch.isalnum() else "_" for ch in case.name)
+    spec.compiler.savecompiled = False
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+    spec.compiler.autolimits = True
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    spec.option.timestep = float(timestep_s or case.simulation.timestep_s or 1e-5)
+    spec.option.gravity = [0.0, 0.0, -9.81] if gravity else [0.0, 0.0, 0.0]
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+
+    # segment bodies
+    bodies = []
+    origins = []
+    seg_mass = []
+    for i in range(n):
+        m, xm, idia, ip = segment_inertia(case, xb[i], xb[i + 1])
+        if i == 0:
+            body = spec.worldbody.add_body(name="seg0", pos=[xc[0], 0, 0])
+            origin = xc[0]
+            for jn, jt, ax in (("root_y", mujoco.mjtJoint.mjJNT_SLIDE, [0, 1, 0]), ("root_z", mujoco.mjtJoint.mjJNT_SLIDE, [0, 0, 1]),
+                               ("root_ry", mujoco.mjtJoint.mjJNT_HINGE, [0, 1, 0]), ("root_rz", mujoco.mjtJoint.mjJNT_HINGE, [0, 0, 1]),
+                               ("spin", mujoco.mjtJoint.mjJNT_HINGE, [1, 0, 0])):
+                body.add_joint(name=jn, type=jt, axis=ax, pos=[0, 0, 0])
+        else:
+            origin = xb[i]
+            body = bodies[-1].add_body(name=f"seg{i}", pos=[origin - origins[-1], 0, 0])
+            k = 1.0 / flexibility_integral(case, xc[i - 1], xc[i])
+            for jn, ax in ((f"seg{i}_ry", [0, 1, 0]), (f"seg{i}_rz", [0, 0, 1])):
+                body.add_joint(name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, axis=ax, pos=[0, 0, 0],
+                               stiffness=_arr(k), damping=_arr(rotating_damping * k))
+        body.mass = m
+        body.ipos = [xm - origin, 0, 0]
+        body.iquat = [1, 0, 0, 0]
+        body.inertia = [ip, idia, idia]
+        body.explicitinertial = True
+        if visual:
+            r = _section_at(case, xm).outer_diameter_m / 2
+            body.add_geom(name=f"seg{i}.geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, 0, 0],
+                          fromto=[xb[i] - origin, 0, 0, xb[i + 1] - origin, 0, 0], contype=0, conaffinity=0,
+                          rgba=[0.6, 0.6, 0.65, 1] if i % 2 else [0.5, 0.5, 0.55, 1])
+        bodies.append(body)
+        origins.append(origin)
+        seg_mass.append(m)
+
+    def seg_of(x: float) -> int:
+        return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
+
+    # disks and unbalances
+    disk_at = {}
+    for d in case.disks:
+        disk_at.setdefault(round(d.position_m, 9), d)
+    removed = {}  # disk name -> (mass removed, e)
+    unb_bodies = []
+    if unbalance:
+        for u in case.unbalances:
+            if u.magnitude_kg_m <= 0:
+                continue
+            host = disk_at.get(round(u.position_m, 9))
+            host_mass = host.mass_kg if host is not None else seg_mass[seg_of(u.position_m)]
+            mu = UNBALANCE_MASS_FRACTION * host_mass
+            e = u.magnitude_kg_m / mu
+            if host is not None:
+                r0 = removed.get(host.name, (0.0, 0.0, 0.0))
+                removed[host.name] = (r0[0] + mu, r0[1] + mu * e * e, r0[2] + mu * e * e / 2)
+            unb_bodies.append((u, mu, e))
+    for d in case.disks:
+        i = seg_of(d.position_m)
+        dm, dip, did = removed.get(d.name, (0.0, 0.0, 0.0))
+        if d.polar_inertia_kg_m2 - dip < 0 or d.diametral_inertia_kg_m2 - did < 0:
+            raise CaseError("unbalance", f"disk {d.name!r}: inertia too small for its unbalance point mass")
+        body = bodies[i].add_body(name=f"{d.name}.disk", pos=[d.position_m - origins[i], 0, 0])
+        body.mass = d.mass_kg - dm
+        body.ipos = [0, 0, 0]
+        body.iquat = [1, 0, 0, 0]
+        ip = max(d.polar_inertia_kg_m2 - dip, 1e-12)
+        idd = max(d.diametral_inertia_kg_m2 - did, 1e-12)
+        if ip > 2 * idd:  # keep the triangle inequality (a thin disk has Ip = 2 Id exactly)
+            idd = ip / 2
+        body.inertia = [ip, idd, idd]
+        body.explicitinertial = True
+        if visual:
+            rad = max(math.sqrt(2 * max(d.polar_inertia_kg_m2, 1e-9) / d.mass_kg), 0.02)
+            body.add_geom(name=f"{d.name}.geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[rad, 0.02, 0],
+                          quat=[math.cos(math.pi / 4), 0, math.sin(math.pi / 4), 0], contype=0, conaffinity=0,
+                          rgba=[0.2, 0.4, 0.8, 1])
+    for u, mu, e in unb_bodies:
+        i = seg_of(u.position_m)
+        body = bodies[i].add_body(name=f"{u.name}.mass",
+                                  pos=[u.position_m - origins[i], e * math.cos(u.phase_rad), e * math.sin(u.phase_rad)])
+        body.mass = mu
+        body.ipos = [0, 0, 0]
+        body.iquat = [1, 0, 0, 0]
+        small = mu * 1e-8
+        body.inertia = [small, small, small]
+        body.explicitinertial = True
+        body.add_site(name=f"{u.name}.mass", pos=[0, 0, 0])
+
+    # shaft sites
+    for name, x in case.named_positions().items():
+        i = seg_of(x)
+        bodies[i].add_site(name=name, pos=[x - origins[i], 0, 0], size=[0.005, 0, 0])
+
+    # support chains and bearings
+    for b in case.bearings:
+        if abs(b.k_n_per_m[0, 1]) > 0 or abs(b.k_n_per_m[1, 0]) > 0 or abs(b.c_n_s_per_m[0, 1]) > 0 or abs(b.c_n_s_per_m[1, 0]) > 0:
+            raise CaseError(f"bearing {b.name}", "cross-coupled coefficients (k_yz, k_zy, c_yz, c_zy) are not supported by the MuJoCo model")
+        for j, d in enumerate(DIRS):
+            off = [0.0, 0.0, 0.0]
+            off[1 + j] = -lever_m
+            lab = f"{b.name}.{d}"
+            axis = [0, 1, 0] if d == "y" else [0, 0, 1]
+            lever_site = f"{b.name}.lever.{d}"
+            if lab in chains:
+                ch = chains[lab]
+                mass = np.asarray(ch.mass_kg, float)
+                kk = np.asarray(ch.stiffness_n_per_m, float)
+                cc = np.asarray(getattr(ch, "damping_n_s_per_m", None) if getattr(ch, "damping_n_s_per_m", None) is not None
+                                else np.zeros(mass.size), float)
+                parent = spec.worldbody
+                pos = [b.position_m + off[0], off[1], off[2]]
+                for k_i in range(mass.size - 1, -1, -1):  # m_N outermost
+                    body = parent.add_body(name=f"{b.name}.chain{k_i + 1}.{d}", pos=pos)
+                    pos = [0, 0, 0]
+                    body.add_joint(name=f"{b.name}.chain{k_i + 1}.{d}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis,
+                                   stiffness=_arr(kk[k_i]), damping=_arr(cc[k_i]))
+                    body.mass = float(mass[k_i])
+                    body.ipos = [0, 0, 0]
+                    body.iquat = [1, 0, 0, 0]
+                    body.inertia = [1e-3 * mass[k_i]] * 3
+                    body.explicitinertial = True
+                    parent = body
+                parent.add_site(name=lever_site, pos=[0, 0, 0], size=[0.01, 0, 0])
+                parent.add_site(name=f"{b.name}.chain1.{d}", pos=[0, 0, 0], size=[0.01, 0, 0])
+                if visual:
+                    parent.add_geom(name=f"{b.name}.chain1.{d}.geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.03, 0.03],
+                                    contype=0, conaffinity=0, rgba=[0.8, 0.5, 0.2, 1])
+            else:
+                spec.worldbody.add_site(name=lever_site, pos=[b.position_m + off[0], off[1], off[2]], size=[0.01, 0, 0])
+            t = spec.add_tendon(name=f"{b.name}.{d}", stiffness=_arr(b.k_n_per_m[j, j]), damping=_arr(b.c_n_s_per_m[j, j]),
+                                springlength=[lever_m, lever_m])
+            t.wrap_site(b.name)
+            t.wrap_site(lever_site)
+
+    # spin servo
+    jp = sum(segment_inertia(case, xb[i], xb[i + 1])[3] for i in range(n)) + sum(d.polar_inertia_kg_m2 for d in case.disks)
+    kv = float(servo_kv if servo_kv is not None else jp / SERVO_TIME_CONSTANT_S)
+    a = spec.add_actuator(name="spin_servo", target="spin")
+    a.trntype = mujoco.mjtTrn.mjTRN_JOINT
+    a.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+    a.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+    a.gainprm = [kv] + [0.0] * 9
+    a.biasprm = [0.0, 0.0, -kv] + [0.0] * 7
+    a.ctrllimited = False
+    a.forcelimited = False
+
+    # sensors
+    S = mujoco.mjtSensor
+    O = mujoco.mjtObj
+    spec.add_sensor(name="spin.pos", type=S.mjSENS_JOINTPOS, objtype=O.mjOBJ_JOINT, objname="spin")
+    spec.add_sensor(name="spin.vel", type=S.mjSENS_JOINTVEL, objtype=O.mjOBJ_JOINT, objname="spin")
+    for name in case.named_positions():
+        spec.add_sensor(name=f"{name}.pos", type=S.mjSENS_FRAMEPOS, objtype=O.mjOBJ_SITE, objname=name)
+        spec.add_sensor(name=f"{name}.vel", type=S.mjSENS_FRAMELINVEL, objtype=O.mjOBJ_SITE, objname=name)
+    for b in case.bearings:
+        for d in DIRS:
+            spec.add_sensor(name=f"{b.name}.{d}.len", type=S.mjSENS_TENDONPOS, objtype=O.mjOBJ_TENDON, objname=f"{b.name}.{d}")
+            spec.add_sensor(name=f"{b.name}.{d}.lenvel", type=S.mjSENS_TENDONVEL, objtype=O.mjOBJ_TENDON, objname=f"{b.name}.{d}")
+            if f"{b.name}.{d}" in chains:
+                spec.add_sensor(name=f"{b.name}.chain1.{d}.pos", type=S.mjSENS_FRAMEPOS, objtype=O.mjOBJ_SITE,
+                                objname=f"{b.name}.chain1.{d}")
+                spec.add_sensor(name=f"{b.name}.chain1.{d}.vel", type=S.mjSENS_FRAMELINVEL, objtype=O.mjOBJ_SITE,
+                                objname=f"{b.name}.chain1.{d}")
+    return spec
+
+
+def to_xml(case: Case, **kw) -> str:
+    """MJCF text of :func:`build_spec` (compiled first, as MuJoCo requires)."""
+    spec = build_spec(case, **kw)
+    spec.compile()
+    return spec.to_xml()
+
+
+def write_mjcf(case: Case, path, **kw) -> Path:
+    """Write the MJCF of ``case`` to ``path`` (keywords as :func:`build_spec`); returns the path."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(to_xml(case, **kw))
+    return p
+
+
+def model_info(model: mujoco.MjModel) -> dict:
+    """Indices the simulator needs: spin DOF, sensors by name."""
+    spin = model.joint("spin")
+    sens = {}
+    for i in range(model.nsensor):
+        s = model.sensor(i)
+        sens[s.name] = (int(model.sensor_adr[i]), int(model.sensor_dim[i]))
+    return {"spin_qpos": int(spin.qposadr[0]), "spin_dof": int(spin.dofadr[0]), "sensors": sens}
+
+
+def write_reference_models(directory=None) -> list[Path]:
+    """Regenerate the checked-in models ``mjcf/reference_pump.xml`` (grounded bearings) and
+    ``mjcf/reference_pump_table4.xml`` (Table 4 chains), default settings."""
+    from rotormj.case.loader import load_reference_case
+    from rotormj.sim.cases import table4_case
+
+    d = Path(directory) if directory else Path(__file__).resolve().parents[2] / "mjcf"
+    return [write_mjcf(load_reference_case(), d / "reference_pump.xml"),
+            write_mjcf(table4_case(), d / "reference_pump_table4.xml")]

@@ -1,0 +1,32 @@
+"""Ready-made cases for the simulator's tests and benchmarks: the reference pump on the
+paper's Table 4 chains (../shared/reference/README.md, masses in t -> kg, N/mm -> N/m)."""
+
+from __future__ import annotations
+
+from rotormj.case.loader import loads_case, reference_case_text
+from rotormj.case.schema import Case
+
+TABLE4_Y = {"mass_kg": [36.0, 311.0, 793.0, 868.0, 3650.0, 16760.0],
+            "stiffness_n_per_m": [6.24e8, 6.23e8, 2.07e9, 1.23e9, 9.64e9, 4.68e10]}
+TABLE4_Z = {"mass_kg": [125.0, 1067.0, 4834.0, 19060.0, 205500.0, 6264000.0],
+            "stiffness_n_per_m": [1.40e9, 7.21e9, 1.79e10, 7.98e10, 9.90e11, 1.55e13]}
+
+
+def table4_text(chain_beta_s: float = 0.0, extra: str = "") -> str:
+    """TOML of the reference pump on the Table 4 chains (same y chain at ib and ob, same z).
+
+    ``chain_beta_s``: stiffness-proportional dampers on the chains only, c_i = beta k_i
+    (stationary damping, so that a dwell reaches steady state).
+    """
+    s = reference_case_text() + extra + '\n[support]\nsource = "chains"\n'
+    for b in ("ib", "ob"):
+        for d, ch in (("y", TABLE4_Y), ("z", TABLE4_Z)):
+            c = [chain_beta_s * k for k in ch["stiffness_n_per_m"]]
+            s += (f'\n[support.chains."{b}.{d}"]\nmass_kg = {ch["mass_kg"]}\n'
+                  f'stiffness_n_per_m = {ch["stiffness_n_per_m"]}\ndamping_n_s_per_m = {c}\n')
+    return s
+
+
+def table4_case(chain_beta_s: float = 0.0, extra: str = "") -> Case:
+    """The reference pump on the Table 4 chains (see :func:`table4_text`)."""
+    return loads_case(table4_text(chain_beta_s, extra), source_path="<reference pump + Table 4 chains>")

@@ -1,0 +1,26 @@
+"""The FE reference the MuJoCo model is checked against: the rotor FE without shear (the
+hinge chain carries no shear) plus the same support chains, assembled."""
+
+from __future__ import annotations
+
+from rotormj.case.schema import Case
+from rotormj.mjcf.generator import resolve_chains
+from rotormj.rotor.assembly import rotor_system
+from rotormj.supports.chains import Chain
+from rotormj.system import LinearSystem
+
+
+def as_chains(chains) -> dict:
+    """label -> :class:`~rotormj.supports.chains.Chain` from Chain or ChainSpec objects."""
+    return {lab: ch if isinstance(ch, Chain) else Chain(ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
+            for lab, ch in chains.items()}
+
+
+def fe_system(case: Case, chains=None, *, shear: bool = False, elements_per_shaft: int = 40) -> LinearSystem:
+    """Rotor FE (``shear=False`` by default) on the case's chains (or ``chains``), or grounded."""
+    ch = resolve_chains(case, chains)
+    if not ch:
+        return rotor_system(case, shear=shear, elements_per_shaft=elements_per_shaft)
+    from rotormj.coupling.improved import improved_system
+
+    return improved_system(case, as_chains(ch), shear=shear, elements_per_shaft=elements_per_shaft)

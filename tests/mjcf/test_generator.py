@@ -1,0 +1,130 @@
+"""The MjSpec generator: geometry, mass bookkeeping, XML round trip, checked-in models."""
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from rotormj.case.loader import load_reference_case
+from rotormj.mjcf.generator import (build_spec, flexibility_integral, segment_boundaries, segment_inertia, to_xml,
+                                    write_mjcf)
+from rotormj.sim.cases import table4_case
+
+ROOT = Path(__file__).resolve().parents[2]
+CHECKED_IN = {"reference_pump.xml": load_reference_case, "reference_pump_table4.xml": table4_case}
+
+
+@pytest.fixture(scope="module")
+def ref():
+    return load_reference_case()
+
+
+@pytest.mark.parametrize("n", [8, 12, 16, 20, 40])
+def test_disks_and_bearings_at_segment_centres(ref, n):
+    xb = segment_boundaries(ref, n)
+    assert xb.size == n + 1 and xb[0] == 0 and xb[-1] == pytest.approx(ref.length_m)
+    assert np.all(np.diff(xb) > 0)
+    xc = 0.5 * (xb[1:] + xb[:-1])
+    for p in [d.position_m for d in ref.disks] + [b.position_m for b in ref.bearings]:
+        assert np.min(np.abs(xc - p)) < 1e-12
+
+
+def test_segment_integrals_exact(ref):
+    # the whole shaft integrated in one piece: mass and polar inertia of the stepped cylinders
+    m, xc, idia, ip = segment_inertia(ref, 0.0, ref.length_m)
+    ms = sum(s.material.density_kg_m3 * s.area_m2 * s.length_m for s in ref.shaft)
+    assert m == pytest.approx(ms, rel=1e-14)
+    # inertia is additive: pieces about the common centre
+    xb = segment_boundaries(ref, 16)
+    parts = [segment_inertia(ref, a, b) for a, b in zip(xb[:-1], xb[1:])]
+    assert sum(p[0] for p in parts) == pytest.approx(m, rel=1e-13)
+    assert sum(p[3] for p in parts) == pytest.approx(ip, rel=1e-13)
+    assert sum(p[2] + p[0] * (p[1] - xc) ** 2 for p in parts) == pytest.approx(idia, rel=1e-12)
+    # flexibility of a uniform span: l / EI
+    s = ref.shaft[4]
+    a, b = s.start_m + 0.1, s.start_m + 0.3
+    assert flexibility_integral(ref, a, b) == pytest.approx(0.2 / (s.material.youngs_modulus_pa * s.second_moment_m4))
+
+
+@pytest.mark.parametrize("make", [load_reference_case, table4_case])
+def test_total_mass_and_structure(make):
+    case = make()
+    spec = build_spec(case, 12)
+    m = spec.compile()
+    shaft = sum(s.material.density_kg_m3 * s.area_m2 * s.length_m for s in case.shaft)
+    chains = sum(float(np.sum(c.mass_kg)) for c in case.support.chains) if case.support else 0.0
+    # the unbalance point mass is taken from the disk: the total mass is unchanged
+    assert m.body_mass.sum() == pytest.approx(shaft + sum(d.mass_kg for d in case.disks) + chains, rel=1e-12)
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+    assert np.all(m.opt.gravity == 0)
+    assert m.neq == 0  # bearings are true springs (tendons), no soft equality constraints
+    assert m.ntendon == 2 * len(case.bearings)
+    names = [m.site(i).name for i in range(m.nsite)]
+    for st in case.named_positions():
+        assert st in names
+    # the unbalance: m_u e = U at the phase angle
+    u = case.unbalances[0]
+    b = m.body(f"{u.name}.mass")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    off = d.xpos[b.id] - d.site_xpos[m.site(u.name).id]
+    assert b.mass[0] * np.hypot(off[1], off[2]) == pytest.approx(u.magnitude_kg_m, rel=1e-12)
+
+
+def test_bearing_tendon_is_a_linear_spring(ref):
+    m = build_spec(ref, 12, unbalance=False).compile()
+    d = mujoco.MjData(m)
+    t = m.tendon("ib.y")
+    for dy in (1e-6, 1e-4):
+        d.qpos[:] = 0
+        d.qpos[m.joint("root_y").qposadr[0]] = dy
+        mujoco.mj_forward(m, d)
+        k = ref.bearings[0].k_n_per_m[0, 0]
+        assert -d.ten_length[t.id] + m.tendon_lengthspring[t.id, 0] == pytest.approx(-dy, rel=1e-6)
+        assert m.tendon_stiffness[t.id] == k
+
+
+@pytest.mark.parametrize("make", [load_reference_case, table4_case])
+def test_xml_reload_identical_dynamics(make, tmp_path):
+    case = make()
+    spec = build_spec(case, 10, gravity=True)
+    m1 = spec.compile()
+    p = write_mjcf(case, tmp_path / "m.xml", segments=10, gravity=True)
+    m2 = mujoco.MjModel.from_xml_path(str(p))
+    assert (m1.nq, m1.nv, m1.nbody, m1.ntendon, m1.nu, m1.nsensor) == (m2.nq, m2.nv, m2.nbody, m2.ntendon, m2.nu, m2.nsensor)
+    for f in ("body_mass", "body_inertia", "body_ipos", "jnt_stiffness", "dof_damping", "tendon_stiffness",
+              "tendon_lengthspring", "actuator_gainprm", "actuator_biasprm"):
+        np.testing.assert_array_equal(getattr(m1, f), getattr(m2, f), err_msg=f)
+    d1, d2 = mujoco.MjData(m1), mujoco.MjData(m2)
+    rng = np.random.default_rng(1)
+    for d in (d1, d2):
+        d.qpos[:] = 0
+    q = 1e-5 * rng.standard_normal(m1.nq)
+    v = 1e-2 * rng.standard_normal(m1.nv)
+    for m, d in ((m1, d1), (m2, d2)):
+        d.qpos[:] = q
+        d.qvel[:] = v
+        d.ctrl[:] = 100.0
+        for _ in range(50):
+            mujoco.mj_step(m, d)
+    np.testing.assert_array_equal(d1.qpos, d2.qpos)
+    np.testing.assert_array_equal(d1.qvel, d2.qvel)
+
+
+@pytest.mark.parametrize("fname", sorted(CHECKED_IN))
+def test_checked_in_models_up_to_date(fname):
+    """mjcf/*.xml are the generated reference models (default settings); regenerate with
+    ``python -c "from rotormj.mjcf.generator import write_reference_models; write_reference_models()"``."""
+    text = (ROOT / "mjcf" / fname).read_text()
+    assert text == to_xml(CHECKED_IN[fname]())
+    m = mujoco.MjModel.from_xml_string(text)
+    assert m.nu == 1
+
+
+def test_rotating_damping_is_opt_in(ref):
+    m0 = build_spec(ref, 8).compile()
+    m1 = build_spec(ref, 8, rotating_damping=1e-4).compile()
+    bend = [m0.joint(f"seg1_{a}").dofadr[0] for a in ("ry", "rz")]
+    assert np.all(m0.dof_damping == 0)
+    assert np.all(m1.dof_damping[bend] == pytest.approx(1e-4 * m1.jnt_stiffness[m1.joint("seg1_ry").id]))
