@@ -12,13 +12,20 @@ TABLE4_Z = {"mass_kg": [125.0, 1067.0, 4834.0, 19060.0, 205500.0, 6264000.0],
             "stiffness_n_per_m": [1.40e9, 7.21e9, 1.79e10, 7.98e10, 9.90e11, 1.55e13]}
 
 
-def table4_text(chain_beta_s: float = 0.0, extra: str = "") -> str:
+def table4_text(chain_beta_s: float = 0.0, extra: str = "", bearing_c_n_s_per_m: float = 0.0) -> str:
     """TOML of the reference pump on the Table 4 chains (same y chain at ib and ob, same z).
 
     ``chain_beta_s``: stiffness-proportional dampers on the chains only, c_i = beta k_i
-    (stationary damping, so that a dwell reaches steady state).
+    (stationary damping, so that a dwell reaches steady state).  ``bearing_c_n_s_per_m``:
+    dashpots c_yy = c_zz in both bearings (the vertical rotor mode hardly moves the stiff z
+    chains, so only bearing dashpots damp it).
     """
-    s = reference_case_text() + extra + '\n[support]\nsource = "chains"\n'
+    base = reference_case_text()
+    if bearing_c_n_s_per_m:
+        c = f"{bearing_c_n_s_per_m!r}"
+        for k in ("2.76e8", "5.03e8"):
+            base = base.replace(f"k_zz_n_per_m = {k}", f"k_zz_n_per_m = {k}\nc_yy_n_s_per_m = {c}\nc_zz_n_s_per_m = {c}")
+    s = base + extra + '\n[support]\nsource = "chains"\n'
     for b in ("ib", "ob"):
         for d, ch in (("y", TABLE4_Y), ("z", TABLE4_Z)):
             c = [chain_beta_s * k for k in ch["stiffness_n_per_m"]]
@@ -27,6 +34,6 @@ def table4_text(chain_beta_s: float = 0.0, extra: str = "") -> str:
     return s
 
 
-def table4_case(chain_beta_s: float = 0.0, extra: str = "") -> Case:
+def table4_case(chain_beta_s: float = 0.0, extra: str = "", bearing_c_n_s_per_m: float = 0.0) -> Case:
     """The reference pump on the Table 4 chains (see :func:`table4_text`)."""
-    return loads_case(table4_text(chain_beta_s, extra), source_path="<reference pump + Table 4 chains>")
+    return loads_case(table4_text(chain_beta_s, extra, bearing_c_n_s_per_m), source_path="<reference pump + Table 4 chains>")

@@ -1,0 +1,317 @@
+"""Run a speed profile on the MuJoCo model and record it.
+
+The loop steps the model in C (``mj_step(..., nstep=k)``) between record samples, with the
+servo's ``ctrl`` held over each record interval (the profile's speed at the interval's middle
+plus a feed-forward ``J alpha / kv`` for the ramp, so the servo tracks without lag).  After
+every block the state and ``d.warning`` are checked: ``mj_step`` resets a diverged state by
+itself, so the warning counters are the reliable signal.  A divergence raises
+:class:`~rotormj.errors.SimulationError` carrying what was recorded so far (``err.result``);
+the log file, if any, is finished with an error entry.
+
+Recorded signals (SI, stationary frame)
+---------------------------------------
+``speed_rpm``, ``speed_rad_s``, ``speed_target_rpm``, ``spin_angle_rad`` (unwrapped);
+``<station>.y``, ``<station>.z``, ``<station>.vy``, ``<station>.vz`` for every disk, bearing,
+unbalance and user station (m, m/s); ``<bearing>.force_y``, ``<bearing>.force_z``: the force
+the bearing transmits to its housing, ``k (q_shaft - q_housing) + c (...)'`` (N); with a
+support chain ``<bearing>.support.y``, ``.z``, ``.vy``, ``.vz``: motion of the chain's top
+mass m1 (m, m/s).  Events: ``keyphasor`` once per revolution (when the spin angle passes a
+multiple of 2 pi, interpolated), with the revolution number.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+import rotormj
+from rotormj.case.schema import Case
+from rotormj.errors import SimulationError
+from rotormj.mjcf.generator import LEVER_M, build_spec, resolve_chains
+from rotormj.sim.linearize import DEFAULT_SAFETY, stable_timestep
+from rotormj.sim.profile import RPM, SpeedProfile
+
+# Lateral displacement (m) or tilt (rad) beyond which the state is taken as diverged.
+DIVERGED_LIMIT = 0.05
+BLOCK_SAMPLES = 2000  # samples per recorder block / progress report
+_BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
+
+
+def _ro(a):
+    a = np.array(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What a run produced (in memory; the same as the log file's samples).
+
+    Attributes
+    ----------
+    t_s : ndarray (n,)
+    fields : tuple of str
+    values : ndarray (n, n_fields)
+    keyphasor_s : ndarray, times of the once-per-revolution events
+    status : ``"completed"``, ``"diverged"`` or ``"interrupted"``
+    timestep_s, segments, record_rate_hz : the settings used
+    max_speed_error_rpm : largest |speed - target| over the run (servo tracking)
+    wall_s : wall-clock time of the stepping loop; realtime_factor = sim time / wall_s
+    path : the log file, or None
+    metadata : dict of str (as recorded)
+    """
+
+    t_s: np.ndarray
+    fields: tuple
+    values: np.ndarray
+    keyphasor_s: np.ndarray
+    status: str
+    timestep_s: float
+    segments: int
+    record_rate_hz: float
+    max_speed_error_rpm: float
+    wall_s: float
+    steps: int
+    path: str | None = None
+    metadata: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.values[:, self.fields.index(name)]
+        except ValueError:
+            raise KeyError(f"no signal {name!r}; signals: {', '.join(self.fields)}") from None
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.t_s[-1]) if self.t_s.size else 0.0
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.duration_s / self.wall_s if self.wall_s > 0 else math.inf
+
+    @property
+    def us_per_step(self) -> float:
+        return 1e6 * self.wall_s / max(self.steps, 1)
+
+
+class _Signals:
+    """Map sensordata to the recorded fields."""
+
+    def __init__(self, model: mujoco.MjModel, case: Case, chains: dict):
+        sens = {model.sensor(i).name: int(model.sensor_adr[i]) for i in range(model.nsensor)}
+        self.fields = ["speed_rpm", "speed_rad_s", "speed_target_rpm", "spin_angle_rad"]
+        cols = [("vel", sens["spin.vel"], 1.0 / RPM, 0.0), ("vel", sens["spin.vel"], 1.0, 0.0), None,
+                ("pos", sens["spin.pos"], 1.0, 0.0)]
+        for st in case.named_positions():
+            p, v = sens[f"{st}.pos"], sens[f"{st}.vel"]
+            self.fields += [f"{st}.y", f"{st}.z", f"{st}.vy", f"{st}.vz"]
+            cols += [("s", p + 1, 1.0, 0.0), ("s", p + 2, 1.0, 0.0), ("s", v + 1, 1.0, 0.0), ("s", v + 2, 1.0, 0.0)]
+        self.forces = []
+        for b in case.bearings:
+            for j, d in enumerate(("y", "z")):
+                self.fields.append(f"{b.name}.force_{d}")
+                self.forces.append((len(self.fields) - 1, sens[f"{b.name}.{d}.len"], sens[f"{b.name}.{d}.lenvel"],
+                                    float(b.k_n_per_m[j, j]), float(b.c_n_s_per_m[j, j]), float(model.tendon_lengthspring[model.tendon(f"{b.name}.{d}").id, 0])))
+                cols.append(None)
+        for b in case.bearings:
+            for j, d in enumerate(("y", "z")):
+                if f"{b.name}.{d}" in chains:
+                    p, v = sens[f"{b.name}.chain1.{d}.pos"], sens[f"{b.name}.chain1.{d}.vel"]
+                    self.fields += [f"{b.name}.support.{d}", f"{b.name}.support.v{d}"]
+                    # the chain's top mass rests at -lever along d
+                    cols += [("s", p + 1 + j, 1.0, LEVER_M), ("s", v + 1 + j, 1.0, 0.0)]
+        self.cols = cols
+        idx = [c[1] if c is not None else 0 for c in cols]
+        self.idx = np.array(idx)
+        self.scale = np.array([c[2] if c is not None else 0.0 for c in cols])
+        self.offset = np.array([c[3] if c is not None else 0.0 for c in cols])
+
+    def convert(self, sd: np.ndarray, target_rpm: np.ndarray) -> np.ndarray:
+        """sensordata rows (n, nsensordata) -> field values (n, n_fields)."""
+        v = sd[:, self.idx] * self.scale + self.offset
+        v[:, 2] = target_rpm
+        for col, il, iv, k, c, l0 in self.forces:
+            v[:, col] = k * (sd[:, il] - l0) + c * sd[:, iv]
+        return v
+
+
+def _metadata(case, profile, m, h, n, rate, kv) -> dict:
+    return {"rotormj": {
+        "rotormj_version": rotormj.__version__, "mujoco_version": mujoco.__version__, "case": case.name,
+        "integrator": "RK4", "timestep_s": repr(h), "segments": str(n), "record_rate_hz": repr(rate), "units": "SI",
+        "profile": profile.description, "servo_kv_n_m_s": repr(kv), "gravity": str(bool(np.any(m.opt.gravity))),
+        "frame": "stationary: x along the shaft, y horizontal, z vertical; spin +x",
+    }}
+
+
+def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segments: int | None = None,
+                timestep_s: float | None = None, record_rate_hz: float | None = None,
+                progress: Callable[[float, float, float], None] | None = None, *, chains=None,
+                gravity: bool | None = None, rotating_damping: float = 0.0, safety: float = DEFAULT_SAFETY,
+                model: mujoco.MjModel | None = None, keep_arrays: bool = True, stop_flag=None) -> RunResult:
+    """Simulate ``profile`` (default: the case's [runup]) and record it.
+
+    Parameters
+    ----------
+    case : Case
+    profile : SpeedProfile, optional
+    out : path, optional
+        MCAP log file (with the case TOML and the MJCF attached); None: in memory only.
+    segments : int, optional
+        Shaft segments (default ``[simulation] segments``, else the automatic choice).
+    timestep_s : float, optional
+        RK4 step (default ``[simulation] timestep_s``, else from the linearised model's fastest
+        eigenvalue: ``safety * 2.78 / max|lambda|``), rounded down to divide the record interval.
+    record_rate_hz : float, optional
+        Sample rate of the recorded signals (default ``[simulation] record_rate_hz``).
+    progress : callable(sim_time_s, speed_rpm, fraction), optional
+        Called after every block of samples; the library never prints.
+    chains, gravity, rotating_damping : passed to :func:`rotormj.mjcf.generator.build_spec`.
+    model : MjModel, optional
+        A model built by the generator for this case (skips building).
+    keep_arrays : bool
+        Keep the samples in the result (set False for long runs written to a file).
+    stop_flag : object with truthiness, optional
+        E.g. the flag of :func:`rotormj.record.graceful_signals` (``raise_interrupt=False``):
+        when it turns true the run stops cleanly with status ``"interrupted"``.
+
+    Raises
+    ------
+    SimulationError
+        On divergence, with ``.result`` holding the samples recorded until then.
+    """
+    profile = profile or SpeedProfile.from_case(case)
+    chains = resolve_chains(case, chains)
+    spec = None
+    if model is None:
+        spec = build_spec(case, segments, gravity, chains, rotating_damping)
+        model = spec.compile()
+    n_seg = sum(1 for i in range(model.nbody) if model.body(i).name.startswith("seg"))
+    rate = float(record_rate_hz or case.simulation.record_rate_hz)
+    if not rate > 0:
+        raise SimulationError(f"record_rate_hz: must be > 0, got {rate:g}")
+    h_max = timestep_s or case.simulation.timestep_s
+    if h_max is None:
+        h_max = stable_timestep(model, profile.max_rpm * RPM, safety)
+    dt_rec = 1.0 / rate
+    k = max(1, int(math.ceil(dt_rec / h_max - 1e-9)))
+    h = dt_rec / k
+    model.opt.timestep = h
+    n_samples = int(math.floor(profile.duration_s * rate + 1e-9))
+    d = mujoco.MjData(model)
+    spin = model.joint("spin")
+    sq, sv = int(spin.qposadr[0]), int(spin.dofadr[0])
+    aid = model.actuator("spin_servo").id
+    kv = float(model.actuator_gainprm[aid, 0])
+    mujoco.mj_forward(model, d)
+    Mfull = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, Mfull)
+    j_spin = Mfull[sv, sv]
+    w0 = float(profile.speed_rad_s(0.0))
+    d.qvel[sv] = w0
+    d.ctrl[aid] = w0
+    mujoco.mj_forward(model, d)
+    lateral = np.array([model.jnt_qposadr[j] for j in range(model.njnt) if j != spin.id])
+
+    sig = _Signals(model, case, chains)
+    nf = len(sig.fields)
+    # targets and controls per sample interval
+    t_end = (np.arange(n_samples) + 1) * dt_rec
+    t_mid = t_end - 0.5 * dt_rec
+    target_rpm = profile.speed_rpm(t_end)
+    ctrl = profile.speed_rad_s(t_mid) + j_spin * profile.accel_rad_s2(t_mid) / kv
+
+    rec = None
+    path = None
+    meta = _metadata(case, profile, model, h, n_seg, rate, kv)
+    if out is not None:
+        from rotormj.record import Recorder
+
+        att = {"model.xml": spec.to_xml().encode()} if spec is not None else {}
+        if case.source_text:
+            att["case.toml"] = case.source_text.encode()
+        path = str(out)
+        rec = Recorder(path, sig.fields, metadata=meta, attachments=att)
+
+    kept_t, kept_v, kp_all = [], [], []
+    sd_buf = np.empty((BLOCK_SAMPLES, model.nsensordata))
+    warn0 = [d.warning[w].number for w in _BAD]
+    status = "completed"
+    err_msg = None
+    max_err = 0.0
+    rev_last = math.floor(d.qpos[sq] / (2 * np.pi))
+    ang_prev, t_prev = float(d.qpos[sq]), 0.0
+    steps = 0
+    wall0 = time.perf_counter()
+    try:
+        for b0 in range(0, n_samples, BLOCK_SAMPLES):
+            b1 = min(n_samples, b0 + BLOCK_SAMPLES)
+            nb = 0
+            for i in range(b0, b1):
+                d.ctrl[aid] = ctrl[i]
+                mujoco.mj_step(model, d, nstep=k)
+                steps += k
+                sd_buf[nb] = d.sensordata
+                nb += 1
+                bad = [d.warning[w].number for w in _BAD] != warn0
+                if bad or not np.all(np.abs(d.qpos[lateral]) < DIVERGED_LIMIT) or not np.isfinite(d.qvel[sv]):
+                    status = "diverged"
+                    err_msg = (f"simulation diverged at t = {d.time:.6g} s ({d.qvel[sv] / RPM:.0f} rpm) with RK4 step "
+                               f"{h:.3g} s and {n_seg} segments"
+                               + (" (MuJoCo reported a bad state and reset it)" if bad else "")
+                               + "; use a smaller timestep_s")
+                    nb -= 1 if bad else 0  # the reset state is not a sample
+                    break
+                if stop_flag is not None and stop_flag:
+                    status = "interrupted"
+                    break
+            tb = t_end[b0:b0 + nb]
+            vb = sig.convert(sd_buf[:nb], target_rpm[b0:b0 + nb])
+            if nb:
+                max_err = max(max_err, float(np.max(np.abs(vb[:, 0] - vb[:, 2]))))
+                # keyphasor: spin angle crossing multiples of 2 pi
+                ang = np.r_[ang_prev, vb[:, 3]]
+                tt = np.r_[t_prev, tb]
+                revs = np.floor(ang / (2 * np.pi))
+                kp = []
+                for j in np.flatnonzero(np.diff(revs) > 0):
+                    for r in range(int(revs[j]) + 1, int(revs[j + 1]) + 1):
+                        a = 2 * np.pi * r
+                        kp.append((tt[j] + (a - ang[j]) / (ang[j + 1] - ang[j]) * (tt[j + 1] - tt[j]), r))
+                ang_prev, t_prev = float(ang[-1]), float(tt[-1])
+                kp_all += [t for t, _ in kp]
+                if rec is not None:
+                    rec.write_block(tb, vb)
+                    for t, r in kp:
+                        rec.write_event(float(t), "keyphasor", {"revolution": int(r)})
+                if keep_arrays:
+                    kept_t.append(tb)
+                    kept_v.append(vb)
+            if progress is not None and nb:
+                progress(float(tb[-1]), float(vb[-1, 0]), float(b0 + nb) / max(n_samples, 1))
+            if status != "completed":
+                break
+    except BaseException as e:
+        if rec is not None:
+            rec.__exit__(type(e), e, e.__traceback__)
+        raise
+    wall = time.perf_counter() - wall0
+    if rec is not None:
+        if err_msg:
+            rec.write_error(float(d.time), err_msg)
+        elif status == "interrupted":
+            rec.write_error(float(d.time), "run interrupted by a stop request", level="WARNING")
+        rec.finish()
+    res = RunResult(_ro(np.concatenate(kept_t) if kept_t else np.zeros(0)), tuple(sig.fields),
+                    _ro(np.concatenate(kept_v) if kept_v else np.zeros((0, nf))), _ro(np.array(kp_all)), status, h,
+                    n_seg, rate, max_err, wall, steps, path, {k2: dict(v) for k2, v in meta.items()})
+    if err_msg:
+        e = SimulationError(err_msg)
+        e.result = res
+        raise e
+    return res

@@ -1,0 +1,117 @@
+"""Run loop: RK4 energy behaviour, divergence handling, recording, speed tracking."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from rotormj.case.loader import load_reference_case
+from rotormj.errors import SimulationError
+from rotormj.mjcf.generator import build_spec
+from rotormj.record import read_log
+from rotormj.sim.cases import table4_case
+from rotormj.sim.linearize import linearize, site_output, stable_timestep
+from rotormj.sim.profile import SpeedProfile
+from rotormj.sim.runup import run_profile
+
+N = 10
+
+
+def test_rk4_spinning_free_decay_neither_grows_nor_decays():
+    """Undamped rotor (grounded ball bearings) spinning at 6000 rpm, started in its first
+    forward whirl mode (from the linearisation): the whirl orbit at the impeller is circular
+    and must keep its radius.  Bound: |change| < 1e-4 over 0.2 s (20 whirl cycles) at the
+    automatic RK4 step (numerical damping ~1e-7 per cycle in findings.md)."""
+    case = load_reference_case()
+    w = 6000 * np.pi / 30
+    m = build_spec(case, N, unbalance=False).compile()
+    m.opt.timestep = stable_timestep(m, w)
+    lin = linearize(m, w)
+    lam, V = np.linalg.eig(lin.A)
+    pos = np.flatnonzero(lam.imag > 1.0)
+    first = pos[np.argsort(lam.imag[pos])[:2]]
+    i = first[np.argmax(lam.imag[first])]  # the forward one of the first pair
+    C = site_output(m, lin, "impeller")
+    v = V[:, i] / np.abs(C @ V[:, i]).max() * 1e-5
+    x0 = v.real
+    n = lin.n
+    d = mujoco.MjData(m)
+    qadr = [m.jnt_qposadr[m.dof_jntid[k]] for k in lin.dof_index]
+    q, qd = x0[:n].copy(), x0[n:].copy()
+    names = list(lin.dofs)
+    for j, nm in enumerate(names):  # stationary -> rotating rates at spin angle 0
+        if nm.startswith("seg") and nm.endswith("_ry"):
+            jz = names.index(nm[:-3] + "_rz")
+            qd[j], qd[jz] = x0[n + j] + w * q[jz], x0[n + jz] - w * q[j]
+    d.qpos[qadr] = q
+    d.qvel[lin.dof_index] = qd
+    sv = m.joint("spin").dofadr[0]
+    d.qvel[sv] = w
+    d.ctrl[0] = w
+    site = m.site("impeller").id
+    period = 2 * np.pi / lam[i].imag
+    k = max(1, int(period / 40 / m.opt.timestep))
+
+    def radius_over(cycles):
+        r = []
+        for _ in range(int(40 * cycles)):
+            mujoco.mj_step(m, d, nstep=k)
+            r.append(np.hypot(*d.site_xpos[site][1:]))
+        return np.array(r)
+
+    r0 = radius_over(1)
+    assert np.ptp(r0) / r0.mean() < 0.02  # circular forward whirl
+    t_start = d.time
+    while d.time - t_start < 0.2:
+        mujoco.mj_step(m, d, nstep=k * 40)
+    r1 = radius_over(1)
+    assert abs(r1.mean() / r0.mean() - 1) < 1e-4, (r0.mean(), r1.mean())
+
+
+def test_divergence_raises_and_keeps_the_record(tmp_path):
+    case = load_reference_case()
+    out = tmp_path / "div.mcap"
+    with pytest.raises(SimulationError, match="diverged") as ei:
+        run_profile(case, SpeedProfile.dwell(3000, 0.05), out=out, segments=N, timestep_s=4e-4, record_rate_hz=2500)
+    res = ei.value.result
+    assert res.status == "diverged"
+    assert out.exists()
+    log = read_log(out)
+    assert any("diverged" in e.message for e in log.errors)
+    assert log.t_s.size == res.t_s.size
+
+
+def test_dwell_records_signals_and_keyphasor(tmp_path):
+    case = table4_case(3e-4)
+    out = tmp_path / "run.mcap"
+    seen = []
+    res = run_profile(case, SpeedProfile.dwell(3000, 0.1), out=out, segments=N, record_rate_hz=5000,
+                      progress=lambda t, rpm, f: seen.append((t, rpm, f)))
+    assert res.status == "completed"
+    assert res.t_s.size == 500 and res.t_s[-1] == pytest.approx(0.1)
+    for f in ("speed_rpm", "speed_rad_s", "spin_angle_rad", "impeller.y", "impeller.vz", "ib.force_y", "ob.support.z"):
+        assert f in res.fields
+    # 50 rev/s for 0.1 s: a pulse every 20 ms (the last one may fall just after the end)
+    assert len(res.keyphasor_s) in (4, 5)
+    assert res.keyphasor_s[0] == pytest.approx(0.02, abs=1e-4)
+    assert np.allclose(np.diff(res.keyphasor_s), 0.02, rtol=1e-4)
+    assert res.max_speed_error_rpm < 0.1
+    assert seen and seen[-1][2] == pytest.approx(1.0)
+    # bearing force is k * (shaft - housing) for the tendon
+    k = case.bearings[0].k_n_per_m[0, 0]
+    rel = res["ib.y"] - res["ib.support.y"]
+    assert np.allclose(res["ib.force_y"], k * rel, rtol=1e-6, atol=1e-6 * np.max(np.abs(k * rel)))
+    log = read_log(out)
+    np.testing.assert_allclose(log["impeller.y"], res["impeller.y"])
+    np.testing.assert_allclose(log.keyphasor_t_s, res.keyphasor_s, atol=1e-9)
+    md = log.metadata["rotormj"]
+    assert md["integrator"] == "RK4" and md["units"] == "SI" and md["segments"] == str(N)
+    assert float(md["timestep_s"]) == res.timestep_s and md["mujoco_version"] == mujoco.__version__
+    assert log.attachments["case.toml"].decode() == case.source_text
+    assert mujoco.MjModel.from_xml_string(log.attachments["model.xml"].decode()).nu == 1
+
+
+def test_runup_tracks_speed():
+    case = load_reference_case()
+    res = run_profile(case, SpeedProfile.ramp(600, 1800, 6000), segments=8, record_rate_hz=4000)
+    assert res["speed_rpm"][-1] == pytest.approx(1800, abs=0.5)
+    assert res.max_speed_error_rpm < 1.0  # feed-forward on the ramp
