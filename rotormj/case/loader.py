@@ -181,6 +181,9 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
             raise CaseError(f"{p}.poisson_ratio", "give poisson_ratio or shear_modulus_pa")
         if nu is not None and not (-1.0 < nu < 0.5):
             raise CaseError(f"{p}.poisson_ratio", f"must be in (-1, 0.5), got {nu:g}")
+        if g is not None and nu is not None and abs(g - e / (2 * (1 + nu))) > 1e-9 * g:
+            raise CaseError(f"{p}.shear_modulus_pa", f"{g:g} Pa contradicts poisson_ratio {nu:g} "
+                            f"(E / (2 (1 + nu)) = {e / (2 * (1 + nu)):g} Pa); give one of them")
         if g is None:
             g = e / (2 * (1 + nu))
         if nu is None:

@@ -1,0 +1,93 @@
+"""Write a Case back to TOML (``--write-case``, ``--extract-case``).
+
+Numbers are written with ``repr`` so that a written case parses back to the same floats.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from rotormj.case.schema import Case
+
+
+def _v(x) -> str:
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    if isinstance(x, (float, np.floating)):
+        return repr(float(x))
+    if isinstance(x, str):
+        return '"' + x.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(x, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_v(e) for e in (x.tolist() if isinstance(x, np.ndarray) else x)) + "]"
+    raise TypeError(f"cannot write {type(x).__name__} to TOML")
+
+
+def _table(header: str, items: dict) -> list[str]:
+    lines = [header]
+    lines += [f"{k} = {_v(v)}" for k, v in items.items() if v is not None]
+    return lines + [""]
+
+
+def case_to_toml(case: Case) -> str:
+    """TOML text of ``case``; ``loads_case(case_to_toml(c)) == c``."""
+    out = _table("[case]", {"name": case.name, "rated_speed_rpm": case.rated_speed_rpm})
+    for m in case.materials.values():
+        out += _table(f"[materials.{m.name}]", {"density_kg_m3": m.density_kg_m3, "youngs_modulus_pa": m.youngs_modulus_pa,
+                                                "poisson_ratio": m.poisson_ratio, "shear_modulus_pa": m.shear_modulus_pa})
+    for s in case.shaft:
+        out += _table("[[shaft]]", {"name": s.name, "length_m": s.length_m, "outer_diameter_m": s.outer_diameter_m,
+                                    "inner_diameter_m": s.inner_diameter_m, "material": s.material.name, "elements": s.elements})
+    for d in case.disks:
+        out += _table("[[disk]]", {"name": d.name, "position_m": d.position_m, "mass_kg": d.mass_kg,
+                                   "polar_inertia_kg_m2": d.polar_inertia_kg_m2, "diametral_inertia_kg_m2": d.diametral_inertia_kg_m2})
+    for b in case.bearings:
+        items = {"name": b.name, "position_m": b.position_m}
+        for i, a in enumerate("yz"):
+            for j, c in enumerate("yz"):
+                items[f"k_{a}{c}_n_per_m"] = float(b.k_n_per_m[i, j])
+        for i, a in enumerate("yz"):
+            for j, c in enumerate("yz"):
+                items[f"c_{a}{c}_n_s_per_m"] = float(b.c_n_s_per_m[i, j])
+        out += _table("[[bearing]]", items)
+    for u in case.unbalances:
+        out += _table("[[unbalance]]", {"name": u.name, "position_m": u.position_m, "magnitude_kg_m": u.magnitude_kg_m,
+                                        "phase_deg": math.degrees(u.phase_rad)})
+    for s in case.stations:
+        out += _table("[[station]]", {"name": s.name, "position_m": s.position_m})
+    if case.damping.alpha_1_per_s or case.damping.beta_s:
+        out += _table("[damping]", {"alpha_1_per_s": case.damping.alpha_1_per_s, "beta_s": case.damping.beta_s})
+    sp = case.support
+    if sp is not None:
+        out += _table("[support]", {"source": sp.source, "combine": sp.combine, "n_dof": sp.n_dof,
+                                    "file": sp.frf_file})
+        for c in sp.chains:
+            out += _table(f'[support.chains."{c.label}"]', {"mass_kg": c.mass_kg, "stiffness_n_per_m": c.stiffness_n_per_m,
+                                                            "damping_n_s_per_m": c.damping_n_s_per_m})
+        if sp.source == "modal":
+            m = sp.modal
+            items = {"frequency_hz": m["frequency_hz"], "damping_ratio": m["damping_ratio"], "dofs": list(m["dofs"]),
+                     "shapes": [list(r) for r in np.asarray(m["shapes"]).tolist()]}
+            if m.get("residual_flexibility_m_per_n") is not None:
+                items["residual_flexibility_m_per_n"] = np.asarray(m["residual_flexibility_m_per_n"]).tolist()
+            out += _table("[support.modal]", items)
+        if sp.source == "pedestal" and sp.pedestal:
+            out += _table("[support.pedestal]", sp.pedestal)
+    r = case.runup
+    out += _table("[runup]", {"start_rpm": r.start_rpm, "stop_rpm": r.stop_rpm, "rate_rpm_per_s": r.rate_rpm_per_s,
+                              "dwell_s": r.dwell_s})
+    s = case.simulation
+    out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
+                                   "gravity": s.gravity})
+    return "\n".join(out)
+
+
+def write_case(case: Case, path: str | Path) -> Path:
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(case_to_toml(case))
+    return p

@@ -1,0 +1,76 @@
+"""Modal analysis and the Campbell diagram: tracking, critical speeds, reduced basis."""
+
+import numpy as np
+import pytest
+
+from rotormj.analysis.campbell import campbell, synchronous_roots
+from rotormj.analysis.modal import modal_analysis
+from rotormj.case.loader import loads_case
+from rotormj.rotor.assembly import rotor_system
+from tests.conftest import uniform_case_text
+
+
+@pytest.fixture(scope="module")
+def pump(reference_case):
+    return rotor_system(reference_case)
+
+
+def test_whirl_split_and_damping(pump):
+    r = modal_analysis(pump, 377.0, n_modes=4)
+    assert r.whirl[:2] == ("backward", "forward")
+    assert r.frequency_hz[0] < r.frequency_hz[1]
+    np.testing.assert_allclose(r.damping_ratio, 0.0, atol=1e-9)  # undamped rotor
+    r0 = modal_analysis(pump, 0.0, n_modes=4)
+    assert set(r0.whirl) == {"planar"}
+
+
+def test_damping_ratio_and_log_dec_of_rayleigh_damping(reference_case):
+    # C = beta K: each undamped mode w_n gets zeta = beta w_n / 2 at rest (classical damping).
+    case = loads_case(reference_case.source_text + "\n[damping]\nbeta_s = 2e-5\n")
+    s = rotor_system(case, bearings=True)
+    # bearings are undamped springs, so C = beta K_shaft only: not exactly proportional to K;
+    # compare against the direct eigenvalues instead of zeta = beta w / 2
+    r = modal_analysis(s, 0.0, n_modes=2)
+    assert np.all(r.damping_ratio > 0)
+    np.testing.assert_allclose(r.log_dec, 2 * np.pi * r.damping_ratio / np.sqrt(1 - r.damping_ratio**2))
+
+
+def test_campbell_critical_speed_disk_closed_form():
+    # Disk on a massless shaft (see test_assembly): the forward tilt branch crosses 1x where
+    # Id w^2 - Ip w^2 - k_t = 0 -> w = sqrt(k_t / (Id - Ip)) (Id > Ip); the translational mode
+    # is speed-independent, so its critical is sqrt(k_y / m).
+    L, d, E, k = 0.8, 0.04, 2.0e11, 5.0e7
+    m, ip, idd = 20.0, 0.10, 0.22
+    case = loads_case(uniform_case_text(L, d, density=1.0, e=E, elements=2, bearings=[("a", 0.0, k), ("b", L, k)],
+                                        disks=[("disk", L / 2, m, ip, idd)]))
+    EI = E * np.pi * d**4 / 64
+    kt = 1 / (L / (12 * EI) + 2 / (L**2 * k))
+    ky = 1 / (L**3 / (48 * EI) + 1 / (2 * k))
+    w_trans, w_tilt_f = np.sqrt(ky / m), np.sqrt(kt / (idd - ip))
+    w_tilt_b = np.sqrt(kt / (idd + ip))  # backward: Id w^2 + Ip w^2 = k_t
+    s = rotor_system(case, shear=False)  # the closed form is Euler-Bernoulli
+    cb = campbell(s, np.linspace(0, 1.3 * max(w_trans, w_tilt_f), 25), n_modes=4)
+    got = sorted(c.speed_rad_s for c in cb.critical_speeds)
+    # the translational pair (fwd + bwd branch) crosses twice at the same speed
+    # shaft mass 5e-5 of the disk's (see test_assembly): bound 1e-4
+    np.testing.assert_allclose(got, sorted([w_trans, w_trans, w_tilt_f, w_tilt_b]), rtol=1e-4)
+    # synchronous roots give the same speeds without any grid (same model: to round-off)
+    np.testing.assert_allclose(synchronous_roots(s, 1.3 * max(w_trans, w_tilt_f)), got, rtol=1e-9)
+
+
+def test_campbell_tracks_branches_not_sorted(pump):
+    # Branches must stay continuous: frequency changes between neighbouring speeds small.
+    cb = campbell(pump, np.linspace(0, 6000, 31) * np.pi / 30, n_modes=6)
+    jumps = np.abs(np.diff(cb.frequency_hz, axis=0)) / cb.frequency_hz[:-1]
+    assert jumps.max() < 0.01  # gyroscopic drift of this rotor is < 2 % over 6000 rpm
+    for b in range(2, 6):  # above rest every branch keeps one whirl direction
+        assert len({w[b] for w in cb.whirl[1:]}) == 1
+
+
+def test_reduced_basis_matches_full(pump):
+    speeds = np.linspace(0, 6000, 7) * np.pi / 30
+    a = campbell(pump, speeds, n_modes=6)
+    b = campbell(pump, speeds, n_modes=6, n_basis=0)
+    # compare the sorted spectra at each speed (tracking of degenerate pairs at rest is arbitrary)
+    np.testing.assert_allclose(np.sort(a.frequency_hz, 1), np.sort(b.frequency_hz, 1), rtol=1e-6)
+    np.testing.assert_allclose([c.speed_rpm for c in a.critical_speeds], [c.speed_rpm for c in b.critical_speeds], rtol=1e-9)

@@ -1,0 +1,71 @@
+"""Shared test fixtures: small cases built from TOML text."""
+
+import numpy as np
+import pytest
+
+from rotormj.case.loader import loads_case, reference_case_text
+
+# Table 4 of the seed paper in SI (masses in t -> kg, stiffness N/mm -> N/m; see
+# ../shared/reference/README.md for why).
+TABLE4_Y = {"mass_kg": [36.0, 311.0, 793.0, 868.0, 3650.0, 16760.0],
+            "stiffness_n_per_m": [6.24e8, 6.23e8, 2.07e9, 1.23e9, 9.64e9, 4.68e10]}
+TABLE4_Z = {"mass_kg": [125.0, 1067.0, 4834.0, 19060.0, 205500.0, 6264000.0],
+            "stiffness_n_per_m": [1.40e9, 7.21e9, 1.79e10, 7.98e10, 9.90e11, 1.55e13]}
+
+
+def table4_case_text(beta_s: float = 0.0) -> str:
+    """The reference pump on the Table 4 chains (same chain at both bearings, eq. 12 m = 1),
+    optionally with stiffness-proportional chain dampers c_i = beta k_i."""
+    s = reference_case_text() + '\n[support]\nsource = "chains"\n'
+    for b in ("ib", "ob"):
+        for d, t in (("y", TABLE4_Y), ("z", TABLE4_Z)):
+            s += f'\n[support.chains."{b}.{d}"]\nmass_kg = {t["mass_kg"]}\nstiffness_n_per_m = {t["stiffness_n_per_m"]}\n'
+            if beta_s:
+                s += f"damping_n_s_per_m = {[beta_s * k for k in t['stiffness_n_per_m']]}\n"
+    return s
+
+
+@pytest.fixture(scope="session")
+def reference_case():
+    return loads_case(reference_case_text())
+
+
+@pytest.fixture(scope="session")
+def table4_case():
+    return loads_case(table4_case_text(beta_s=1e-5))
+
+
+@pytest.fixture(scope="session")
+def pedestal_case():
+    return loads_case(reference_case_text() + '\n[support]\nsource = "pedestal"\n')
+
+
+def uniform_case_text(length_m=1.0, diameter_m=0.05, density=7800.0, e=2.1e11, nu=0.3, bearings=(), disks=(),
+                      elements=None, extra="") -> str:
+    """A uniform shaft case; bearings = [(name, x, k)], disks = [(name, x, m, ip, id)]."""
+    s = f"""
+[case]
+name = "uniform"
+rated_speed_rpm = 3000.0
+[materials.steel]
+density_kg_m3 = {density!r}
+youngs_modulus_pa = {e!r}
+poisson_ratio = {nu!r}
+[[shaft]]
+length_m = {length_m!r}
+outer_diameter_m = {diameter_m!r}
+material = "steel"
+"""
+    if elements:
+        s += f"elements = {elements}\n"
+    for name, x, k in bearings:
+        s += f'[[bearing]]\nname = "{name}"\nposition_m = {x!r}\nk_yy_n_per_m = {k!r}\nk_zz_n_per_m = {k!r}\n'
+    for name, x, m, ip, idd in disks:
+        s += (f'[[disk]]\nname = "{name}"\nposition_m = {x!r}\nmass_kg = {m!r}\npolar_inertia_kg_m2 = {ip!r}\n'
+              f"diametral_inertia_kg_m2 = {idd!r}\n")
+    return s + extra
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)
