@@ -262,9 +262,9 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
     for i, t in enumerate(_list_of_tables(data, "unbalance")):
         p = f"unbalance[{i}]"
         _check_keys(t, p, ("name", "position_m", "magnitude_kg_m", "phase_deg"), required=("position_m", "magnitude_kg_m"))
+        deg = _num(t, "phase_deg", p, default=0.0)
         u = Unbalance(_name(t, p, f"unbalance{i}"), _num(t, "position_m", p, required=True),
-                      _num(t, "magnitude_kg_m", p, nonneg=True, required=True),
-                      math.radians(_num(t, "phase_deg", p, default=0.0)))
+                      _num(t, "magnitude_kg_m", p, nonneg=True, required=True), math.radians(deg), deg)
         on_shaft(u.position_m, p)
         claim(u.name, p)
         unbalances.append(u)

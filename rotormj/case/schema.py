@@ -108,6 +108,7 @@ class Unbalance:
     position_m: float
     magnitude_kg_m: float
     phase_rad: float
+    phase_deg: float | None = field(default=None, compare=False)  # as written in the file, for exact round trips
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,7 @@ def case_to_toml(case: Case) -> str:
         out += _table("[[bearing]]", items)
     for u in case.unbalances:
         out += _table("[[unbalance]]", {"name": u.name, "position_m": u.position_m, "magnitude_kg_m": u.magnitude_kg_m,
-                                        "phase_deg": math.degrees(u.phase_rad)})
+                                        "phase_deg": u.phase_deg if u.phase_deg is not None else math.degrees(u.phase_rad)})
     for s in case.stations:
         out += _table("[[station]]", {"name": s.name, "position_m": s.position_m})
     if case.damping.alpha_1_per_s or case.damping.beta_s:

@@ -1,0 +1,78 @@
+"""The CLI: JSON contracts, exit codes, messages (run in-process with click's runner)."""
+
+import json
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from rotormj.cli import _expand_multi, cli
+
+
+def run(*args):
+    from rotormj.cli import _expand_multi
+
+    r = CliRunner().invoke(cli, _expand_multi(list(args)), catch_exceptions=False)
+    return r
+
+
+def test_expand_multi_values():
+    assert _expand_multi(["modal", "--speed-rpm", "0", "1800", "3600", "--json"]) == [
+        "modal", "--speed-rpm", "0", "--speed-rpm", "1800", "--speed-rpm", "3600", "--json"]
+
+
+def test_modal_json_contract():
+    r = run("modal", "--speed-rpm", "0", "1800", "3600", "--modes", "4", "--json")
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    assert doc["speeds_rpm"] == [0.0, 1800.0, 3600.0]
+    assert len(doc["modes"]) == 3 and all(len(m) == 4 for m in doc["modes"])
+    m = doc["modes"][1][0]
+    assert set(m) == {"frequency_hz", "damping_ratio", "log_dec", "whirl"}
+    assert m["whirl"] in ("forward", "backward", "planar")
+    for ms in doc["modes"]:
+        f = [x["frequency_hz"] for x in ms]
+        assert f == sorted(f)
+    assert doc["modes"][0][0]["frequency_hz"] == pytest.approx(99.2, rel=1e-3)
+
+
+def test_campbell_json_and_plot(tmp_path):
+    png = tmp_path / "c.png"
+    r = run("campbell", "--to-rpm", "6000", "--speeds", "12", "--modes", "4", "--plot", str(png), "--json")
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    assert "critical_speeds_rpm" in doc and png.stat().st_size > 10_000
+
+
+def test_frf_json_csv(tmp_path):
+    r = run("frf", "--out", "impeller.y", "--in", "impeller.y", "--to-hz", "300", "--lines", "300",
+            "--csv", str(tmp_path / "h.csv"), "--json")
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    p = doc["pairs"][0]
+    peak = max(p["peaks"], key=lambda q: q["magnitude_m_per_n"])
+    assert peak["frequency_hz"] == pytest.approx(99.2, abs=1.0)  # 1 Hz grid
+    from rotormj.frf.io import read_csv
+
+    h = read_csv(tmp_path / "h.csv")
+    np.testing.assert_array_equal(h.h[:, 0, 0].real, p["real"])
+
+
+def test_unbalance_json():
+    r = run("unbalance", "--to-rpm", "6000", "--speeds", "200", "--at", "impeller", "--json")
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    s = doc["stations"]["impeller"]
+    assert len(s["y_amplitude_m"]) == 200 and set(s["whirl"]) == {"forward"}
+
+
+def test_bad_input_exit_code_2_no_traceback(tmp_path):
+    r = run("frf", "--out", "impeller.q", "--json")
+    assert r.exit_code == 2
+    assert "unknown DOF 'impeller.q'" in r.stderr and "Traceback" not in r.output
+    bad = tmp_path / "bad.toml"
+    from rotormj.case.loader import reference_case_text
+
+    bad.write_text(reference_case_text().replace("rated_speed_rpm = 1800.0", "nmae = 1", 1))
+    r = run("modal", str(bad))
+    assert r.exit_code == 2 and "case.nmae: unknown key; did you mean 'name'?" in r.stderr
