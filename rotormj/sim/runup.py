@@ -36,7 +36,7 @@ from rotormj.mjcf.generator import LEVER_M, build_spec, resolve_chains
 from rotormj.sim.linearize import DEFAULT_SAFETY, stable_timestep
 from rotormj.sim.profile import RPM, SpeedProfile
 
-# Lateral displacement (m) or tilt (rad) beyond which the state is taken as diverged.
+# Lateral displacement of a shaft station (m) beyond which the state is taken as diverged.
 DIVERGED_LIMIT = 0.05
 BLOCK_SAMPLES = 2000  # samples per recorder block / progress report
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
@@ -216,7 +216,6 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     d.qvel[sv] = w0
     d.ctrl[aid] = w0
     mujoco.mj_forward(model, d)
-    lateral = np.array([model.jnt_qposadr[j] for j in range(model.njnt) if j != spin.id])
 
     sig = _Signals(model, case, chains)
     nf = len(sig.fields)
@@ -240,7 +239,10 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
 
     kept_t, kept_v, kp_all = [], [], []
     sd_buf = np.empty((BLOCK_SAMPLES, model.nsensordata))
-    warn0 = [d.warning[w].number for w in _BAD]
+    warn_sum0 = sum(d.warning[w].number for w in _BAD)
+    # sensordata columns that are displacements (station and support positions)
+    pos_cols = np.array(sorted({sig.idx[j] for j, f in enumerate(sig.fields)
+                                if f.endswith((".y", ".z")) and ".support." not in f and sig.cols[j] is not None}), dtype=int)
     status = "completed"
     err_msg = None
     max_err = 0.0
@@ -252,24 +254,31 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         for b0 in range(0, n_samples, BLOCK_SAMPLES):
             b1 = min(n_samples, b0 + BLOCK_SAMPLES)
             nb = 0
+            step = mujoco.mj_step
+            warn = d.warning
             for i in range(b0, b1):
                 d.ctrl[aid] = ctrl[i]
-                mujoco.mj_step(model, d, nstep=k)
-                steps += k
+                step(model, d, nstep=k)
                 sd_buf[nb] = d.sensordata
                 nb += 1
-                bad = [d.warning[w].number for w in _BAD] != warn0
-                if bad or not np.all(np.abs(d.qpos[lateral]) < DIVERGED_LIMIT) or not np.isfinite(d.qvel[sv]):
+                if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn_sum0:
                     status = "diverged"
-                    err_msg = (f"simulation diverged at t = {d.time:.6g} s ({d.qvel[sv] / RPM:.0f} rpm) with RK4 step "
-                               f"{h:.3g} s and {n_seg} segments"
-                               + (" (MuJoCo reported a bad state and reset it)" if bad else "")
-                               + "; use a smaller timestep_s")
-                    nb -= 1 if bad else 0  # the reset state is not a sample
+                    nb -= 1  # MuJoCo reset the state: not a sample
                     break
                 if stop_flag is not None and stop_flag:
                     status = "interrupted"
                     break
+            steps += k * (nb + (1 if status == "diverged" else 0))
+            # state check per block: the first sample out of bounds ends the record
+            if nb:
+                big = ~np.all(np.isfinite(sd_buf[:nb]), axis=1) | np.any(np.abs(sd_buf[:nb, pos_cols]) > DIVERGED_LIMIT, axis=1)
+                if big.any():
+                    status = "diverged"
+                    nb = int(np.argmax(big))
+            if status == "diverged":
+                err_msg = (f"simulation diverged at t = {t_end[min(b0 + nb, n_samples - 1)]:.6g} s "
+                           f"({profile.speed_rpm(t_end[min(b0 + nb, n_samples - 1)]):.0f} rpm) with RK4 step {h:.3g} s "
+                           f"and {n_seg} segments; use a smaller timestep_s")
             tb = t_end[b0:b0 + nb]
             vb = sig.convert(sd_buf[:nb], target_rpm[b0:b0 + nb])
             if nb:
