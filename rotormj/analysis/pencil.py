@@ -38,37 +38,61 @@ def _cond1(V, Vinv) -> float:
     return float(np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1))
 
 
+def _w0(A0, A2) -> float:
+    """Frequency scale (rad/s) that balances [x; w x] in the first-order forms; without it the
+    velocity half of high modes dominates and the eigenvector matrix is needlessly ill-conditioned."""
+    return float(np.sqrt(np.linalg.norm(A0, 1) / max(np.linalg.norm(A2, 1), 1e-300))) or 1.0
+
+
 def quadratic_pencil(A0: np.ndarray, A1: np.ndarray, A2: np.ndarray) -> Pencil:
     """Eigen-decompose P(w) = A0 + w A1 + w^2 A2 through its companion form."""
     n = A0.shape[0]
     A2inv = np.linalg.inv(A2)
-    # standard form: w z = B z with z = [x; w x], B = [[0, I], [-A2^-1 A0, -A2^-1 A1]]
+    w0 = _w0(A0, A2)
+    # standard form: w z = B z with z = [x; w x / w0]
     B = np.zeros((2 * n, 2 * n), dtype=complex)
-    B[:n, n:] = np.eye(n)
-    B[n:, :n] = -A2inv @ A0
+    B[:n, n:] = w0 * np.eye(n)
+    B[n:, :n] = -(A2inv @ A0) / w0
     B[n:, n:] = -A2inv @ A1
     mu, V = sl.eig(B, overwrite_a=True, check_finite=False)
     Vinv = np.linalg.inv(V)
-    # (w I - B)^-1 applied to [0; A2^-1 f] gives [x; w x]
-    return Pencil(mu, V[:n], Vinv[:, n:] @ A2inv, _cond1(V, Vinv))
+    # (w I - B)^-1 applied to [0; A2^-1 f / w0] gives [x; w x / w0]
+    return Pencil(mu, V[:n], Vinv[:, n:] @ A2inv / w0, _cond1(V, Vinv))
 
 
 def fixed_speed_pencil(system: LinearSystem, speed_rad_s: float) -> Pencil:
-    """Fixed spin speed: the real first-order form x' = A x, x = [q; q'] (real eig is ~2.5x
-    cheaper than the complex companion form).  (jw - lambda)^-1 = -j (w - mu)^-1, mu = -j lambda."""
+    """Fixed spin speed: the real first-order form x' = A x, x = [q; q' / w0] (real eig is
+    ~2.5x cheaper than the complex companion form).  (jw - lambda)^-1 = -j (w - mu)^-1,
+    mu = -j lambda."""
     n = system.n
     Minv = np.linalg.inv(system.M)
+    w0 = _w0(system.K, system.M)
     A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:, :n] = -Minv @ system.K
+    A[:n, n:] = w0 * np.eye(n)
+    A[n:, :n] = -(Minv @ system.K) / w0
     A[n:, n:] = -Minv @ (system.C + speed_rad_s * system.G)
     lam, V = sl.eig(A, overwrite_a=True, check_finite=False)
     Vinv = np.linalg.inv(V)
-    return Pencil(-1j * lam, V[:n], -1j * (Vinv[:, n:] @ Minv), _cond1(V, Vinv))
+    return Pencil(-1j * lam, V[:n], -1j * (Vinv[:, n:] @ Minv) / w0, _cond1(V, Vinv))
 
 
 def synchronous_pencil(system: LinearSystem) -> Pencil:
-    return quadratic_pencil(system.K.astype(complex), 1j * system.C.astype(complex), -(system.M - 1j * system.G))
+    """Synchronous whirl, P(w) = K + j w C - w^2 (M - j G).
+
+    Without damping this is a linear pencil in w^2 of half the companion size:
+    K V = M' V L, M' = M - j G, so P^-1 = V diag(1 / (L - w^2)) V^-1 M'^-1, written as modal
+    fractions in w with 1 / (L - w^2) = (1 / 2s) (1 / (w + s) - 1 / (w - s)), s = sqrt(L).
+    """
+    Mp = system.M - 1j * system.G
+    if np.any(system.C):
+        return quadratic_pencil(system.K.astype(complex), 1j * system.C.astype(complex), -Mp)
+    lam, V = sl.eig(system.K.astype(complex), Mp, check_finite=False)
+    if not np.all(np.isfinite(lam)) or np.min(np.abs(lam)) < 1e-12 * np.max(np.abs(lam)):
+        return quadratic_pencil(system.K.astype(complex), 1j * system.C.astype(complex), -Mp)
+    Vinv = np.linalg.inv(V)
+    s_ = np.sqrt(lam)
+    right = (Vinv @ np.linalg.inv(Mp)) / (2 * s_)[:, None]
+    return Pencil(np.concatenate([s_, -s_]), np.hstack([V, V]), np.vstack([-right, right]), _cond1(V, Vinv))
 
 
 def pencil_receptance(p: Pencil, omega: np.ndarray, out_idx: np.ndarray, in_idx: np.ndarray) -> np.ndarray:

@@ -8,11 +8,11 @@ import numpy as np
 
 from rotormj.case.schema import Case
 
-# Default target element length as a fraction of the shaft length.  With 40 elements over
-# the shaft the first four modes of the reference pump are within 0.01 % of a 4x finer mesh
+# Default target element length as a fraction of the shaft length.  With 24 elements over
+# the shaft the first four modes of the reference pump are within 0.05 % of an 8x finer mesh
 # (tests/rotor/test_assembly.py::test_default_mesh_converged); the case-file key
 # ``elements`` overrides it per section.
-DEFAULT_ELEMENTS_PER_SHAFT = 40
+DEFAULT_ELEMENTS_PER_SHAFT = 24
 MERGE_TOL_M = 1e-9
 
 

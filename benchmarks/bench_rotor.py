@@ -1,0 +1,62 @@
+"""Rotor FE analyses on the reference pump: receptance, Campbell, unbalance response.
+
+Prints wall times (best of 5) and the ratio to ROSS 2.3's figures on this machine class
+(../shared/reference/findings.md: run_freq_response 1000 frequencies 9.5 s, run_campbell 50
+speeds 4.5 s, run_unbalance_response 1000 speeds 9.7 s) and, measured in the same run, to
+the batched direct solve the modal method replaces.  Targets: 0.05 s, 0.3 s, 0.05 s.
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_rotor.py
+"""
+
+import time
+
+import numpy as np
+
+from rotormj.analysis.campbell import campbell
+from rotormj.analysis.frf import receptance
+from rotormj.analysis.unbalance import unbalance_response
+from rotormj.case.loader import load_reference_case
+from rotormj.rotor.assembly import rotor_system
+
+RPM = np.pi / 30
+
+
+def best(fn, n=5):
+    t = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        fn()
+        t.append(time.perf_counter() - t0)
+    return min(t)
+
+
+def main():
+    case = load_reference_case()
+    s = rotor_system(case)
+    f = np.linspace(0.3, 300, 1000)
+    speeds = np.linspace(6, 6000, 1000) * RPM
+    out = ["impeller.y", "impeller.z"]
+    rows = [
+        ("receptance, 1000 frequencies, at 1800 rpm", 0.05, 9.5,
+         lambda: receptance(s, f, out, out, speed_rad_s=1800 * RPM),
+         lambda: receptance(s, f, out, out, speed_rad_s=1800 * RPM, method="direct")),
+        ("Campbell, 50 speeds, 8 modes", 0.3, 4.5,
+         lambda: campbell(s, np.linspace(0, 6000, 50) * RPM, n_modes=8),
+         lambda: campbell(s, np.linspace(0, 6000, 50) * RPM, n_modes=8, n_basis=0)),
+        ("unbalance response, 1000 speeds, 3 stations", 0.05, 9.7,
+         lambda: unbalance_response(s, case.unbalances, speeds, ["impeller", "ib", "ob"]),
+         lambda: unbalance_response(s, case.unbalances, speeds, ["impeller", "ib", "ob"], method="direct")),
+    ]
+    print(f"reference pump rotor: {s.n} DOFs")
+    print(f"{'work':48s} {'time s':>8s} {'target':>7s} {'alt s':>8s} {'alt/us':>7s} {'ROSS/us':>8s}")
+    for name, target, ross, fast, alt in rows:
+        t = best(fast)
+        ta = best(alt, 2)
+        print(f"{name:48s} {t:8.4f} {target:7.2f} {ta:8.3f} {ta / t:7.1f} {ross / t:8.0f}   "
+              f"{'OK' if t <= target else 'MISSED'}")
+    print("alt = the same result by batched direct solves (receptance, unbalance) or the full-size "
+          "eigenproblem at every speed (Campbell); ROSS figures from findings.md, not rerun here")
+
+
+if __name__ == "__main__":
+    main()
