@@ -1,5 +1,12 @@
 """Shared test fixtures: small cases built from TOML text."""
 
+import os
+
+# Small dense matrices: BLAS threads only contend on the 2-core CI machine (measured: the
+# rotor tests take 100 s with threads, 5 s without).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
 import numpy as np
 import pytest
 
