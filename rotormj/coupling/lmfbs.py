@@ -57,8 +57,6 @@ def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str
         raise FRFError("couple: the two substructures' FRFs must share one frequency axis (interpolate one first)")
     c1 = list(interface.keys())
     c2 = [interface[k] for k in c1]
-    if not c1:
-        raise DOFError("couple: empty interface; nothing to couple (use the block-diagonal FRFs directly)")
     o1, i1 = list(h1.outputs), list(h1.inputs)
     o2, i2 = list(h2.outputs), list(h2.inputs)
     r2_names = set(o2) | set(i2)
@@ -74,6 +72,9 @@ def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str
         side[lab] = 1 if in1 else 2
 
     # ordered once: row/column positions into the two FRF arrays
+    dup = [c for c in c2 if c2.count(c) > 1]
+    if dup:
+        raise DOFError(f"couple: support DOF {dup[0]!r} is coupled to more than one DOF of h1")
     rc1 = [_pos(o1, c, "h1 rows (interface)") for c in c1]
     cc1 = [_pos(i1, c, "h1 columns (interface)") for c in c1]
     rc2 = [_pos(o2, c, "h2 rows (interface)") for c in c2]
@@ -107,6 +108,7 @@ def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str
     H = np.zeros((nf, no, ni), dtype=complex)
     H[np.ix_(np.arange(nf), out_1, in_1)] = h1.h[:, ro1][:, :, ci1]
     H[np.ix_(np.arange(nf), out_2, in_2)] = h2.h[:, ro2][:, :, ci2]
-    H -= L @ np.linalg.solve(Z, R)
+    if nc:  # an empty interface leaves the block diagonal
+        H -= L @ np.linalg.solve(Z, R)
     meta = {"coupled": f"{h1.meta.get('system', 'h1')} + {h2.meta.get('system', 'h2')}", **h1.meta}
     return FRF(h1.freq_hz, H, tuple(outputs), tuple(inputs), meta=meta)

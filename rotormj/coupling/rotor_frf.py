@@ -52,8 +52,9 @@ def rotor_housing_frf(case: Case, freq_hz: np.ndarray, outputs: Sequence[str], i
 
     so = [shaft_label(x) for x in outputs]
     si = [shaft_label(x) for x in inputs]
-    ff = receptance(free, freq_hz, so, si, speed_rad_s=speed_rad_s, synchronous=synchronous, method="direct")
-    h = np.array(ff.h)
+    uo, ui = list(dict.fromkeys(so)), list(dict.fromkeys(si))   # a housing and its journal share a shaft row
+    ff = receptance(free, freq_hz, uo, ui, speed_rad_s=speed_rad_s, synchronous=synchronous, method="direct")
+    h = ff.h[:, [uo.index(x) for x in so]][:, :, [ui.index(x) for x in si]]
     jw = 2j * np.pi * freq_hz
     for a, lo in enumerate(outputs):
         for c, li in enumerate(inputs):
