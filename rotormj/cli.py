@@ -307,6 +307,217 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
             click.echo(f"{s}.{d}: {txt}")
 
 
+# --------------------------------------------------------------------------- couple / compare
+@cli.command()
+@case_argument
+@click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s).")
+@click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s).")
+@click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--lines", default=1000, show_default=True, type=click.IntRange(2))
+@click.option("--speed-rpm", default=0.0, show_default=True, type=float)
+@click.option("--synchronous", is_flag=True, help="Rotor spin speed equal to the excitation frequency.")
+@click.option("--support-frf", type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file (CSV, UFF58, npz) instead of the case's [support].")
+@click.option("--plot", type=click.Path(dir_okay=False))
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
+@json_option
+def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
+    """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
+    from rotormj.coupling.paths import coupled_receptance
+
+    c = _load(case)
+    freq = _freq_grid(to_hz, lines)
+    sup = None
+    if support_frf:
+        from rotormj.frf.io import read_frf
+        from rotormj.supports.sources import port_labels
+
+        data = read_frf(support_frf)
+        ports = port_labels(c)
+        sup = data.select(ports, ports).interpolate(freq)
+    r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous, support=sup)
+    doc = {"case": c.name, "model": "impedance coupling", **_frf_doc(r, "synchronous" if synchronous else speed_rpm)}
+    if csv_path:
+        _write_csv(r, csv_path)
+        doc["csv"] = str(csv_path)
+    if plot:
+        from rotormj.plots import plot_frfs
+
+        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot,
+                  f"{c.name}: coupled receptance")
+        doc["plot"] = str(plot)
+    if as_json:
+        _emit(doc)
+        return
+    for p in doc["pairs"]:
+        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} m/N)" for q in p["peaks"]) or "none"
+        click.echo(f"{p['output']} / {p['input']}: peaks: {pk}")
+
+
+@cli.command()
+@case_argument
+@click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
+@click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
+@json_option
+def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
+    """Full system, impedance coupling and the improved model side by side."""
+    from rotormj.coupling.compare import compare_paths
+
+    c = _load(case)
+    if c.support is None:
+        from rotormj.case.loader import loads_case, reference_case_text
+
+        if case is None:  # the built-in case with its default support: the pedestal model
+            c = loads_case(reference_case_text() + '\n[support]\nsource = "pedestal"\n', source_path="<built-in + pedestal>")
+        else:
+            _err("compare: the case has no [support]; nothing to compare")
+    with _progress("compare", as_json) as cb:
+        res = compare_paths(c, to_hz=to_hz, to_rpm=to_rpm, lines=lines, plot_dir=plot_dir, progress=cb)
+    if as_json:
+        _emit(res)
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"{c.name}: paths against {res['reference']}")
+    for col in ("DOF", "path", "resonances (Hz)", "max |err| dB", "RMS err dB", "max rel err"):
+        t.add_column(col)
+    for dof, d in res["frf"].items():
+        for name, p in d["paths"].items():
+            t.add_row(dof, name, ", ".join(f"{q['frequency_hz']:.1f}" for q in p["peaks"]),
+                      f"{p['max_abs_error_db']:.3g}", f"{p['rms_error_db']:.3g}", f"{p['max_rel_error']:.2g}")
+    Console().print(t)
+    for k, v in res.get("plots", {}).items():
+        click.echo(f"{k}: {v}")
+
+
+# --------------------------------------------------------------------------- mjcf / run-up
+@cli.command("mjcf")
+@case_argument
+@click.option("--segments", type=click.IntRange(2), help="Shaft segments (default: automatic).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="MJCF file (default mjcf/<case>.xml).")
+@click.option("--gravity/--no-gravity", default=None, help="Override [simulation] gravity.")
+@json_option
+def mjcf_cmd(case, segments, out, gravity, as_json):
+    """Write the MuJoCo model (flexible-joint shaft on the support chains) as MJCF."""
+    from rotormj.mjcf.generator import write_mjcf
+
+    c = _load(case)
+    path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
+    write_mjcf(c, path, segments=segments, gravity=gravity)
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_path(str(path))
+    doc = {"case": c.name, "mjcf": str(path), "nbody": m.nbody, "njnt": m.njnt, "nq": m.nq, "ntendon": m.ntendon,
+           "segments": sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg"))}
+    if as_json:
+        _emit(doc)
+    else:
+        click.echo(f"wrote {path}: {doc['segments']} shaft segments, {m.nbody} bodies, {m.njnt} joints, {m.ntendon} tendons")
+
+
+def _slug(name: str) -> str:
+    import re
+
+    return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_").lower() or "case"
+
+
+@cli.command("run-up")
+@case_argument
+@click.option("--from-rpm", type=click.FloatRange(min=0))
+@click.option("--to-rpm", type=click.FloatRange(min=0))
+@click.option("--rate-rpm-per-s", type=click.FloatRange(min=0, min_open=True))
+@click.option("--dwell-rpm", type=click.FloatRange(min=0), help="Dwell at this speed instead of a ramp.")
+@click.option("--duration-s", type=click.FloatRange(min=0, min_open=True), default=2.0, show_default=True,
+              help="Dwell duration.")
+@click.option("--coast-down", is_flag=True, help="Decelerate from [runup] stop_rpm to start_rpm.")
+@click.option("--segments", type=click.IntRange(2))
+@click.option("--timestep-s", type=click.FloatRange(min=0, min_open=True))
+@click.option("--record-rate-hz", type=click.FloatRange(min=0, min_open=True))
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="MCAP log (default logs/<case>-<time>.mcap).")
+@json_option
+def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_down, segments, timestep_s,
+           record_rate_hz, out, as_json):
+    """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log."""
+    import time
+
+    from rotormj.errors import SimulationError
+    from rotormj.record import graceful_signals
+    from rotormj.sim.profile import SpeedProfile
+    from rotormj.sim.runup import run_profile
+
+    c = _load(case)
+    r = c.runup
+    if coast_down:
+        profile = SpeedProfile.coast_down(to_rpm if to_rpm is not None else r.stop_rpm, rate_rpm_per_s or r.rate_rpm_per_s,
+                                          from_rpm if from_rpm is not None else r.start_rpm)
+    elif dwell_rpm is not None:
+        profile = SpeedProfile.dwell(dwell_rpm, duration_s)
+    elif from_rpm is not None or to_rpm is not None or rate_rpm_per_s is not None:
+        profile = SpeedProfile.ramp(from_rpm if from_rpm is not None else r.start_rpm,
+                                    to_rpm if to_rpm is not None else r.stop_rpm,
+                                    rate_rpm_per_s or r.rate_rpm_per_s, r.dwell_s)
+    else:
+        profile = SpeedProfile.from_case(c)
+    path = Path(out) if out else Path("logs") / f"{_slug(c.name)}-{time.strftime('%Y%m%d-%H%M%S')}.mcap"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    status, err = "completed", None
+    with _sim_progress(profile.duration_s, as_json) as cb:
+        try:
+            with graceful_signals():
+                res = run_profile(c, profile, out=path, segments=segments, timestep_s=timestep_s,
+                                  record_rate_hz=record_rate_hz, keep_arrays=False, progress=cb)
+            status = res.status
+        except KeyboardInterrupt:
+            status, res = "interrupted", None
+        except SimulationError as e:
+            status, res, err = "diverged", getattr(e, "result", None), str(e)
+    doc = {"case": c.name, "log": str(path), "status": status}
+    if res is not None:
+        doc.update({"duration_s": res.duration_s, "timestep_s": res.timestep_s, "segments": res.segments,
+                    "record_rate_hz": res.record_rate_hz, "steps": res.steps, "wall_s": res.wall_s,
+                    "realtime_factor": res.realtime_factor, "us_per_step": res.us_per_step,
+                    "max_speed_error_rpm": res.max_speed_error_rpm})
+    if err:
+        doc["error"] = err
+    if as_json:
+        _emit(doc)
+    else:
+        click.echo(f"{status}: {path}" + (f" ({res.duration_s:.2f} s simulated, realtime factor {res.realtime_factor:.2f}, "
+                                          f"speed tracking error {res.max_speed_error_rpm:.3g} rpm)" if res else ""))
+        if err:
+            click.echo(f"error: {err}", err=True)
+    if status == "diverged":
+        sys.exit(1)
+    if status == "interrupted":
+        sys.exit(130)
+
+
+def _sim_progress(duration_s: float, quiet: bool):
+    from contextlib import contextmanager
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    @contextmanager
+    def cm():
+        if quiet:
+            yield lambda t, rpm, frac: None
+            return
+        with Progress(TextColumn("run-up"), BarColumn(), TextColumn("{task.fields[info]}"), TimeRemainingColumn(),
+                      console=_stderr_console(), transient=True) as p:
+            task = p.add_task("run-up", total=1.0, info="")
+
+            def cb(t, rpm, frac):
+                p.update(task, completed=frac, info=f"t = {t:.2f} / {duration_s:.2f} s, {rpm:.0f} rpm")
+
+            yield cb
+
+    return cm()
+
+
 # --------------------------------------------------------------------------- demo
 @cli.command()
 @case_argument

@@ -1,0 +1,136 @@
+"""``rotormj compare``: the paper's Figures 3, 5, 6, 7 and their numbers on one case."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from rotormj.analysis.frf import receptance
+from rotormj.analysis.unbalance import unbalance_response
+from rotormj.case.schema import Case
+from rotormj.coupling.improved import full_system, improved_system
+from rotormj.coupling.paths import PathComparison, coupled_receptance, coupled_unbalance_response, resonance_peaks
+from rotormj.rotor.assembly import rotor_system
+from rotormj.supports.sources import combined_frf, support_frf, support_structure
+
+RPM = np.pi / 30
+
+
+def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, lines: int = 1200,
+                  plot_dir: str | Path | None = None, progress=None, chains=None, **mesh) -> dict:
+    """Run every path available for ``case`` and compare them at the first disk.
+
+    Returns a JSON-ready dict: ``reference`` (``"full"`` if the support has a structural
+    model, else ``"coupled"``), ``frf`` (per DOF: peaks, dB errors, resonance shifts of each
+    path against the reference, and the rotor on rigid ground for the support's effect),
+    ``unbalance`` (peaks per path and their differences), ``support_fit`` (Figure 3 errors),
+    ``plots``.
+    """
+    step = (lambda k: progress(k, 5)) if progress else (lambda k: None)
+    freq = np.linspace(to_hz / lines, to_hz, lines)
+    station = case.disks[0].name if case.disks else case.unbalances[0].name
+    dofs = [f"{station}.y", f"{station}.z"]
+    has_full = case.support.source == "chains" or support_structure(case) is not None
+    if chains is None:
+        from rotormj.supports.fitting import fit_case_support
+
+        fit = fit_case_support(case) if case.support.source != "chains" else None
+        chains = fit.chains if fit is not None else None
+    else:
+        fit = None
+    imp = improved_system(case, chains=chains, **mesh)
+    rigid = rotor_system(case, **mesh)
+    full = full_system(case, **mesh) if has_full and case.support.source != "chains" else (imp if has_full else None)
+    step(1)
+    out: dict = {"case": case.name, "station": station, "reference": "full" if full is not None else "coupled",
+                 "frf": {}, "plots": {}}
+    hc = coupled_receptance(case, freq, dofs, dofs, **mesh)
+    hi = receptance(imp, freq, dofs, dofs)
+    hr = receptance(rigid, freq, dofs, dofs)
+    hf = receptance(full, freq, dofs, dofs, method="direct") if full is not None else None
+    step(2)
+    comps = {}
+    for k, dof in enumerate(dofs):
+        curves = {"coupled": hc.h[:, k, k], "improved": hi.h[:, k, k], "rigid supports": hr.h[:, k, k]}
+        if hf is not None:
+            curves = {"full": hf.h[:, k, k], **curves}
+        comps[dof] = PathComparison(freq, dof, curves)
+        out["frf"][dof] = comps[dof].summary(out["reference"])
+
+    # Figure 3: support (combined, eq. 12) against the chain fitted to it, at each bearing
+    sup = support_frf(case, freq)
+    bear = [b.name for b in case.bearings]
+    from rotormj.supports.chains import Chain, chain_receptance
+
+    fig3 = {}
+    for d in ("y", "z"):
+        for lab, h in combined_frf(sup, bear, d, case.support.combine).items():
+            if chains is None:
+                from rotormj.supports.sources import case_chains
+
+                ch = case_chains(case)[lab]
+            else:
+                ch = chains[lab]
+                if not isinstance(ch, Chain):
+                    ch = Chain(ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
+            hfit = chain_receptance(ch, freq)
+            e = 20 * np.log10(np.abs(hfit) / np.abs(h))
+            fig3[lab] = {"max_abs_error_db": float(np.max(np.abs(e))), "rms_error_db": float(np.sqrt(np.mean(e**2))),
+                         "support_peaks": resonance_peaks(freq, h), "chain_peaks": resonance_peaks(freq, hfit),
+                         "_curves": (h, hfit)}
+    out["support_fit"] = {k: {kk: vv for kk, vv in v.items() if kk != "_curves"} for k, v in fig3.items()}
+    if fit is not None:
+        out["support_fit_dropped_modes"] = fit.dropped_modes
+    step(3)
+
+    # Figure 7: unbalance responses, improved model against coupling
+    speeds = np.linspace(to_rpm / 600, to_rpm, 600) * RPM
+    ui = unbalance_response(imp, case.unbalances, speeds, [station])
+    uc = coupled_unbalance_response(case, speeds, [station], **mesh)
+    ub = {}
+    for k, d in enumerate("yz"):
+        a, b = ui.at(station)[k], uc.at(station)[k]
+        pa = resonance_peaks(speeds * 30 / np.pi, a)
+        pb = resonance_peaks(speeds * 30 / np.pi, b)
+        ub[d] = {"improved_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pa],
+                 "coupled_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pb],
+                 "max_rel_difference": float(np.max(np.abs(a - b)) / np.max(np.abs(b)))}
+    out["unbalance"] = ub
+    step(4)
+
+    if plot_dir is not None:
+        out["plots"] = _plots(Path(plot_dir), case, freq, comps, fig3, speeds, ui, uc, station)
+    step(5)
+    return out
+
+
+def _plots(d: Path, case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
+    from rotormj.plots import plot_frfs, plot_unbalance
+
+    d.mkdir(parents=True, exist_ok=True)
+    p = {}
+    for dr in ("y", "z"):
+        curves = []
+        for lab, v in fig3.items():
+            if lab.endswith("." + dr):
+                curves += [(f"support {lab} (combined, eq. 12)", freq, v["_curves"][0]), (f"chain {lab}", freq, v["_curves"][1])]
+        p[f"figure3_{dr}"] = str(plot_frfs(curves, d / f"figure3_support_vs_chain_{dr}.png",
+                                           f"Fig. 3 ({dr}): support FRF vs equivalent chain"))
+    ref = "full" if "full" in next(iter(comps.values())).curves else "coupled"
+    for dof, c in comps.items():
+        dr = dof.rsplit(".", 1)[1]
+        p[f"figure5_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("impedance coupling", freq, c.curves["coupled"]),
+                                            ("rigid supports", freq, c.curves["rigid supports"])],
+                                           d / f"figure5_coupled_vs_full_{dr}.png", f"Fig. 5 ({dof}): impedance coupling vs {ref}"))
+        p[f"figure6_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("improved model", freq, c.curves["improved"]),
+                                            ("rigid supports", freq, c.curves["rigid supports"])],
+                                           d / f"figure6_improved_vs_full_{dr}.png", f"Fig. 6 ({dof}): improved model vs {ref}"))
+    rpm = speeds * 30 / np.pi
+    y_i, z_i = ui.at(station)
+    y_c, z_c = uc.at(station)
+    p["figure7"] = str(plot_unbalance([(f"{station}.y improved", rpm, y_i), (f"{station}.y coupled", rpm, y_c),
+                                       (f"{station}.z improved", rpm, z_i), (f"{station}.z coupled", rpm, z_c)],
+                                      d / "figure7_unbalance_improved_vs_coupled.png",
+                                      f"Fig. 7: unbalance response at {station}", rated_speed_rpm=case.rated_speed_rpm))
+    return p
