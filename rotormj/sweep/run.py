@@ -1,0 +1,462 @@
+"""Run a study: one task per point, on a local process pool or a Dask cluster.
+
+Each point's result is a JSON file ``out/points/<key>.json`` written as soon as the point
+finishes (``<key>.mcap`` next to it when run-ups are asked for); a point whose file exists is
+skipped, so re-running a study (or resuming after Ctrl-C) only computes what is missing.  The
+table is assembled from those files at the end (:mod:`rotormj.sweep.results`).
+
+Per-point analyses (``[run] analyses``)
+---------------------------------------
+``modal``     natural frequencies and damping ratios at ``modal_speed_rpm``.
+``campbell``  critical speeds: the synchronous roots (where a Campbell branch crosses 1x)
+              up to ``to_rpm``, with whirl and damping ratio from the modes at that speed;
+              AF from the damping ratio (1 / (2 zeta)) and API 684 separation margins.
+``unbalance`` synchronous unbalance response of ``model``: peak orbit semi-major axis per
+              station, amplification factors by the half-power bandwidth of the peaks
+              nearest each critical speed, amplitude limit check.
+``coupling``  the same response by impedance coupling (rotor FRF + support FRF).
+``runup``     a MuJoCo run-up (``[run.runup]``), logged to ``<key>.mcap``: peak radial
+              displacement per station and the speed where it occurs.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+import traceback
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from rotormj.errors import RotormjError
+from rotormj.sweep.study import Point, Study
+
+RPM = math.pi / 30
+RESULT_VERSION = 1
+# Damping ratios below this are round-off of an undamped system: AF = inf.
+ZETA_UNDAMPED = 1e-9
+
+
+# ----------------------------------------------------------------------------- API 684 rules
+def api684_required_margin_pct(af: float, below: bool) -> float:
+    """Required separation margin (%) of a critical speed with amplification factor ``af``
+    (API 684 / API 617): none for AF < 2.5; for AF 2.5 .. 3.55 15 % above the maximum
+    continuous speed, 5.3 % below the minimum operating speed; above 3.55
+    ``10 + 17 (1 - 1 / (AF - 1.5))`` above and ``16 - 6 / (AF - 3)`` below (capped at 26 and
+    16, their limits for AF -> inf)."""
+    if not np.isfinite(af):
+        return 16.0 if below else 27.0
+    if af < 2.5:
+        return 0.0
+    if af <= 3.55:
+        return 5.3 if below else 15.0
+    return 16.0 - 6.0 / (af - 3.0) if below else 10.0 + 17.0 * (1.0 - 1.0 / (af - 1.5))
+
+
+def api684_amplitude_limit_um(max_continuous_rpm: float) -> float:
+    """Peak-to-peak vibration limit A1 = 25.4 sqrt(12000 / N) um (API 617), at most 25.4 um."""
+    if max_continuous_rpm <= 0:
+        return 25.4
+    return float(min(25.4, 25.4 * math.sqrt(12000.0 / max_continuous_rpm)))
+
+
+def half_power_af(speed_rpm: np.ndarray, amp: np.ndarray, i: int) -> float:
+    """N_peak / (N2 - N1) with N1, N2 where the amplitude falls to peak / sqrt 2 on either
+    side of the peak at index ``i`` (linear interpolation); NaN when a side leaves the range
+    or fewer than 3 grid speeds lie inside the band (an undamped or too sharp peak)."""
+    a0 = amp[i] / math.sqrt(2)
+    j = i
+    while j > 0 and amp[j] > a0:
+        j -= 1
+    k = i
+    while k < amp.size - 1 and amp[k] > a0:
+        k += 1
+    if amp[j] > a0 or amp[k] > a0 or k - j < 4:
+        return float("nan")  # a side outside the range, or the band not resolved by the speed grid
+    n1 = speed_rpm[j] + (a0 - amp[j]) / (amp[j + 1] - amp[j]) * (speed_rpm[j + 1] - speed_rpm[j])
+    n2 = speed_rpm[k - 1] + (a0 - amp[k - 1]) / (amp[k] - amp[k - 1]) * (speed_rpm[k] - speed_rpm[k - 1])
+    return float(speed_rpm[i] / (n2 - n1)) if n2 > n1 else float("nan")
+
+
+# ----------------------------------------------------------------------------- one point
+def _num(x) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else (None if math.isnan(x) else x)
+
+
+def _speed_grid(opts: dict, lo_rpm: float, hi_rpm: float) -> np.ndarray:
+    n = opts["speeds"]
+    lo = max(lo_rpm, hi_rpm / n)  # no 0 rpm line (no response there)
+    return np.linspace(lo, hi_rpm, n)
+
+
+def _response_summary(resp, stations, speeds_rpm, crits, opts, prefix, res, curves):
+    from rotormj.analysis.unbalance import orbit_ellipse
+
+    n_min, n_max = opts["_min_op"], opts["_mcs"]
+    in_op = (speeds_rpm >= n_min * (1 - 1e-9)) & (speeds_rpm <= n_max * (1 + 1e-9))
+    amps = {}
+    for i, s in enumerate(stations):
+        e = orbit_ellipse(resp.Y[:, i], resp.Z[:, i])
+        a = np.asarray(e.semi_major_m)
+        amps[s] = a
+        k = int(np.argmax(a))
+        res[f"{prefix}peak_{s}_um"] = _num(1e6 * a[k])
+        res[f"{prefix}peak_{s}_rpm"] = _num(speeds_rpm[k])
+        # at the operating speed(s): the nearest grid line if the range is a single speed
+        if in_op.any():
+            op = float(np.max(a[in_op]))
+        else:
+            op = float(np.interp(n_max, speeds_rpm, a))
+        res[f"{prefix}op_{s}_um"] = _num(1e6 * op)
+        curves[f"{prefix}{s}"] = (1e6 * a).tolist()
+    # amplification factors by half-power bandwidth: the largest response peak near each critical
+    from scipy.signal import find_peaks
+
+    for c, crit in enumerate(crits):
+        best = None
+        for s, a in amps.items():
+            pk, _ = find_peaks(np.r_[0.0, a, 0.0])
+            pk = pk - 1
+            near = [p for p in pk if abs(speeds_rpm[p] - crit) <= max(0.05 * crit, 2 * (speeds_rpm[1] - speeds_rpm[0]))]
+            for p in near:
+                if best is None or a[p] > best[1][best[0]]:
+                    best = (p, a)
+        af = half_power_af(speeds_rpm, best[1], best[0]) if best is not None else float("nan")
+        res[f"{prefix}crit{c + 1}_af_hp"] = _num(af)
+    # API peak-to-peak limit against 2 x semi-major in the operating range
+    lim = opts["_amp_limit"]
+    worst = max((res[f"{prefix}op_{s}_um"] or 0.0) for s in stations) * 2 if stations else 0.0
+    res[f"{prefix}op_pp_max_um"] = _num(worst)
+    res[f"{prefix}amplitude_pass"] = bool(worst <= lim)
+
+
+def _margins(res, crits, afs, opts):
+    n_min, n_max = opts["_min_op"], opts["_mcs"]
+    ok = True
+    for c, (nc, af) in enumerate(zip(crits, afs)):
+        below = nc < n_min
+        if below:
+            sm = 100.0 * (n_min - nc) / n_min
+        elif nc > n_max:
+            sm = 100.0 * (nc - n_max) / n_max
+        else:
+            sm = -100.0 * min(nc - n_min, n_max - nc) / n_max if n_max > 0 else 0.0  # inside the range: negative
+        req = api684_required_margin_pct(af, below)
+        res[f"crit{c + 1}_sm_pct"] = _num(sm)
+        res[f"crit{c + 1}_sm_required_pct"] = _num(req)
+        res[f"crit{c + 1}_sm_pass"] = bool(sm >= req)
+        ok &= sm >= req
+    res["separation_pass"] = bool(ok)
+
+
+def evaluate_point(case_toml: str, opts: dict, base_dir: str | None = None, mcap_path: str | None = None) -> tuple[dict, dict]:
+    """Run the analyses of ``opts`` (RunOptions.as_dict()) on one point's case.
+
+    Returns (results: flat dict of numbers, bools and strings; curves: speed -> amplitude
+    lists for the envelope plots).  Raises on failure (the caller records the error).
+    """
+    from rotormj.analysis.campbell import synchronous_roots
+    from rotormj.analysis.modal import modal_analysis
+    from rotormj.models import build_system
+
+    import tomllib
+
+    from rotormj.case.loader import case_from_dict
+
+    case = case_from_dict(tomllib.loads(case_toml), base_dir=Path(base_dir) if base_dir else None).replace(source_text=case_toml)
+    rated = case.rated_speed_rpm
+    opts = dict(opts)
+    opts["_mcs"] = opts["max_continuous_rpm"] if opts["max_continuous_rpm"] is not None else rated
+    opts["_min_op"] = opts["min_operating_rpm"] if opts["min_operating_rpm"] is not None else opts["_mcs"]
+    to_rpm = opts["to_rpm"] if opts["to_rpm"] is not None else max(2.0 * opts["_mcs"], 1000.0)
+    opts["_amp_limit"] = opts["amplitude_limit_um"] if opts["amplitude_limit_um"] is not None else api684_amplitude_limit_um(opts["_mcs"])
+    stations = list(opts["stations"] or [d.name for d in case.disks] + [b.name for b in case.bearings])
+    an = opts["analyses"]
+    res: dict = {}
+    curves: dict = {}
+    system = None
+    if any(a in an for a in ("modal", "campbell", "unbalance")):
+        system = build_system(case, opts["model"])
+    crits: list[float] = []
+    if "modal" in an:
+        r = modal_analysis(system, opts["modal_speed_rpm"] * RPM, n_modes=opts["modes"])
+        for i in range(opts["modes"]):
+            res[f"mode{i + 1}_hz"] = _num(r.frequency_hz[i]) if i < r.frequency_hz.size else None
+            res[f"mode{i + 1}_zeta"] = _num(r.damping_ratio[i]) if i < r.frequency_hz.size else None
+    afs: list[float] = []
+    if "campbell" in an or "unbalance" in an or "coupling" in an:
+        if system is None:
+            system = build_system(case, opts["model"])
+        roots = synchronous_roots(system, to_rpm * RPM)
+        roots = roots[roots >= opts["from_rpm"] * RPM]
+        crits = [float(w / RPM) for w in roots[: opts["criticals"]]]
+    if "campbell" in an:
+        for c in range(opts["criticals"]):
+            if c < len(crits):
+                nc = crits[c]
+                m = modal_analysis(system, nc * RPM, n_modes=min(4 * opts["criticals"] + 8, system.n))
+                j = int(np.argmin(np.abs(m.frequency_hz - nc / 60.0)))
+                z = float(m.damping_ratio[j])
+                af = 1.0 / (2.0 * z) if z > ZETA_UNDAMPED else math.inf
+                res[f"crit{c + 1}_rpm"] = nc
+                res[f"crit{c + 1}_whirl"] = m.whirl[j]
+                res[f"crit{c + 1}_zeta"] = _num(z)
+                res[f"crit{c + 1}_af_modal"] = _num(af)
+                afs.append(af)
+            else:
+                for k in ("rpm", "whirl", "zeta", "af_modal"):
+                    res[f"crit{c + 1}_{k}"] = None
+        res["n_criticals"] = len(crits)
+    sp = _speed_grid(opts, opts["from_rpm"], to_rpm)
+    curves["speed_rpm"] = sp.tolist()
+    if "unbalance" in an:
+        from rotormj.analysis.unbalance import unbalance_response
+
+        resp = unbalance_response(system, case.unbalances, sp * RPM, stations)
+        _response_summary(resp, stations, sp, crits, opts, "", res, curves)
+        # the AF for the margins: half-power where resolved, else the modal one
+        afs = [res.get(f"crit{c + 1}_af_hp") if res.get(f"crit{c + 1}_af_hp") is not None else (afs[c] if c < len(afs) else math.inf)
+               for c in range(len(crits))]
+    if "coupling" in an:
+        from rotormj.coupling.paths import coupled_unbalance_response
+
+        resp = coupled_unbalance_response(case, sp * RPM, stations)
+        _response_summary(resp, stations, sp, crits, opts, "coupled_", res, curves)
+    if crits and ("campbell" in an or "unbalance" in an):
+        for c, af in enumerate(afs):
+            res[f"crit{c + 1}_af"] = _num(af)
+        _margins(res, crits, afs, opts)
+    if "runup" in an:
+        from rotormj.sim.profile import SpeedProfile
+        from rotormj.sim.runup import run_profile
+
+        ro = opts["runup"]
+        r0 = case.runup
+        prof = SpeedProfile.ramp(float(ro.get("start_rpm", r0.start_rpm)), float(ro.get("stop_rpm", r0.stop_rpm)),
+                                 float(ro.get("rate_rpm_per_s", r0.rate_rpm_per_s)), float(ro.get("dwell_s", r0.dwell_s)))
+        out = mcap_path if ro.get("keep_log", True) else None
+        if out:
+            Path(out).parent.mkdir(parents=True, exist_ok=True)
+        rr = run_profile(case, prof, out=out, segments=ro.get("segments"), timestep_s=ro.get("timestep_s"),
+                         record_rate_hz=ro.get("record_rate_hz"))
+        res["runup_status"] = rr.status
+        res["runup_wall_s"] = _num(rr.wall_s)
+        res["runup_timestep_s"] = _num(rr.timestep_s)
+        res["runup_segments"] = int(rr.segments)
+        spd = rr["speed_rpm"]
+        for s in stations:
+            rad = np.hypot(rr[f"{s}.y"], rr[f"{s}.z"])
+            k = int(np.argmax(rad))
+            res[f"runup_peak_{s}_um"] = _num(1e6 * rad[k])
+            res[f"runup_peak_{s}_rpm"] = _num(spd[k])
+        if out:
+            res["log"] = f"points/{Path(out).name}"
+    ok = [res[k] for k in ("separation_pass", "amplitude_pass") if k in res]
+    res["api684_pass"] = bool(all(ok)) if ok else None
+    return res, curves
+
+
+def run_task(task: dict) -> dict:
+    """Worker entry point (picklable): evaluate one point, never raise; optionally write its JSON."""
+    t0 = time.perf_counter()
+    rec = {"version": RESULT_VERSION, "key": task["key"], "status": "ok", "error": None, "results": {}, "curves": {}}
+    if task.get("error"):
+        rec.update(status="failed", error=task["error"])
+    else:
+        try:
+            res, curves = evaluate_point(task["case_toml"], task["options"], task.get("base_dir"), task.get("mcap_path"))
+            rec["results"], rec["curves"] = res, curves
+        except (RotormjError, ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError, KeyError, IndexError) as e:
+            rec.update(status="failed", error=f"{type(e).__name__}: {e}" if not isinstance(e, RotormjError) else str(e))
+            rec["traceback"] = traceback.format_exc(limit=4)
+    rec["wall_s"] = time.perf_counter() - t0
+    if task.get("write") and task.get("json_path"):
+        write_point(rec, task["json_path"])
+    return rec
+
+
+def write_point(rec: dict, path) -> None:
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_suffix(f".tmp{os.getpid()}")
+    tmp.write_text(json.dumps(rec, allow_nan=True))
+    os.replace(tmp, p)
+
+
+def read_point(path) -> dict | None:
+    try:
+        rec = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    return rec if rec.get("version") == RESULT_VERSION else None
+
+
+# ----------------------------------------------------------------------------- engines
+@dataclass(frozen=True)
+class SweepRun:
+    """What :func:`run_study` did: the table and files written, counts."""
+
+    out_dir: Path
+    table_path: Path
+    parquet_path: Path | None
+    plots: tuple
+    total: int
+    computed: int
+    skipped: int
+    failed: int
+    interrupted: bool
+    wall_s: float
+    rows: list
+
+
+def _tasks(study: Study, points: list[Point], out: Path, write: bool) -> dict[str, dict]:
+    opts = study.run.as_dict()
+    runup = "runup" in study.run.analyses
+    tasks = {}
+    for p in points:
+        if p.key in tasks:
+            continue
+        tasks[p.key] = {"key": p.key, "case_toml": p.case_toml, "error": p.error, "options": opts, "base_dir": study.base_dir,
+                        "mcap_path": str(out / "points" / f"{p.key}.mcap") if runup else None,
+                        "json_path": str(out / "points" / f"{p.key}.json"), "write": write}
+    return tasks
+
+
+def _worker_init():
+    import signal
+
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what happens on Ctrl-C
+
+
+def default_workers() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
+class _Progress:
+    def __init__(self, cb, total, done0):
+        self.cb, self.total, self.done, self.t0, self.n0 = cb, total, done0, time.perf_counter(), done0
+        if cb:
+            cb(done0, total, None)
+
+    def step(self):
+        self.done += 1
+        if self.cb:
+            rate = (self.done - self.n0) / max(time.perf_counter() - self.t0, 1e-9)
+            self.cb(self.done, self.total, (self.total - self.done) / rate if rate > 0 else None)
+
+
+def run_study(study: Study, out: str | Path, *, workers: int | None = None, scheduler: str | None = None,
+              client=None, progress: Callable[[int, int, float | None], None] | None = None,
+              retry_failed: bool = False, plots: bool = True) -> SweepRun:
+    """Run every point of ``study`` not yet in ``out/points`` and assemble the table.
+
+    Parameters
+    ----------
+    out : directory (``points/`` holds one JSON, and MCAP for run-ups, per point key)
+    workers : local processes (default: the usable cores); 1 runs in this process.
+    scheduler : ``tcp://host:8786``: run on that Dask distributed cluster instead.
+    client : a ``dask.distributed.Client`` to use (instead of ``scheduler``).
+    progress : callable(done, total, eta_s) after every point (eta None until known).
+    retry_failed : compute failed points again (default: they count as done).
+
+    On KeyboardInterrupt the finished points are kept, the table is written from them, and
+    the interrupt is raised again.
+    """
+    from rotormj.sweep.results import write_results
+
+    t0 = time.perf_counter()
+    out = Path(out)
+    (out / "points").mkdir(parents=True, exist_ok=True)
+    points = study.points()
+    remote = scheduler is not None or client is not None
+    tasks = _tasks(study, points, out, write=not remote)
+    done: dict[str, dict] = {}
+    for key in tasks:
+        rec = read_point(out / "points" / f"{key}.json")
+        if rec is not None and (rec["status"] == "ok" or not retry_failed):
+            done[key] = rec
+    todo = [t for k, t in tasks.items() if k not in done]
+    skipped = len(done)
+    prog = _Progress(progress, len(tasks), len(done))
+    interrupted = False
+
+    def finished(rec):
+        if remote or not Path(tasks[rec["key"]]["json_path"]).exists():
+            write_point(rec, tasks[rec["key"]]["json_path"])
+        done[rec["key"]] = rec
+        prog.step()
+
+    try:
+        if not todo:
+            pass
+        elif remote:
+            _run_dask(todo, finished, scheduler, client)
+        else:
+            n = min(workers or default_workers(), len(todo))
+            if n <= 1:
+                for t in todo:
+                    finished(run_task(t))
+            else:
+                _run_pool(todo, finished, n)
+    except KeyboardInterrupt:
+        interrupted = True
+    computed = len(done) - skipped
+    table, parquet, plot_paths, rows = write_results(study, points, done, out, plots=plots and not interrupted)
+    run = SweepRun(out, table, parquet, tuple(plot_paths), len(tasks), computed, skipped,
+                   sum(1 for r in done.values() if r["status"] != "ok"), interrupted, time.perf_counter() - t0, rows)
+    if interrupted:
+        raise KeyboardInterrupt(run)
+    return run
+
+
+def _run_pool(todo, finished, n):
+    import multiprocessing as mp
+
+    method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
+    ex = ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method), initializer=_worker_init)
+    try:
+        pending = {ex.submit(run_task, t) for t in todo}
+        while pending:
+            fin, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for f in fin:
+                finished(f.result())
+    except BaseException:
+        ex.shutdown(wait=True, cancel_futures=True)  # running points finish and write their files
+        raise
+    ex.shutdown(wait=True)
+
+
+def _run_dask(todo, finished, scheduler, client):
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError as e:
+        raise RotormjError("--scheduler needs dask.distributed: pip install 'rotormj[dask]'") from e
+    own = client is None
+    if own:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as e:
+            raise RotormjError(f"--scheduler {scheduler}: cannot connect ({e})") from None
+    futs = []
+    try:
+        futs = client.map(run_task, todo, key=[f"rotormj-point-{t['key']}" for t in todo], pure=False)
+        for f in as_completed(futs):
+            finished(f.result())
+    except BaseException:
+        for f in futs:
+            f.cancel()
+        raise
+    finally:
+        if own:
+            client.close()
