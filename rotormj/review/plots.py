@@ -1,0 +1,134 @@
+"""The review's PNG figures: Bode, polar, orbits, spectrogram.  rpm on speed axes, um, Hz, deg.
+
+Every plotted number is in the review's JSON (`rotormj.review.Review.to_dict`), in SI.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from rotormj.plots import _save, plt
+
+UM = 1e6
+
+
+def _mark_criticals(axes, crits, rated):
+    for c in crits:
+        for a in axes:
+            a.axvline(c.speed_rpm, color="k", ls=":", lw=0.9)
+        txt = f"{c.direction}: {c.speed_rpm:.0f} rpm"
+        if np.isfinite(c.amplification_factor):
+            txt += f", AF {c.amplification_factor:.1f}"
+        axes[0].annotate(txt, (c.speed_rpm, c.amplitude_m * UM), textcoords="offset points", xytext=(4, 4),
+                         fontsize=7)
+        if np.isfinite(c.n1_rpm) and np.isfinite(c.n2_rpm):
+            axes[0].plot([c.n1_rpm, c.n2_rpm], [c.half_power_amplitude_m * UM] * 2, "k-", lw=0.8)
+    if rated:
+        for a in axes:
+            a.axvline(rated, color="grey", ls="-.", lw=0.9)
+        axes[0].text(rated, axes[0].get_ylim()[1], f" rated {rated:.0f} rpm", fontsize=7, va="top", color="grey")
+
+
+def plot_bode(track, station: str, path, criticals=(), prediction=None, rated_speed_rpm=None,
+              title: str = "") -> Path:
+    """Amplitude (um, 0-peak) and phase (deg) of the 1x (and 2x) response of one station vs rpm."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    rpm = track.speed_rpm
+    for d, color in (("y", "C0"), ("z", "C1")):
+        x1 = track.get(station, d, 1)
+        a1.plot(rpm, np.abs(x1) * UM, "-", color=color, lw=1.3, label=f"{station}.{d} 1x")
+        a2.plot(rpm, np.degrees(np.angle(x1)), ".", color=color, ms=2)
+        if 2 in track.orders:
+            a1.plot(rpm, np.abs(track.get(station, d, 2)) * UM, "-", color=color, lw=0.7, alpha=0.6,
+                    label=f"{station}.{d} 2x")
+        if prediction is not None and (station, d) in prediction.predicted:
+            p = prediction.predicted[(station, d)]
+            a1.plot(prediction.speed_rpm, np.abs(p) * UM, "--", color="k" if d == "y" else "C3", lw=1.0,
+                    label=f"{station}.{d} predicted ({prediction.method.split(' (')[0]})")
+            a2.plot(prediction.speed_rpm, np.degrees(np.angle(p)), "--", color="k" if d == "y" else "C3", lw=0.8)
+    a1.set_ylim(bottom=0)
+    _mark_criticals((a1, a2), criticals, rated_speed_rpm)
+    a1.set_ylabel("amplitude (um, 0-peak)")
+    a2.set_ylabel("phase (deg)")
+    a2.set_xlabel("spin speed (rpm)")
+    a2.set_yticks([-180, -90, 0, 90, 180])
+    a2.set_ylim(-185, 185)
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    a1.legend(fontsize=7, loc="upper left")
+    a1.set_title(title or f"{station}: order-tracked response (Bode)")
+    return _save(fig, path)
+
+
+def plot_polar(track, station: str, path, criticals=(), title: str = "") -> Path:
+    """Polar (Nyquist) plot of the 1x phasors of one station: Re and Im in um, speeds labelled."""
+    fig, ax = plt.subplots(figsize=(7, 7))
+    rpm = track.speed_rpm
+    for d, color in (("y", "C0"), ("z", "C1")):
+        x1 = track.get(station, d, 1) * UM
+        ax.plot(x1.real, x1.imag, "-", color=color, lw=1.1, label=f"{station}.{d} 1x")
+        n = x1.size
+        for i in np.linspace(0, n - 1, 6).astype(int):
+            ax.plot(x1.real[i], x1.imag[i], "o", color=color, ms=3)
+            ax.annotate(f"{rpm[i]:.0f}", (x1.real[i], x1.imag[i]), fontsize=7, textcoords="offset points",
+                        xytext=(3, 3), color=color)
+        for c in criticals:
+            if c.direction == d:
+                z = c.amplitude_m * UM * np.exp(1j * np.radians(c.phase_deg))
+                ax.plot(z.real, z.imag, "k*", ms=9)
+                ax.annotate(f"critical {c.speed_rpm:.0f} rpm", (z.real, z.imag), fontsize=7,
+                            textcoords="offset points", xytext=(5, -10))
+    ax.axhline(0, color="grey", lw=0.6)
+    ax.axvline(0, color="grey", lw=0.6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("Re (um)  [in phase with the spin angle]")
+    ax.set_ylabel("Im (um)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title or f"{station}: 1x polar plot (labels: rpm)")
+    return _save(fig, path)
+
+
+def plot_orbits(orbits: Sequence, path, title: str = "") -> Path:
+    """Orbits of several stations at one speed: raw trace (mean removed) and the 1x ellipse."""
+    n = len(orbits)
+    ncol = min(n, 3)
+    nrow = int(np.ceil(n / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 4.2 * nrow), squeeze=False)
+    for ax, o in zip(axes.flat, orbits):
+        ax.plot(o.raw_y_m * UM, o.raw_z_m * UM, "-", color="0.6", lw=0.7, label="raw (mean removed)")
+        ax.plot(o.filtered_y_m * UM, o.filtered_z_m * UM, "-", color="C0", lw=1.5, label="1x filtered")
+        ax.plot(o.filtered_y_m[0] * UM, o.filtered_z_m[0] * UM, "ko", ms=5, label="keyphasor")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("y (um)")
+        ax.set_ylabel("z (um)")
+        ax.grid(alpha=0.3)
+        ax.set_title(f"{o.station} at {o.speed_rpm:.0f} rpm\n{o.whirl}, "
+                     f"{o.semi_major_m * UM:.3g} x {o.semi_minor_m * UM:.3g} um", fontsize=9)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=7, loc="upper right")
+    fig.suptitle(title or f"orbits at {orbits[0].requested_rpm:.0f} rpm")
+    return _save(fig, path)
+
+
+def plot_spectrogram(spec, path, orders=(1, 2), title: str = "") -> Path:
+    """Spectrogram: frequency (Hz) against rpm (or time if the speed is not monotonic), dB re 1 um."""
+    fig, ax = plt.subplots(figsize=(9, 5.5))
+    x = spec.speed_rpm if spec.by_speed else spec.t_s
+    with np.errstate(divide="ignore"):
+        db = 20 * np.log10(np.maximum(spec.amplitude_m * UM, 1e-12))
+    top = float(np.max(db)) if db.size else 0.0
+    m = ax.pcolormesh(x, spec.freq_hz, db, shading="nearest", cmap="viridis", vmin=top - 60, vmax=top)
+    fig.colorbar(m, ax=ax, label="amplitude (dB re 1 um, 0-peak)")
+    for o in orders:
+        ax.plot(x, o * spec.speed_rpm / 60.0, "w--" if o == 1 else "w:", lw=1.0, label=f"{o}x")
+    ax.set_ylim(spec.freq_hz[0], spec.freq_hz[-1])
+    ax.set_xlabel("spin speed (rpm)" if spec.by_speed else "time (s)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title(title or f"{spec.field}: spectrogram (segment {spec.nperseg} samples)")
+    return _save(fig, path)

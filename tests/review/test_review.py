@@ -1,0 +1,249 @@
+"""review_log on (1) a synthetic run-up of a single-DOF rotor with a closed-form 1x response and
+(2) a short simulated run-up of the reference pump on the Table 4 chains."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from rotormj.case.loader import load_case
+from rotormj.record import Recorder, read_log, recover
+from rotormj.review import ReviewError, extract_case, review_log
+from rotormj.review.critical import VERDICT_NOT_MET, VERDICT_MET
+from rotormj.sim.cases import table4_case
+from rotormj.sim.profile import SpeedProfile
+from rotormj.sim.runup import run_profile
+
+RPM = math.pi / 30
+# Synthetic single-DOF rotor: m y'' + c y' + k y = U Omega^2 cos(theta) (and the z twin, 90 deg
+# behind: a forward circular orbit), swept slowly so that the response is the steady one at the
+# instantaneous speed: y = Re(H(Omega) U Omega^2 e^{j theta}), H = 1 / (k - m Omega^2 + j c Omega).
+WN_RPM, ZETA, M_KG, U_KG_M = 3000.0, 0.05, 50.0, 7e-4
+FS_HZ, RAMP = 2000.0, (1500.0, 4500.0, 60.0)  # from, to (rpm), rate (rpm/s): 50 s
+TWO_X = 2e-6 * np.exp(1j * np.radians(30.0))  # a 2x component of known phasor, m
+NOISE_M = 1e-6  # white noise, ~0.7 % of the 140 um peak
+
+
+def sdof_phasor(rpm):
+    w, wn = rpm * RPM, WN_RPM * RPM
+    k = M_KG * wn**2
+    return U_KG_M * w**2 / (k - M_KG * w**2 + 2j * ZETA * math.sqrt(k * M_KG) * w)
+
+
+def exact_af(zeta):
+    a, b = 1 - 8 * zeta**2 * (1 - zeta**2), 4 * zeta**2 - 2
+    u1, u2 = sorted(np.roots([a, b, 1.0]).real)
+    return 1 / np.sqrt(1 - 2 * zeta**2) / (np.sqrt(u2) - np.sqrt(u1))
+
+
+def synthetic_log(path, *, spin_angle=True, names=("rotor.y", "rotor.z"), rated="3300"):
+    r0, r1, rate = RAMP
+    t = np.arange(int((r1 - r0) / rate * FS_HZ)) / FS_HZ
+    rpm = r0 + rate * t
+    theta = RPM * (r0 * t + rate * t**2 / 2)
+    x = sdof_phasor(rpm)
+    noise = np.random.default_rng(7).normal(0, NOISE_M, (2, t.size))
+    y = (x * np.exp(1j * theta)).real + (TWO_X * np.exp(2j * theta)).real + noise[0]
+    z = (-1j * x * np.exp(1j * theta)).real + noise[1]
+    fields = ["speed_rpm", *(["spin_angle_rad"] if spin_angle else []), *names]
+    cols = [rpm, *([theta] if spin_angle else []), y, z]
+    with Recorder(path, fields, metadata={"test": {"rated_speed_rpm": rated}}, per_sample=False) as rec:
+        rec.write_block(t, np.column_stack(cols))
+        if not spin_angle:
+            revs = np.arange(1, int(theta[-1] / (2 * np.pi)) + 1)
+            # pulse times: theta(t) = 2 pi n solved exactly
+            w0, a = r0 * RPM, rate * RPM
+            for n, tk in zip(revs, (-w0 + np.sqrt(w0**2 + 2 * a * 2 * np.pi * revs)) / a):
+                rec.write_event(float(tk), "keyphasor", {"revolution": int(n)})
+    return path
+
+
+@pytest.fixture(scope="session")
+def synthetic(tmp_path_factory):
+    return synthetic_log(tmp_path_factory.mktemp("review") / "sdof.mcap")
+
+
+@pytest.fixture(scope="session")
+def synthetic_review(synthetic, tmp_path_factory):
+    return review_log(synthetic, plot_dir=tmp_path_factory.mktemp("plots"), orbit_rpm=(2000, 3000))
+
+
+def test_synthetic_order_tracking_matches_the_closed_form(synthetic_review):
+    r = synthetic_review
+    tr = r.track
+    assert tr.stations == ("rotor",)
+    x1, z1, x2 = tr.get("rotor", "y", 1), tr.get("rotor", "z", 1), tr.get("rotor", "y", 2)
+    ref = sdof_phasor(tr.speed_rpm)
+    # 4-revolution windows on a 60 rpm/s sweep: speed spread 5 rpm per window against a 300 rpm
+    # half-power band (bias < 0.1 % of the peak); noise: 1 um / sqrt(N / 2) per component with
+    # N = 107 to 213 samples a window -> rms error <= 0.2 um, max over 2500 windows < 1 um (5 sigma)
+    for got, want in ((x1, ref), (z1, -1j * ref), (x2, TWO_X + 0 * ref)):
+        err = np.abs(got - want)
+        assert np.max(err) < 1e-6 and np.sqrt(np.mean(err**2)) < 0.25e-6, (np.max(err), np.sqrt(np.mean(err**2)))
+    i = int(np.argmin(np.abs(tr.speed_rpm - WN_RPM)))
+    assert np.degrees(np.angle(x1[i])) == pytest.approx(-90.0, abs=1.0)  # phase -90 deg at w_n
+
+
+def test_synthetic_critical_speed_and_af(synthetic_review):
+    r = synthetic_review
+    (cy,) = r.criticals_of("rotor", "y")
+    (cz,) = r.criticals_of("rotor", "z")
+    n_peak = WN_RPM / math.sqrt(1 - 2 * ZETA**2)
+    for c in (cy, cz):
+        # peak speed: parabola over the top 3 % of the tracked amplitude (noise ~0.1 %)
+        assert c.speed_rpm == pytest.approx(n_peak, rel=1e-3), c.speed_rpm
+        assert c.amplification_factor == pytest.approx(exact_af(ZETA), rel=0.01)
+        assert c.amplification_factor == pytest.approx(1 / (2 * ZETA), rel=0.05)  # AF ~ 1/(2 zeta) + O(zeta)
+        assert c.rated_speed_rpm == 3300.0 and c.position == "below"
+        # AF ~ 10 -> required 17 (1 - 1/8.5) = 15 % > actual (3300 - 3008) / 3300 = 8.9 %
+        assert c.required_margin_pct == pytest.approx(17 * (1 - 1 / (c.amplification_factor - 1.5)))
+        assert c.verdict == VERDICT_NOT_MET
+
+
+def test_synthetic_json_and_plots(synthetic_review, tmp_path):
+    d = synthetic_review.to_dict()
+    text = json.dumps(d, allow_nan=False)
+    assert json.loads(text) == d
+    for k in ("summary", "orders", "criticals", "orbits", "spectrogram", "prediction", "plots"):
+        assert k in d
+    s = d["summary"]
+    assert s["record_rate_hz"] == pytest.approx(FS_HZ)
+    assert s["speed_min_rpm"] == pytest.approx(RAMP[0]) and s["speed_max_rpm"] == pytest.approx(RAMP[1], abs=0.1)
+    assert s["duration_s"] == pytest.approx(50.0, abs=1e-3) and s["phase_reference"] == "spin_angle_rad"
+    assert s["case"]["rated_speed_rpm"] == 3300.0 and s["case"]["name"] is None
+    assert {c["topic"] for c in s["channels"]} == {"/rotor/state_batch"}
+    o = d["orders"]["stations"]["rotor"]["y"]["1x"]
+    assert set(o) == {"amplitude_m", "phase_deg", "re_m", "im_m"} and len(o["amplitude_m"]) == len(d["orders"]["speed_rpm"])
+    pk = d["criticals"]["peaks"][0]
+    for k in ("station", "direction", "speed_rpm", "amplitude_m", "n1_rpm", "n2_rpm", "amplification_factor",
+              "separation_margin_pct", "required_margin_pct", "verdict"):
+        assert k in pk
+    assert len(d["orbits"]) == 2 and d["orbits"][1]["speed_rpm"] == pytest.approx(3000, abs=2)
+    orb = d["orbits"][1]["filtered"]
+    # forward circular orbit of radius |H U Omega^2|
+    assert orb["whirl"] == "forward"
+    assert orb["semi_major_m"] == pytest.approx(abs(sdof_phasor(3000.0)), rel=0.01)
+    assert orb["semi_minor_m"] == pytest.approx(orb["semi_major_m"], rel=0.03)
+    sp = d["spectrogram"]
+    a = np.array(sp["amplitude_m"])
+    assert a.shape == (len(sp["freq_hz"]), len(sp["t_s"])) and sp["by_speed"]
+    # the 1x ridge: the strongest line of each segment is at the spin frequency (within a bin)
+    f = np.array(sp["freq_hz"])
+    assert np.all(np.abs(f[np.argmax(a, axis=0)] - np.array(sp["speed_rpm"]) / 60) <= 1.5 * (f[1] - f[0]))
+    plots = d["plots"]
+    assert set(plots) == {"bode.rotor", "polar.rotor", "orbits.2000", "orbits.3000", "spectrogram"}
+    from pathlib import Path
+
+    for p in plots.values():
+        assert Path(p).stat().st_size > 10_000 and Path(p).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_keyphasor_only_log_with_protobuf_names(tmp_path):
+    """A 'foreign' log: no spin angle (the keyphasor gives it), fields spelled rotor_y/rotor_z,
+    no case attachment."""
+    p = synthetic_log(tmp_path / "kp.mcap", spin_angle=False, names=("rotor_y", "rotor_z"), rated="4000")
+    r = review_log(p)
+    assert r.summary["phase_reference"] == "keyphasor" and r.track.stations == ("rotor",)
+    x1 = r.track.get("rotor", "y")
+    # cubic-spline angle between pulses: phase error < 0.5 deg -> phasor error < 1 % of the peak
+    assert np.max(np.abs(x1 - sdof_phasor(r.track.speed_rpm))) < 1.5e-6
+    (c,) = r.criticals_of("rotor", "y")
+    assert c.speed_rpm == pytest.approx(WN_RPM / math.sqrt(1 - 2 * ZETA**2), rel=1e-3)
+    assert c.verdict == VERDICT_MET  # 25 % below 4000 rpm >= 15 %
+    with pytest.raises(ReviewError, match="case"):
+        review_log(p, predict=True)
+    with pytest.raises(ReviewError, match="case attachment"):
+        extract_case(p, tmp_path / "x.toml")
+    with pytest.raises(ReviewError, match="outside"):
+        review_log(p, orbit_rpm=(9000,))
+
+
+# ---------------------------------------------------------------------------------------------
+# simulated run-up
+SIM_SEGMENTS = 12
+SIM_RAMP = (600.0, 3600.0, 1200.0)  # rpm, rpm, rpm/s: 2.5 s, below the 5330 rpm critical
+
+
+@pytest.fixture(scope="session")
+def sim_case():
+    return table4_case(3e-4, bearing_c_n_s_per_m=3e5)
+
+
+@pytest.fixture(scope="session")
+def sim_log(sim_case, tmp_path_factory):
+    out = tmp_path_factory.mktemp("sim") / "runup.mcap"
+    run_profile(sim_case, SpeedProfile.ramp(*SIM_RAMP), out=out, segments=SIM_SEGMENTS, record_rate_hz=4000)
+    return out
+
+
+@pytest.fixture(scope="session")
+def sim_review(sim_log, tmp_path_factory):
+    return review_log(sim_log, plot_dir=tmp_path_factory.mktemp("simplots"), orbit_rpm=(1800,), predict=True)
+
+
+def test_sim_summary(sim_review, sim_case):
+    s = sim_review.summary
+    assert s["case"]["name"] == sim_case.name and s["case"]["rated_speed_rpm"] == 1800.0
+    assert s["case"]["attachment"] == "case.toml" and s["case"]["support_source"] == "chains"
+    assert s["model"]["segments"] == str(SIM_SEGMENTS) and s["model"]["integrator"] == "RK4"
+    assert s["record_rate_hz"] == pytest.approx(4000) and s["duration_s"] == pytest.approx(2.5, abs=1e-3)
+    assert s["speed_min_rpm"] == pytest.approx(600, abs=1) and s["speed_max_rpm"] == pytest.approx(3600, abs=1)
+    assert {"impeller", "ib", "ob", "ib.support", "ob.support"} <= set(s["stations"])
+    assert {"/rotor/state", "/rotor/state_batch", "/rotor/keyphasor"} <= {c["topic"] for c in s["channels"]}
+    assert {"case.toml", "model.xml"} <= {a["name"] for a in s["attachments"]}
+
+
+def test_sim_prediction_agrees_away_from_resonance(sim_review):
+    """Tracked 1x against the coupled-FRF prediction, 1200-3400 rpm (after the start transient,
+    below the 5330 rpm critical).  Bound 5 %: the 12-segment MuJoCo shaft is slightly stiffer
+    than the 24-element Timoshenko FE behind the prediction (measured at the impeller: -6 % with
+    6 segments, -3.1 % with 12, -2.3 % with 20, the remaining ~2 % being the shear and mesh
+    difference that tests/sim/test_orbits.py also allows); the 1200 rpm/s ramp adds < 0.5 %."""
+    p = sim_review.prediction
+    assert p is not None and p.method.startswith("coupled FRF")
+    band = (p.speed_rpm > 1200) & (p.speed_rpm < 3400)
+    assert band.sum() > 20
+    for s in ("impeller", "ib", "ob"):
+        for d in ("y", "z"):
+            dp = p.difference_pct(s, d)[band]
+            assert np.max(np.abs(dp)) < 5.0, (s, d, dp)
+            assert np.max(np.abs(p.phase_difference_deg(s, d)[band])) < 3.0
+    pj = sim_review.to_dict()["prediction"]["stations"]["impeller"]["y"]
+    for k in ("amplitude_m", "phase_deg", "measured_amplitude_m", "difference_pct", "phase_difference_deg",
+              "max_abs_difference_pct"):
+        assert k in pj
+
+
+def test_sim_plots_and_no_false_criticals(sim_review):
+    from pathlib import Path
+
+    assert "bode.impeller" in sim_review.plots and "orbits.1800" in sim_review.plots
+    for p in sim_review.plots.values():
+        assert Path(p).stat().st_size > 10_000
+    # the run stays below the first critical (5330 rpm): no critical on the rotor stations
+    assert not [c for c in sim_review.criticals if c.station in ("impeller", "ib", "ob")]
+    (o,) = [o for o in sim_review.orbits if o.station == "impeller"]
+    assert o.speed_rpm == pytest.approx(1800, abs=15)
+
+
+def test_extract_case_reproduces_the_case(sim_log, sim_case, tmp_path):
+    res = extract_case(sim_log, tmp_path / "case.toml", tmp_path / "model.xml")
+    assert load_case(tmp_path / "case.toml") == sim_case
+    assert (tmp_path / "case.toml").read_text() == sim_case.source_text
+    import mujoco
+
+    assert mujoco.MjModel.from_xml_path(str(tmp_path / "model.xml")).nu == 1
+    assert res["model_attachment"] == "model.xml"
+
+
+def test_review_of_a_recovered_truncated_log(sim_log, tmp_path):
+    data = sim_log.read_bytes()
+    broken = tmp_path / "broken.mcap"
+    broken.write_bytes(data[: int(len(data) * 0.7)])
+    fixed = tmp_path / "fixed.mcap"
+    rep = recover(broken, fixed)
+    assert rep.truncated
+    r = review_log(fixed)
+    assert r.summary["duration_s"] < 2.5 and r.track.t_s.size > 10
+    assert read_log(fixed).attachments["case.toml"] == read_log(sim_log).attachments["case.toml"]
