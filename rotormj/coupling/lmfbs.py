@@ -30,6 +30,33 @@ def _pos(labels: Sequence[str], lab: str, what: str) -> int:
         raise DOFError(f"{what}: DOF {lab!r} missing; it has {', '.join(labels)}") from None
 
 
+def _as_index(idx):
+    """A contiguous ascending index list as a slice (a view, not a copy)."""
+    if len(idx) and list(idx) == list(range(idx[0], idx[0] + len(idx))):
+        return slice(idx[0], idx[0] + len(idx))
+    return np.asarray(idx, dtype=int)
+
+
+def _block(h: np.ndarray, rows, cols) -> np.ndarray:
+    """h[:, rows, cols] in one gather (or a view when both are contiguous)."""
+    r, c = _as_index(rows), _as_index(cols)
+    if isinstance(r, slice) or isinstance(c, slice):
+        return h[:, r, c]
+    return h[:, r[:, None], c[None, :]]
+
+
+def _put(dst: np.ndarray, rows, cols, val) -> None:
+    """dst[:, rows, cols] = val, with None meaning all; slices where possible."""
+    r = slice(None) if rows is None else _as_index(rows)
+    c = slice(None) if cols is None else _as_index(cols)
+    if (not isinstance(r, slice) and r.size == 0) or (not isinstance(c, slice) and c.size == 0):
+        return
+    if isinstance(r, slice) or isinstance(c, slice):
+        dst[:, r, c] = val  # one advanced index at most: the natural shape
+    else:
+        dst[:, r[:, None], c[None, :]] = val
+
+
 def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str], inputs: Sequence[str],
            *, transpose_form: bool = False) -> FRF:
     """Coupled receptance of substructures 1 and 2 joined at ``interface``.
@@ -92,23 +119,35 @@ def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str
     ci2 = [_pos(i2, inputs[k], "h2 columns") for k in in_2]
 
     no, ni = len(outputs), len(inputs)
-    L = np.empty((nf, no, nc), dtype=complex)
-    R = np.empty((nf, nc, ni), dtype=complex)
+    # column blocks L_a = [H1_(out1)c; -H2_(out2)c], row blocks R_b = [H1_c(in1), -H2_c(in2)]
+    L1 = _block(h1.h, ro1, cc1)
+    L2 = -_block(h2.h, ro2, cc2)
     if transpose_form:
         # eq. 24 as printed: right factor = left factor transposed (reciprocal substructures only)
-        L[:, out_1] = h1.h[:, ro1][:, :, cc1]
-        L[:, out_2] = -h2.h[:, ro2][:, :, cc2]
-        R[:, :, in_1] = np.swapaxes(h1.h[:, [_pos(o1, inputs[k], "h1 rows") for k in in_1]][:, :, cc1], 1, 2)
-        R[:, :, in_2] = -np.swapaxes(h2.h[:, [_pos(o2, inputs[k], "h2 rows") for k in in_2]][:, :, cc2], 1, 2)
+        R1 = np.swapaxes(_block(h1.h, [_pos(o1, inputs[k], "h1 rows") for k in in_1], cc1), 1, 2)
+        R2 = -np.swapaxes(_block(h2.h, [_pos(o2, inputs[k], "h2 rows") for k in in_2], cc2), 1, 2)
     else:
-        L[:, out_1] = h1.h[:, ro1][:, :, cc1]
-        L[:, out_2] = -h2.h[:, ro2][:, :, cc2]
-        R[:, :, in_1] = h1.h[:, rc1][:, :, ci1]
-        R[:, :, in_2] = -h2.h[:, rc2][:, :, ci2]
-    H = np.zeros((nf, no, ni), dtype=complex)
-    H[np.ix_(np.arange(nf), out_1, in_1)] = h1.h[:, ro1][:, :, ci1]
-    H[np.ix_(np.arange(nf), out_2, in_2)] = h2.h[:, ro2][:, :, ci2]
-    if nc:  # an empty interface leaves the block diagonal
-        H -= L @ np.linalg.solve(Z, R)
+        R1 = _block(h1.h, rc1, ci1)
+        R2 = -_block(h2.h, rc2, ci2)
+    H = np.empty((nf, no, ni), dtype=complex)
+    X1 = X2 = None
+    if nc:
+        try:
+            Zinv = np.linalg.inv(Z)  # (nf, nc, nc): small; one inverse serves both column groups
+        except np.linalg.LinAlgError:
+            Zinv = np.full_like(Z, np.nan)
+        bad = ~np.all(np.isfinite(Zinv), axis=(1, 2))
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise FRFError(f"couple: singular interface at {h1.freq_hz[k]:g} Hz (H1_cc + H2_cc not invertible)")
+        X1, X2 = Zinv @ R1, Zinv @ R2
+    # each output block written once: H_ab = blockdiag_ab - L_a X_b
+    for rows, L, h, ro, a in ((out_1, L1, h1.h, ro1, 1), (out_2, L2, h2.h, ro2, 2)):
+        for cols, X, ci, b in ((in_1, X1, ci1, 1), (in_2, X2, ci2, 2)):
+            if not rows or not cols:
+                continue
+            diag = _block(h, ro, ci) if a == b else 0.0
+            _put(H, rows, cols, diag - L @ X if X is not None else diag)
     meta = {"coupled": f"{h1.meta.get('system', 'h1')} + {h2.meta.get('system', 'h2')}", **h1.meta}
-    return FRF(h1.freq_hz, H, tuple(outputs), tuple(inputs), meta=meta)
+    # inputs were validated FRFs and X is finite: wrap without another pass over H
+    return FRF._trusted(h1.freq_hz, H, tuple(outputs), tuple(inputs), meta=meta)

@@ -69,9 +69,29 @@ class FRF:
         if self.kind not in ("receptance", "mobility", "accelerance"):
             raise FRFError(f"kind: expected receptance, mobility or accelerance, got {self.kind!r}")
         object.__setattr__(self, "freq_hz", _readonly(f))
-        object.__setattr__(self, "h", _readonly(h.astype(complex)))
+        object.__setattr__(self, "h", _readonly(h.astype(complex, copy=False)))  # one copy, not two
         object.__setattr__(self, "outputs", outs)
         object.__setattr__(self, "inputs", ins)
+
+    @classmethod
+    def _trusted(cls, freq_hz: np.ndarray, h: np.ndarray, outputs, inputs, kind: str = "receptance",
+                 meta: dict | None = None) -> "FRF":
+        """Wrap arrays a rotormj computation has just made and owns (no copy, no re-validation).
+
+        For results computed from validated FRFs whose finiteness the caller has checked on
+        the (much smaller) factors; the arrays are made read-only in place.
+        """
+        obj = object.__new__(cls)
+        f = np.asarray(freq_hz, dtype=float)
+        h = np.asarray(h, dtype=complex)
+        if h.shape != (f.size, len(outputs), len(inputs)):
+            raise FRFError(f"h: expected shape ({f.size}, {len(outputs)}, {len(inputs)}), got {h.shape}")
+        f.setflags(write=False)
+        h.setflags(write=False)
+        for k, v in (("freq_hz", f), ("h", h), ("outputs", tuple(outputs)), ("inputs", tuple(inputs)), ("kind", kind),
+                     ("meta", dict(meta or {}))):
+            object.__setattr__(obj, k, v)
+        return obj
 
     # ------------------------------------------------------------------ access
     @property
