@@ -16,20 +16,28 @@ UM = 1e6
 
 
 def _mark_criticals(axes, crits, rated):
+    lines = []
     for c in crits:
         for a in axes:
             a.axvline(c.speed_rpm, color="k", ls=":", lw=0.9)
-        txt = f"{c.direction}: {c.speed_rpm:.0f} rpm"
-        if np.isfinite(c.amplification_factor):
-            txt += f", AF {c.amplification_factor:.1f}"
-        axes[0].annotate(txt, (c.speed_rpm, c.amplitude_m * UM), textcoords="offset points", xytext=(4, 4),
-                         fontsize=7)
+        axes[0].plot(c.speed_rpm, c.amplitude_m * UM, "k*", ms=8)
         if np.isfinite(c.n1_rpm) and np.isfinite(c.n2_rpm):
             axes[0].plot([c.n1_rpm, c.n2_rpm], [c.half_power_amplitude_m * UM] * 2, "k-", lw=0.8)
+        txt = f"{c.station}.{c.direction}: {c.speed_rpm:.0f} rpm"
+        if np.isfinite(c.amplification_factor):
+            txt += f", AF {c.amplification_factor:.1f}"
+        if np.isfinite(c.separation_margin_pct):
+            txt += f", SM {c.separation_margin_pct:.1f} % (req. {c.required_margin_pct:.1f} %)"
+        lines.append(f"{txt}: {c.verdict}")
+    if lines:
+        axes[0].text(0.99, 0.98, "critical speeds (API 684, half-power AF)\n" + "\n".join(lines),
+                     transform=axes[0].transAxes, ha="right", va="top", fontsize=7,
+                     bbox={"boxstyle": "round", "fc": "white", "ec": "0.7", "alpha": 0.9})
     if rated:
         for a in axes:
             a.axvline(rated, color="grey", ls="-.", lw=0.9)
-        axes[0].text(rated, axes[0].get_ylim()[1], f" rated {rated:.0f} rpm", fontsize=7, va="top", color="grey")
+        axes[0].annotate(f" rated {rated:.0f} rpm", (rated, 0.02), xycoords=("data", "axes fraction"),
+                         fontsize=7, va="bottom", color="grey")
 
 
 def plot_bode(track, station: str, path, criticals=(), prediction=None, rated_speed_rpm=None,
@@ -40,7 +48,7 @@ def plot_bode(track, station: str, path, criticals=(), prediction=None, rated_sp
     for d, color in (("y", "C0"), ("z", "C1")):
         x1 = track.get(station, d, 1)
         a1.plot(rpm, np.abs(x1) * UM, "-", color=color, lw=1.3, label=f"{station}.{d} 1x")
-        a2.plot(rpm, np.degrees(np.angle(x1)), ".", color=color, ms=2)
+        a2.plot(rpm, np.degrees(np.angle(x1)), ".", color=color, ms=3)
         if 2 in track.orders:
             a1.plot(rpm, np.abs(track.get(station, d, 2)) * UM, "-", color=color, lw=0.7, alpha=0.6,
                     label=f"{station}.{d} 2x")
@@ -111,7 +119,7 @@ def plot_orbits(orbits: Sequence, path, title: str = "") -> Path:
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     axes.flat[0].legend(fontsize=7, loc="upper right")
-    fig.suptitle(title or f"orbits at {orbits[0].requested_rpm:.0f} rpm")
+    fig.suptitle(title or f"orbits at {orbits[0].requested_rpm:.0f} rpm", y=1.0 + 0.06 / nrow)
     return _save(fig, path)
 
 
