@@ -76,3 +76,29 @@ def test_bad_input_exit_code_2_no_traceback(tmp_path):
     bad.write_text(reference_case_text().replace("rated_speed_rpm = 1800.0", "nmae = 1", 1))
     r = run("modal", str(bad))
     assert r.exit_code == 2 and "case.nmae: unknown key; did you mean 'name'?" in r.stderr
+
+
+def test_mjcf_and_run_up(tmp_path):
+    from tests.conftest import table4_case_text
+
+    case = tmp_path / "t4.toml"
+    case.write_text(table4_case_text(beta_s=1e-4))
+    xml = tmp_path / "m.xml"
+    r = run("mjcf", str(case), "--segments", "6", "-o", str(xml), "--json")
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    assert doc["segments"] == 6 and doc["ntendon"] == 4  # 2 bearings x (y, z) tendons
+    import mujoco
+
+    mujoco.MjModel.from_xml_path(str(xml))
+    log = tmp_path / "r.mcap"
+    r = run("run-up", str(case), "--from-rpm", "1000", "--to-rpm", "1300", "--rate-rpm-per-s", "3000",
+            "--segments", "6", "-o", str(log), "--json")
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    assert doc["status"] == "completed" and doc["duration_s"] == pytest.approx(0.1, rel=0.02)
+    from rotormj.record import read_log
+
+    data = read_log(log)
+    assert data.t_s[-1] == pytest.approx(0.1, rel=0.02)
+    np.testing.assert_allclose(data["speed_rpm"][-1], 1300.0, rtol=1e-3)

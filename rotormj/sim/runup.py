@@ -88,7 +88,8 @@ class RunResult:
 
     @property
     def duration_s(self) -> float:
-        return float(self.t_s[-1]) if self.t_s.size else 0.0
+        # without kept arrays (long runs written to a file) the step count still tells
+        return float(self.t_s[-1]) if self.t_s.size else self.steps * self.timestep_s
 
     @property
     def realtime_factor(self) -> float:
