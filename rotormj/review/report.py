@@ -16,7 +16,7 @@ from rotormj.review.critical import Critical, find_criticals
 from rotormj.review.orders import OrderTrack, order_track
 from rotormj.review.predict import Prediction, predict_synchronous
 from rotormj.review.signals import ReviewError, run_signals
-from rotormj.review.spectrum import Orbit, Spectrogram, orbits_at, spectrogram
+from rotormj.review.spectrum import Spectrogram, orbits_at, spectrogram
 from rotormj.review.summary import case_attachment_name, log_case, model_attachment_name, rated_speed_rpm, summarize
 
 FORMULAS = {
