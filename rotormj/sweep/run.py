@@ -47,7 +47,7 @@ def api684_required_margin_pct(af: float, below: bool) -> float:
     """Required separation margin (%) of a critical speed with amplification factor ``af``
     (API 684 / API 617): none for AF < 2.5; for AF 2.5 .. 3.55 15 % above the maximum
     continuous speed, 5.3 % below the minimum operating speed; above 3.55
-    ``10 + 17 (1 - 1 / (AF - 1.5))`` above and ``16 - 6 / (AF - 3)`` below (capped at 26 and
+    ``10 + 17 (1 - 1 / (AF - 1.5))`` above and ``16 - 6 / (AF - 3)`` below (27 and
     16, their limits for AF -> inf)."""
     if not np.isfinite(af):
         return 16.0 if below else 27.0
@@ -411,6 +411,12 @@ def run_study(study: Study, out: str | Path, *, workers: int | None = None, sche
                 _run_pool(todo, finished, n)
     except KeyboardInterrupt:
         interrupted = True
+        # points that were running finished after the interrupt and wrote their own files
+        for key in tasks:
+            if key not in done:
+                rec = read_point(out / "points" / f"{key}.json")
+                if rec is not None:
+                    done[key] = rec
     computed = len(done) - skipped
     table, parquet, plot_paths, rows = write_results(study, points, done, out, plots=plots and not interrupted)
     run = SweepRun(out, table, parquet, tuple(plot_paths), len(tasks), computed, skipped,
@@ -423,8 +429,13 @@ def run_study(study: Study, out: str | Path, *, workers: int | None = None, sche
 def _run_pool(todo, finished, n):
     import multiprocessing as mp
 
-    method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
-    ex = ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method), initializer=_worker_init)
+    if "forkserver" in mp.get_all_start_methods():
+        ctx = mp.get_context("forkserver")
+        # workers fork from a server that has imported the analyses once (MuJoCo, scipy)
+        ctx.set_forkserver_preload(["rotormj.sweep.run", "rotormj.models", "rotormj.sim.runup", "rotormj.analysis.unbalance"])
+    else:
+        ctx = mp.get_context("spawn")
+    ex = ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_worker_init)
     try:
         pending = {ex.submit(run_task, t) for t in todo}
         while pending:

@@ -161,3 +161,20 @@ timestep_s = 4e-4
     r2 = run_study(bad, tmp_path / "bad", workers=1, plots=False)
     row = read_table(r2.table_path)[0]
     assert row["status"] == "failed" and "diverged" in row["error"]
+
+
+def test_coupling_analysis_agrees_with_the_improved_model(tmp_path):
+    """Reference pump on given chains: the improved model (rotor + the chains) and impedance
+    coupling (rotor FRF + the chains' FRF) are the same system, so their peaks agree."""
+    from tests.conftest import table4_case_text
+
+    (tmp_path / "t4.toml").write_text(table4_case_text(beta_s=1e-5))
+    (tmp_path / "s.toml").write_text('[study]\ncase = "t4.toml"\n[run]\nanalyses = ["unbalance", "coupling"]\n'
+                                     'to_rpm = 6000\nspeeds = 40\nstations = ["impeller", "ob"]\n')
+    from rotormj.sweep import load_study
+
+    r = run_study(load_study(tmp_path / "s.toml"), tmp_path / "out", workers=1, plots=False)
+    row = read_table(r.table_path)[0]
+    assert row["status"] == "ok"
+    for s in ("impeller", "ob"):
+        assert float(row[f"coupled_peak_{s}_um"]) == pytest.approx(float(row[f"peak_{s}_um"]), rel=1e-6)
