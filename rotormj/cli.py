@@ -518,16 +518,156 @@ def _sim_progress(duration_s: float, quiet: bool):
     return cm()
 
 
+# --------------------------------------------------------------------------- review
+@cli.command()
+@click.argument("log", required=False, type=click.Path(dir_okay=False))
+@click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the PNG plots there.")
+@click.option("--orbit-rpm", "orbit_rpm", multiple=True, type=click.FloatRange(min=0, min_open=True),
+              help="Speed(s) for orbit plots (filtered 1x and raw), e.g. --orbit-rpm 1800 5900.")
+@click.option("--predict", is_flag=True,
+              help="Overlay the synchronous prediction (coupled FRFs) for the log's case, with differences in %.")
+@click.option("--extract-case", "extract_to", type=click.Path(dir_okay=False),
+              help="Write the case TOML attached to the log to this file.")
+@click.option("--recover", "broken", type=click.Path(exists=True, dir_okay=False),
+              help="Repair a killed recording first (with -o FIXED.mcap); LOG defaults to FIXED.")
+@click.option("-o", "--output", "fixed", type=click.Path(dir_okay=False), help="Output of --recover.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+@json_option
+def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, as_json):
+    """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits, spectrogram.
+
+    The MCAP channels a log needs are in docs/mcap-channels.md.
+    """
+    from rotormj.review import extract_case, review_log
+
+    extra = {}
+    if broken:
+        if not fixed:
+            _err("--recover BROKEN.mcap needs -o FIXED.mcap")
+        from rotormj.record import recover
+
+        rep = recover(broken, fixed)
+        extra["recovered"] = {"input": str(broken), "output": str(fixed), "samples": rep.samples,
+                              "last_t_s": rep.last_t_s if math.isfinite(rep.last_t_s) else None,
+                              "truncated": rep.truncated, "problem": rep.problem or None}
+        click.echo(f"recovered {rep.samples} samples up to t = {rep.last_t_s:.6g} s from {broken} into {fixed}"
+                   + (f" ({rep.problem})" if rep.problem else ""), err=True)
+        log = log or fixed
+    elif fixed:
+        _err("-o is the output of --recover")
+    if not log:
+        _err("give a LOG file (or --recover BROKEN.mcap -o FIXED.mcap)")
+    if extract_to:
+        extra["extracted"] = extract_case(log, extract_to)
+        click.echo(f"case written to {extract_to}", err=True)
+    with _progress("review", quiet or as_json) as cb:
+        r = review_log(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, progress=cb)
+    doc = {**r.to_dict(), **extra}
+    if as_json:
+        _emit(doc)
+        return
+    s = doc["summary"]
+    click.echo(f"{s['file']}: {s['samples']} samples, {s['duration_s']:.3f} s at {s['record_rate_hz']:.0f} Hz, "
+               f"{s['speed_min_rpm']:.0f}-{s['speed_max_rpm']:.0f} rpm, phase from {s['phase_reference']}")
+    c = s["case"]
+    click.echo(f"case: {c['name'] or 'unknown'} (rated {c['rated_speed_rpm'] or '?'} rpm); "
+               f"stations: {', '.join(s['stations'])}")
+    peaks = doc["criticals"]["peaks"]
+    if not peaks:
+        click.echo("no critical speed in the run")
+    for p in peaks:
+        af = "n/a" if p["amplification_factor"] is None else f"{p['amplification_factor']:.2f}"
+        click.echo(f"critical {p['station']}.{p['direction']}: {p['speed_rpm']:.0f} rpm, "
+                   f"{p['amplitude_m'] * 1e6:.3g} um, AF {af}")
+        if p["separation_margin_pct"] is not None:
+            click.echo(f"  separation margin {p['separation_margin_pct']:.1f} % ({p['position']} rated), "
+                       f"required {p['required_margin_pct']:.1f} %: {p['verdict']}")
+        else:
+            click.echo(f"  {p['verdict']}")
+    if doc["prediction"]:
+        for st, dd in doc["prediction"]["stations"].items():
+            for d, v in dd.items():
+                click.echo(f"prediction {st}.{d}: max |difference| {v['max_abs_difference_pct']:.2f} %, "
+                           f"rms {v['rms_difference_pct']:.2f} %")
+    for name, path in doc["plots"].items():
+        click.echo(f"plot {name}: {path}")
+
+
+# --------------------------------------------------------------------------- sweep
+@cli.command()
+@click.argument("study", type=click.Path(dir_okay=False, exists=True))
+@click.option("--workers", type=click.IntRange(1), help="Local worker processes (default: the usable cores).")
+@click.option("--scheduler", metavar="tcp://HOST:8786", help="Run on this Dask distributed scheduler instead.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), help="Output directory (default: logs/<study file stem>).")
+@click.option("--retry-failed", is_flag=True, help="Compute the points that failed last time again.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def sweep(study, workers, scheduler, out_dir, retry_failed, quiet):
+    """Run a parameter study (docs/sweeps.md): one row per point in OUT/results.csv."""
+    from rotormj.sweep import load_study, run_study
+
+    if workers and scheduler:
+        _err("give --workers or --scheduler, not both")
+    st = load_study(study)
+    out = Path(out_dir) if out_dir else Path("logs") / Path(study).stem
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    try:
+        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
+                      TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet) as p:
+            task = p.add_task(f"sweep {st.name}", total=None)
+            r = run_study(st, out, workers=workers, scheduler=scheduler, retry_failed=retry_failed,
+                          progress=lambda done, total, eta_s: p.update(task, completed=done, total=total))
+    except KeyboardInterrupt as e:
+        r = e.args[0] if e.args else None
+        if r is not None:
+            click.echo(f"interrupted: {r.computed + r.skipped} of {r.total} points kept in {r.table_path}; "
+                       "run the same command again to resume", err=True)
+        sys.exit(130)
+    click.echo(f"{r.total} points: {r.computed} computed, {r.skipped} already done, {r.failed} failed "
+               f"({r.wall_s:.1f} s)")
+    click.echo(f"table: {r.table_path}" + (f" (and {r.parquet_path.name})" if r.parquet_path else ""))
+    for pth in r.plots:
+        click.echo(f"plot: {pth}")
+
+
 # --------------------------------------------------------------------------- demo
 @cli.command()
 @case_argument
 @click.option("--out", "out_dir", default="logs/demo", show_default=True, type=click.Path(file_okay=False))
-@click.option("--quick", is_flag=True, help="Coarser grids (used by the tests).")
-def demo(case, out_dir, quick):
-    """Run the method on a case (default: the reference pump) and write plots and a report."""
+@click.option("--quick", is_flag=True, help="Coarser model and faster ramp (under a minute; used by the tests).")
+@json_option
+def demo(case, out_dir, quick, as_json):
+    """The whole method on a case (default: the reference pump on its pedestal support)."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.table import Table
+
     from rotormj.demo import run_demo
 
-    run_demo(case, Path(out_dir), quick=quick, console=_stderr_console())
+    err = _stderr_console()
+    with Progress(TextColumn("{task.description:32s}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                  TimeElapsedColumn(), console=err, disable=as_json) as p:
+        tasks = {}
+
+        def cb(name, done, total):
+            if name not in tasks:
+                tasks[name] = p.add_task(name, total=total)
+            p.update(tasks[name], completed=done, total=total)
+
+        res = run_demo(case, Path(out_dir), quick=quick, console=None if as_json else err, stage_progress=cb)
+    if as_json:
+        _emit(res.to_dict())
+        return
+    t = Table(title="rotormj demo: checks between stages")
+    for col in ("check", "value", "bound", "ok"):
+        t.add_column(col)
+    for c in res.checks:
+        t.add_row(c.name, f"{c.value:.3g} {c.unit}", f"{c.bound:g} {c.unit}", "[green]yes[/green]" if c.ok else "[red]NO[/red]")
+    Console().print(t)
+    crit = res.stages["campbell"]["critical_speeds"]
+    click.echo("critical speeds (improved model): " + ", ".join(
+        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit))
+    click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
 
 def main(argv: list[str] | None = None):
