@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 
 from rotormj.errors import FitError, RotormjError
 from rotormj.frf.core import FRF
@@ -336,3 +337,241 @@ def synthesize_chain(natural_freq_hz, residues_per_kg) -> Chain:
                 raise FitError(f"synthesis: mass m_{i + 2} came out {m[i + 1]:.4g} kg")
         k_prev = k[i]
     return Chain(m, k)
+
+
+# ------------------------------------------------------------------------- fit from an FRF
+@dataclass(frozen=True)
+class FitResult:
+    """An equivalent chain fitted to a driving-point FRF.
+
+    Attributes
+    ----------
+    chain : Chain
+        Masses, springs and dampers; ``chain.n_dof`` = modes kept (+1, see ``fit_chain``).
+    frf : FRF
+        The chain's receptance on the data lines, ``h`` shape (nf, 1, 1).
+    fit_error_db : dict
+        ``{"max": ..., "rms": ...}`` of ``|20 log10 |H_fit / H_data||``, dB, over the
+        lines away from the chain's anti-resonances.
+    dropped_modes : list of dict
+        ``{"frequency_hz", "residue_per_kg", "reason"}`` of modes left out.
+    poles : PoleResidueFit
+        The underlying pole-residue identification.
+    label : str
+        DOF label of the driving point.
+    extra_dof : bool
+        True when the last DOF stands for the out-of-band residual compliance.
+    """
+
+    chain: Chain
+    frf: FRF
+    fit_error_db: dict
+    dropped_modes: list
+    poles: object
+    label: str = "ob.y"
+    extra_dof: bool = False
+
+
+def _fit_dampers(chain: Chain, wn: np.ndarray, zeta: np.ndarray, freq_hz: np.ndarray,
+                 target: np.ndarray) -> np.ndarray:
+    """Dampers ``c_i >= 0`` whose chain FRF matches ``target`` (the identified modal model).
+
+    Step 1, modal form: with ``Phi`` the mass-normalised modes of the chain, the diagonal
+    modal damping is linear in ``c``: ``sum_i c_i (phi_ij - phi_(i+1)j)^2 = 2 zeta_j w_j``
+    (``phi_(N+1) = 0``). Solved by non-negative least squares, each row divided by its
+    right-hand side (relative error in each zeta_j).
+    Step 2: ``least_squares`` on ``c >= 0`` of the relative FRF error, from step 1, so that
+    the non-proportional chain dampers reproduce the peaks even where no ``c >= 0`` gives
+    the modal damping exactly.
+    """
+    if not np.any(zeta > 0):
+        return np.zeros(chain.n_dof)
+    M, _, K = chain_matrices(chain)
+    lam, phi = scipy.linalg.eigh(K, M)
+    d = phi - np.vstack([phi[1:], np.zeros((1, phi.shape[1]))])
+    A = (d**2).T  # (modes, dampers)
+    b = 2 * zeta * wn
+    wt = 1.0 / np.maximum(b, 1e-300)
+    c0, _ = scipy.optimize.nnls(A * wt[:, None], b * wt)
+    wtf = 1.0 / np.abs(target)
+    scale = np.maximum(np.max(c0), 1e-300)
+
+    def fun(q):
+        h = chain_receptance(chain.with_damping(np.maximum(q, 0) * scale), freq_hz)
+        e = (h - target) * wtf
+        return np.concatenate([e.real, e.imag])
+
+    sol = scipy.optimize.least_squares(fun, c0 / scale, bounds=(0, np.inf), method="trf",
+                                       x_scale=1.0, max_nfev=50 * chain.n_dof)
+    c = sol.x * scale
+    return c if np.sum(fun(sol.x) ** 2) <= np.sum(fun(c0 / scale) ** 2) else c0
+
+
+def _fit_error_db(chain: Chain, freq_hz, h_fit, h_data, zeta_typ: float) -> dict:
+    """Max and RMS dB error away from anti-resonances (within max(2 zeta, 1 %) of each)."""
+    fa = chain_antiresonances_hz(chain)
+    f = np.asarray(freq_hz)
+    keep = np.ones(f.size, dtype=bool)
+    half = max(2 * zeta_typ, 0.01)
+    for x in fa:
+        keep &= np.abs(f - x) > half * x
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = np.abs(20 * np.log10(np.abs(h_fit[keep]) / np.abs(h_data[keep])))
+    e = e[np.isfinite(e)]
+    if e.size == 0:
+        return {"max": float("nan"), "rms": float("nan")}
+    return {"max": float(np.max(e)), "rms": float(np.sqrt(np.mean(e**2)))}
+
+
+def _as_driving_point(frf_or_arrays, dof):
+    if isinstance(frf_or_arrays, FRF):
+        frf = frf_or_arrays
+        if frf.kind != "receptance":
+            frf = frf.to("receptance")
+        if dof is None:
+            if len(frf.outputs) != 1 or len(frf.inputs) != 1:
+                raise FitError(f"fit_chain: the FRF has {len(frf.outputs)}x{len(frf.inputs)} entries; "
+                               "name the driving point with dof=")
+            dof = frf.outputs[0]
+            if frf.inputs[0] != dof:
+                raise FitError(f"fit_chain: {frf.outputs[0]}/{frf.inputs[0]} is a transfer FRF; "
+                               "a chain needs a driving point")
+        return np.array(frf.freq_hz), frf.values(dof, dof), dof
+    try:
+        f, h = frf_or_arrays
+    except (TypeError, ValueError):
+        raise FitError("fit_chain: expected an FRF or a (freq_hz, h) pair") from None
+    return np.asarray(f, dtype=float), np.asarray(h).astype(complex).ravel(), dof or "ob.y"
+
+
+def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool = False, *,
+              dof: str | None = None, noise_level: float | None = None,
+              min_significance: float = 5.0) -> FitResult:
+    """Fit an equivalent chain (with dampers) to a measured driving-point receptance.
+
+    Parameters
+    ----------
+    frf_or_arrays : FRF or (freq_hz, h)
+        An FRF (driving point ``dof``; receptance, or converted to it) or arrays:
+        ``freq_hz`` (nf,) Hz and complex ``h`` (nf,) m/N.
+    n_dof : int, optional
+        Chain size. None: one DOF per identified mode. ``n_modes + 1`` (the paper's rule,
+        one DOF more than the resonances): the extra DOF is an undamped mode placed above
+        the band that stands for the residual compliance ``R_c``: its frequency is refitted
+        (bounded to >= 1.2 x the highest line) together with the in-band modes, its residue
+        ``R_c w_e^2`` starts from the fitted ``R_c``. Larger: the extra in-band modes are
+        forced into the fit and checked like the others (typically "lost in noise").
+        Smaller than the identified modes: FitError.
+    drop_unrealizable : bool
+        Drop modes no chain can represent (negative residue; residue below the noise) and
+        list them in ``dropped_modes``, instead of raising FitError.
+    dof : str, optional
+        Driving-point label when the FRF holds several DOFs.
+    noise_level : float, optional
+        Relative noise of the data; default estimated from the fit residual.
+    min_significance : float
+        A mode whose residue is below ``min_significance`` standard errors, or whose peak
+        is below 3 x the noise level of the response there, is "lost in noise".
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    FitError
+        Unrealizable data (names the mode and its frequency), unless ``drop_unrealizable``.
+    """
+    from rotormj.supports.polefit import fit_poles_residues
+
+    f, h, label = _as_driving_point(frf_or_arrays, dof)
+    pr = fit_poles_residues(f, h, None, noise_level=noise_level, min_significance=min_significance)
+    if n_dof is not None:
+        if n_dof < 1:
+            raise FitError(f"fit_chain: n_dof must be >= 1, got {n_dof}")
+        if n_dof < pr.n_modes:
+            raise FitError(f"fit_chain: the band holds {pr.n_modes} resonances "
+                           f"({', '.join(f'{x:.1f}' for x in pr.natural_freq_hz)} Hz); "
+                           f"n_dof = {n_dof} cannot represent them")
+        if n_dof > pr.n_modes + 1:
+            pr = fit_poles_residues(f, h, n_dof - 1, noise_level=noise_level)
+
+    dropped = []
+    keep = np.ones(pr.n_modes, dtype=bool)
+    sig = pr.significance
+    for j in range(pr.n_modes):
+        fj, rj = float(pr.natural_freq_hz[j]), float(pr.residues_per_kg[j])
+        reason = None
+        if rj <= 0:
+            reason = ("negative residue: an anti-phase mode (or a transfer FRF); "
+                      "no chain of positive masses and springs has it")
+        elif sig[j] < min_significance or pr.peak_fraction[j] < 3 * pr.noise_level:
+            reason = (f"residue lost in noise (peak {pr.peak_fraction[j]:.2g} of |H| vs noise "
+                      f"{pr.noise_level:.2g}; {sig[j]:.2g} standard errors)")
+        if reason:
+            if not drop_unrealizable:
+                raise FitError(f"mode {j + 1} at {fj:.6g} Hz (residue {rj:.4g} 1/kg): {reason}")
+            keep[j] = False
+            dropped.append({"frequency_hz": fj, "residue_per_kg": rj, "reason": reason})
+    fk, zk, rk = pr.natural_freq_hz[keep], pr.damping_ratio[keep], pr.residues_per_kg[keep]
+    extra = False
+    if n_dof is not None and n_dof == pr.n_modes + 1 and not dropped:
+        rc = pr.residual_compliance_m_per_n
+        if rc > 0:
+            # Fit the extra undamped out-of-band mode with the in-band ones: a one-term model
+            # of the residual compliance (and its rise towards the band edge).
+            fe, re_ = _fit_extra_mode(f, h, pr, rc)
+            fk, zk, rk = np.append(fk, fe), np.append(zk, 0.0), np.append(rk, re_)
+            extra = True
+        else:
+            reason = (f"no positive residual compliance above the band (fitted {rc:.3g} m/N) "
+                      "to represent with the extra DOF")
+            if not drop_unrealizable:
+                raise FitError(f"extra DOF {n_dof} above {f[-1]:.6g} Hz: {reason}")
+            dropped.append({"frequency_hz": float("nan"), "residue_per_kg": 0.0, "reason": reason})
+    if fk.size == 0:
+        raise FitError("fit_chain: no realizable mode left")
+    base = synthesize_chain(fk, rk)
+    wn = 2 * np.pi * fk
+    w = 2 * np.pi * f
+    target = np.sum(rk / (wn**2 - w[:, None] ** 2 + 2j * zk * wn * w[:, None]), axis=1)
+    # The chain's modes come out in ascending order: pair them with the sorted zeta.
+    c = _fit_dampers(base, 2 * np.pi * chain_natural_frequencies_hz(base), zk[np.argsort(fk)], f, target)
+    chain = base.with_damping(c)
+    h_fit = chain_receptance(chain, f)
+    err = _fit_error_db(chain, f, h_fit, h, float(np.median(zk)) if zk.size else 0.0)
+    frf = FRF(f, h_fit[:, None, None], (label,), (label,), "receptance", {"source": "fit_chain"})
+    return FitResult(chain, frf, err, dropped, pr, label, extra)
+
+
+def _fit_extra_mode(f, h, pr, rc):
+    """Frequency (Hz) and residue (1/kg) of an out-of-band mode standing for ``R_c``.
+
+    The in-band modes are held; the mode ``r_e / (w_e^2 - w^2)`` replaces ``R_c`` and is
+    fitted to the data's relative residual with ``w_e >= 1.2 x`` the top line.
+    """
+    w = 2 * np.pi * np.asarray(f)
+    inband = pr.evaluate(f, include_residual=False)
+    if pr.residual_inertance_per_kg:
+        inband = inband - pr.residual_inertance_per_kg / w**2
+    wt = 1 / np.abs(h)
+    w_lo = 1.2 * w[-1]
+
+    def fun(p):
+        we = w_lo * (1 + np.exp(p[0]))
+        re_ = rc * we**2 * np.exp(p[1])
+        e = (inband + re_ / (we**2 - w**2) - h) * wt
+        return np.concatenate([e.real, e.imag])
+
+    sol = scipy.optimize.least_squares(fun, [np.log(1.0), 0.0], method="lm")
+    we = w_lo * (1 + np.exp(sol.x[0]))
+    return we / (2 * np.pi), rc * we**2 * np.exp(sol.x[1])
+
+
+def fit_chains(frf: FRF, **kwargs) -> dict:
+    """:func:`fit_chain` for every driving point of ``frf`` (labels in both outputs and inputs).
+
+    Returns ``{label: FitResult}``.
+    """
+    labels = [x for x in frf.outputs if x in frf.inputs]
+    return {lab: fit_chain(frf, dof=lab, **kwargs) for lab in labels}

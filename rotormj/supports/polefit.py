@@ -1,0 +1,444 @@
+"""Pole-residue identification of a driving-point receptance from sampled FRF data.
+
+Model (real residues, i.e. proportional / light damping, no rigid-body modes)::
+
+    H(w) = sum_j r_j / (w_j^2 - w^2 + 2 i zeta_j w_j w)  +  R_c  -  R_m / w^2
+
+``r_j`` in 1/kg, ``w_j = 2 pi f_j`` in rad/s, ``R_c`` the residual compliance (m/N) of the
+modes above the band, ``R_m`` (N^-1 s^-2 m, i.e. 1/kg) the residual inertance of the modes
+below it (omitted when the data include 0 Hz, where it is singular).
+
+Method: variable projection. For given poles ``(w_j, zeta_j)`` the residues and residual
+terms are linear and solved by weighted linear least squares; ``scipy.optimize.least_squares``
+adjusts the poles only. The residual is relative, ``(H_model - H_data) / |H_data|``, so the
+small-amplitude regions (anti-resonances, weak modes) count as much as the peaks; with
+proportional noise this is the maximum-likelihood weighting. Start values come from peak
+picks (peaks of ``|H|`` and of the phase lag). When ``n_modes`` is None the modes in the
+band are chosen by a significance test: candidate modes are added where the smoothed residual
+is largest and kept while they lower the residual sum of squares by more than a BIC-like
+threshold ``3 ln(2 nf)`` noise variances; modes whose residue is below the noise are pruned.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+import scipy.signal
+
+from rotormj.errors import FitError, FRFError
+
+#: Relative residual below which the data are taken as noise-free (float64 model error).
+NOISE_FLOOR = 1e-9
+#: Largest damping ratio a fitted mode may take.
+ZETA_MAX = 0.5
+
+
+def _readonly(a) -> np.ndarray:
+    a = np.array(a, dtype=float, copy=True)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class PoleResidueFit:
+    """Result of :func:`fit_poles_residues`, modes sorted by frequency.
+
+    Attributes
+    ----------
+    natural_freq_hz : array, shape (n,)
+        Undamped natural frequencies ``f_j``, Hz.
+    damping_ratio : array, shape (n,)
+        Modal damping ratios ``zeta_j``, dimensionless.
+    residues_per_kg : array, shape (n,)
+        Real residues ``r_j``, 1/kg (> 0 for a driving point of a passive chain).
+    residue_std_per_kg : array, shape (n,)
+        Standard error of each residue (linearised, from the weighted fit), 1/kg.
+    peak_fraction : array, shape (n,)
+        Each mode's contribution at its own resonance divided by ``|H|`` there: how much of
+        the response the mode is; compare with ``noise_level``.
+    residual_compliance_m_per_n : float
+        ``R_c``, m/N.
+    residual_inertance_per_kg : float
+        ``R_m`` of the term ``-R_m / w^2``, 1/kg (0 when not fitted).
+    noise_level : float
+        Estimated relative noise (RMS of the complex relative residual), or the given one.
+    rms_relative_error : float
+        RMS over the lines of ``|H_fit - H| / |H|``.
+    freq_hz : array, shape (nf,)
+        The lines used.
+    """
+
+    natural_freq_hz: np.ndarray
+    damping_ratio: np.ndarray
+    residues_per_kg: np.ndarray
+    residue_std_per_kg: np.ndarray
+    peak_fraction: np.ndarray
+    residual_compliance_m_per_n: float
+    residual_inertance_per_kg: float
+    noise_level: float
+    rms_relative_error: float
+    freq_hz: np.ndarray
+
+    def __post_init__(self):
+        for name in ("natural_freq_hz", "damping_ratio", "residues_per_kg", "residue_std_per_kg",
+                     "peak_fraction", "freq_hz"):
+            object.__setattr__(self, name, _readonly(getattr(self, name)))
+
+    @property
+    def n_modes(self) -> int:
+        return self.natural_freq_hz.size
+
+    @property
+    def significance(self) -> np.ndarray:
+        """``|r_j| / std(r_j)``, shape (n,)."""
+        with np.errstate(divide="ignore"):
+            return np.abs(self.residues_per_kg) / self.residue_std_per_kg
+
+    def evaluate(self, freq_hz, include_residual: bool = True) -> np.ndarray:
+        """The fitted receptance, m/N, complex shape (nf,)."""
+        w = 2 * np.pi * np.atleast_1d(np.asarray(freq_hz, dtype=float))
+        wn = 2 * np.pi * self.natural_freq_hz
+        h = np.sum(self.residues_per_kg / (wn**2 - w[:, None] ** 2 + 2j * self.damping_ratio * wn * w[:, None]),
+                   axis=1).astype(complex)
+        if include_residual:
+            h = h + self.residual_compliance_m_per_n
+            if self.residual_inertance_per_kg != 0.0:
+                with np.errstate(divide="ignore"):
+                    h = h - self.residual_inertance_per_kg / w**2
+        return h
+
+
+# ------------------------------------------------------------------------------ internals
+class _Problem:
+    """Weighted variable-projection problem on fixed data."""
+
+    def __init__(self, w, h, residual_mass):
+        self.w = w
+        self.h = h
+        self.wt = 1.0 / np.abs(h)  # relative residual: small amplitudes count
+        cols = [np.ones_like(w)]
+        if residual_mass:
+            cols.append(-1.0 / w**2)
+        self.res_cols = np.array(cols).T  # (nf, n_res), real
+        self.n_res = self.res_cols.shape[1]
+        self.b = np.concatenate([(self.wt * h).real, (self.wt * h).imag])
+
+    def basis(self, wn, zeta):
+        w = self.w[:, None]
+        phi = 1.0 / (wn[None] ** 2 - w**2 + 2j * zeta[None] * wn[None] * w)
+        return np.concatenate([phi, self.res_cols.astype(complex)], axis=1)
+
+    def linear(self, wn, zeta):
+        B = self.basis(wn, zeta) * self.wt[:, None]
+        A = np.concatenate([B.real, B.imag], axis=0)
+        # Column scaling: residues and residual terms differ by many decades.
+        s = np.linalg.norm(A, axis=0)
+        s[s == 0] = 1.0
+        x, *_ = np.linalg.lstsq(A / s, self.b, rcond=None)
+        x = x / s
+        return x, A @ x - self.b, A
+
+    def fit(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
+        """Nonlinear fit of all parameters from the given poles, analytic Jacobian.
+
+        Start: the linear (variable-projection) solution at the given poles. Unknowns are
+        scaled (log w, zeta, and residues in units of their weighted column norms) so
+        that ``least_squares`` sees O(1) parameters whatever the units.
+        """
+        n = wn0.size
+        zeta0 = np.clip(zeta0, 1e-6, ZETA_MAX)
+        x0, _, A0 = self.linear(wn0, zeta0)
+        s = np.linalg.norm(A0, axis=0)
+        s[s == 0] = 1.0
+        zl = np.zeros(n) if zeta_lo is None else np.asarray(zeta_lo, dtype=float)
+        lo = np.concatenate([np.full(n, np.log(wlo)), zl, np.full(n + self.n_res, -np.inf)])
+        hi = np.concatenate([np.full(n, np.log(whi)), np.full(n, ZETA_MAX), np.full(n + self.n_res, np.inf)])
+        p0 = np.concatenate([np.log(wn0), zeta0, x0 * s])
+        p0[: 2 * n] = np.clip(p0[: 2 * n], lo[: 2 * n] + 1e-12, hi[: 2 * n] - 1e-12)
+
+        def unpack(p):
+            return np.exp(p[:n]), p[n: 2 * n], p[2 * n:] / s
+
+        def fun(p):
+            wn, z, x = unpack(p)
+            B = self.basis(wn, z) @ x * self.wt
+            return np.concatenate([B.real, B.imag]) - self.b
+
+        def jac(p):
+            wn, z, x = unpack(p)
+            J = self.full_jacobian(wn, z, x)
+            J[:, :n] *= wn[None]          # d/d(log w) = w d/dw
+            J[:, 2 * n:] /= s[None]
+            return J
+
+        sol = scipy.optimize.least_squares(fun, p0, jac=jac, bounds=(lo, hi), method="trf",
+                                           x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12,
+                                           max_nfev=max_iter * (n + 1))
+        wn, z, x = unpack(sol.x)
+        r = fun(sol.x)
+        return wn, z, x, float(r @ r)
+
+    def full_jacobian(self, wn, zeta, x):
+        """Jacobian of the weighted residual w.r.t. (w_j, zeta_j, r_j, residual terms)."""
+        n = wn.size
+        w = self.w[:, None]
+        D = wn[None] ** 2 - w**2 + 2j * zeta[None] * wn[None] * w
+        r = x[:n][None]
+        d_wn = -r * (2 * wn[None] + 2j * zeta[None] * w) / D**2
+        d_z = -r * (2j * wn[None] * w) / D**2
+        B = self.basis(wn, zeta)
+        J = np.concatenate([d_wn, d_z, B], axis=1) * self.wt[:, None]
+        return np.concatenate([J.real, J.imag], axis=0)
+
+
+def _peak_picks(f, h, max_peaks):
+    """Candidate resonances: peaks of log|H| and of the phase lag, strongest first."""
+    a = np.abs(h)
+    logm = np.log(a)
+    # -Im H peaks at each resonance of a passive driving point (the phase lag does not: it
+    # peaks between a resonance and the next anti-resonance). Its log shows weak modes.
+    neg_im = -h.imag
+    tiny = 1e-12 * a
+    logi = np.log(np.where(neg_im > tiny, neg_im, tiny))
+    cands = []
+    # Prominence threshold 0.1 in ln (~0.9 dB), well above 1 % noise (0.09 dB) after the
+    # 3-line smoothing below.
+    k = np.ones(3) / 3
+    sm = np.convolve(logm, k, mode="same")
+    si = np.convolve(logi, k, mode="same")
+    sm[0], sm[-1], si[0], si[-1] = logm[0], logm[-1], logi[0], logi[-1]
+    sigs = [(sm, 0.1)]
+    if np.any(neg_im > 1e-9 * a):  # damped data
+        sigs.append((si, 0.1))
+    for sig, prom in sigs:
+        idx, props = scipy.signal.find_peaks(sig, prominence=prom)
+        for i, p in zip(idx, props["prominences"]):
+            # A resonance lags by tens of degrees; -Im H < 0.2 |H| (12 deg) is noise.
+            if neg_im[i] > 0.2 * a[i] or sig is sm:
+                cands.append((p / prom, int(i)))
+    cands.sort(reverse=True)
+    picked: list[int] = []
+    for _, i in cands:
+        # One candidate per resonance: merge picks closer than 1 % in frequency.
+        if all(abs(f[i] - f[j]) > 0.01 * f[i] for j in picked):
+            picked.append(i)
+        if len(picked) >= max_peaks:
+            break
+    return sorted(picked)
+
+
+def _zeta_guess(f, h, i):
+    """Half-power bandwidth estimate around line ``i``; 1 % when the peak is not resolved."""
+    a = np.abs(h)
+    half = a[i] / np.sqrt(2)
+    lo = i
+    while lo > 0 and a[lo] > half:
+        lo -= 1
+    hi = i
+    while hi < a.size - 1 and a[hi] > half:
+        hi += 1
+    if lo == 0 or hi == a.size - 1:
+        return 0.01
+    return float(np.clip((f[hi] - f[lo]) / (2 * f[i]), 1e-4, 0.2))
+
+
+def _summarise(prob, f, wn, zeta, x, sse, noise_given, dof_lines):
+    n = wn.size
+    o = np.argsort(wn)
+    res = x[n:]
+    wn, zeta, r = wn[o], zeta[o], x[:n][o]
+    nf2 = prob.b.size
+    p = 3 * n + prob.n_res
+    sigma2_hat = sse / max(nf2 - p, 1)
+    sigma2 = max(sigma2_hat, NOISE_FLOOR**2) if noise_given is None else (noise_given**2) / 2
+    x_sorted = np.concatenate([r, res])
+    J = prob.full_jacobian(wn, zeta, x_sorted)
+    s = np.linalg.norm(J, axis=0)
+    s[s == 0] = 1.0
+    try:
+        cov = np.linalg.pinv((J / s).T @ (J / s)) / np.outer(s, s) * sigma2
+        std = np.sqrt(np.maximum(np.diag(cov)[2 * n: 3 * n], 0.0))
+    except np.linalg.LinAlgError:
+        std = np.full(n, np.inf)
+    model = prob.basis(wn, zeta) @ x_sorted
+    rel = np.abs(model - prob.h) / np.abs(prob.h)
+    # |H| at each resonance from the model (noise-free there).
+    wr = wn[:, None]
+    Dr = wn[None] ** 2 - wr**2 + 2j * zeta[None] * wn[None] * wr
+    h_at = np.abs((1 / Dr) @ r + res[0] - (res[1] / wn**2 if prob.n_res > 1 else 0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        peak_fraction = np.abs(r) / np.maximum(2 * zeta * wn**2, 1e-300) / h_at
+    noise = float(np.sqrt(2 * sigma2_hat)) if noise_given is None else float(noise_given)
+    return PoleResidueFit(
+        natural_freq_hz=wn / (2 * np.pi), damping_ratio=zeta, residues_per_kg=r, residue_std_per_kg=std,
+        peak_fraction=peak_fraction, residual_compliance_m_per_n=float(res[0]),
+        residual_inertance_per_kg=float(res[1]) if prob.n_res > 1 else 0.0, noise_level=noise,
+        rms_relative_error=float(np.sqrt(np.mean(rel**2))), freq_hz=f)
+
+
+def _coalesced(fit: PoleResidueFit) -> bool:
+    """Two poles closer than their half-power bandwidths: one resonance split in two."""
+    f, z = fit.natural_freq_hz, fit.damping_ratio
+    if f.size < 2:
+        return False
+    sep = np.diff(f) / f[1:]
+    return bool(np.any(sep < np.maximum(np.maximum(z[1:], z[:-1]), 1e-4)))
+
+
+def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass: bool | None = None,
+                       noise_level: float | None = None, max_modes: int = 40,
+                       min_significance: float = 5.0) -> PoleResidueFit:
+    """Identify the modes of a driving-point receptance by weighted nonlinear least squares.
+
+    Parameters
+    ----------
+    freq_hz : array_like, shape (nf,)
+        Strictly increasing frequencies, Hz, >= 0.
+    h : complex array_like, shape (nf,)
+        Driving-point receptance, m/N (damped or not, possibly noisy).
+    n_modes : int, optional
+        Number of modes in the band. None: chosen from the data (peak picks, then
+        significance-tested additions and pruning; see the module notes).
+    residual_mass : bool, optional
+        Fit the ``-R_m / w^2`` term of modes below the band. Default: when ``freq_hz[0] > 0``.
+    noise_level : float, optional
+        Relative noise of ``h`` (RMS of ``|dh| / |h|``). Default: estimated from the fit.
+    max_modes : int
+        Upper bound on the number of modes when ``n_modes`` is None.
+    min_significance : float
+        Automatic selection keeps modes with ``|r_j| / std(r_j)`` at least this.
+
+    Returns
+    -------
+    PoleResidueFit
+
+    Raises
+    ------
+    FRFError
+        Malformed data. FitError: no resonance to fit.
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    hh = np.asarray(h).astype(complex)
+    if f.ndim != 1 or hh.shape != f.shape or f.size < 8:
+        raise FRFError(f"fit_poles_residues: need 1-D freq_hz and h of equal length >= 8, got {f.shape}, {hh.shape}")
+    if np.any(np.diff(f) <= 0) or f[0] < 0:
+        raise FRFError("fit_poles_residues: freq_hz must be >= 0 and strictly increasing")
+    if not np.all(np.isfinite(hh)) or np.any(hh == 0):
+        i = int(np.flatnonzero(~np.isfinite(hh) | (hh == 0))[0])
+        raise FRFError(f"fit_poles_residues: h[{i}] ({f[i]:g} Hz) is zero or not finite")
+    if residual_mass is None:
+        residual_mass = bool(f[0] > 0)
+    if residual_mass and f[0] == 0:
+        raise FRFError("fit_poles_residues: residual_mass needs freq_hz[0] > 0")
+    w = 2 * np.pi * f
+    prob = _Problem(w, hh, residual_mass)
+    # Poles may sit a little outside the band (a resonance at the edge), not far.
+    wpos = w[w > 0]
+    wlo, whi = 0.5 * wpos[0], 1.5 * w[-1]
+    nf2 = prob.b.size
+
+    undamped = bool(np.all(np.abs(hh.imag) <= 1e-9 * np.abs(hh)))
+    if undamped:
+        # Real data: every pole is a sign change + to - of H (H11 increases between poles);
+        # exact picks whatever the residue, so no peak prominence is needed.
+        hr = hh.real
+        idx = np.flatnonzero((hr[:-1] > 0) & (hr[1:] < 0))
+        wn = 0.5 * (w[idx] + w[idx + 1])
+        zeta = np.zeros(idx.size)
+    else:
+        picks = _peak_picks(f, hh, max_modes if n_modes is None else max(n_modes, 1))
+        wn = w[picks].astype(float)
+        zeta = np.array([_zeta_guess(f, hh, i) for i in picks])
+    if n_modes is not None and n_modes < 0:
+        raise FitError(f"fit_poles_residues: n_modes must be >= 0, got {n_modes}")
+    target = n_modes
+
+    def fit(wn_, z_, zlo=None, max_iter=100):
+        if wn_.size == 0:
+            x, r, _ = prob.linear(np.zeros(0), np.zeros(0))
+            return wn_, z_, x, float(r @ r)
+        return prob.fit(wn_, z_, wlo, whi, zlo, max_iter)
+
+    def candidate_sites(wn_, z_, x):
+        """Lines where the smoothed squared residual is largest, away from fitted poles."""
+        r = prob.linear(wn_, z_)[1] if wn_.size else prob.b * -1.0
+        e2 = r[: f.size] ** 2 + r[f.size:] ** 2
+        win = max(3, f.size // 200)
+        sm = np.convolve(e2, np.ones(win) / win, mode="same")
+        order = np.argsort(sm)[::-1]
+        sites = []
+        for i in order:
+            if w[i] <= 0:
+                continue
+            if all(abs(w[i] - wj) > max(3 * zj, 0.01) * wj for wj, zj in zip(wn_, z_)) and \
+                    all(abs(w[i] - w[j]) > 0.02 * w[i] for j in sites):
+                sites.append(int(i))
+            if len(sites) >= 3:
+                break
+        return sites
+
+    if target is not None and wn.size > target:
+        # Keep the strongest picks: prominence order is lost after sorting, so refit and
+        # drop the weakest residues.
+        wn_, z_, x, _ = fit(wn, zeta)
+        keep = np.argsort(np.abs(x[: wn.size]) / np.maximum(2 * z_ * wn_**2, 1e-300))[::-1][:target]
+        wn, zeta = wn_[keep], z_[keep]
+    wn, zeta, x, sse = fit(wn, zeta)
+
+    def sigma2_of(sse_, n_):
+        return max(sse_ / max(nf2 - 3 * n_ - prob.n_res, 1), NOISE_FLOOR**2) if noise_level is None \
+            else noise_level**2 / 2
+
+    df = np.gradient(f)
+    with np.errstate(divide="ignore"):
+        res_zeta = np.where(f > 0, 0.5 * df / np.where(f > 0, f, 1.0), ZETA_MAX)
+    # Two nonlinear parameters per mode adapt to noise more than a chi-square count of 3
+    # suggests: demand a clear drop (BIC penalty 3 ln(2 nf) plus a margin of 50 variances).
+    threshold = 50.0 + 3.0 * np.log(nf2)  # BIC penalty per added mode (3 parameters), in variances
+    while True:
+        n = wn.size
+        if target is not None and n >= target:
+            break
+        if target is None and n >= max_modes:
+            break
+        best = None
+        for i in candidate_sites(wn, zeta, x):
+            zg = max(np.median(zeta) if zeta.size else 0.02, 2 * res_zeta[i])
+            # An added mode must be at least one line wide (2 zeta f >= df): otherwise a
+            # pole could chase a single noisy line.
+            zlo = np.append(np.zeros(n), res_zeta[i])
+            # Trials get a few iterations only: a real mode lowers the residual at once.
+            t = fit(np.append(wn, w[i]), np.append(zeta, zg), zlo, max_iter=5)
+            if best is None or t[3] < best[3]:
+                best = t + (zlo,)
+        if best is None:
+            break
+        if target is None:
+            gain = (sse - best[3]) / sigma2_of(best[3], n + 1)
+            if not gain > threshold:
+                break
+        best = fit(best[0], best[1], best[4])
+        if target is None:
+            trial = _summarise(prob, f, *best, noise_level, nf2)
+            if np.min(trial.significance) < min_significance or _coalesced(trial):
+                break
+        wn, zeta, x, sse = best
+
+    result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
+    if target is None:
+        # Prune modes the data do not support (noise peaks), weakest first, and refit.
+        while result.n_modes:
+            sig = result.significance
+            j = int(np.argmin(sig))
+            if sig[j] >= min_significance:
+                break
+            keep = np.arange(result.n_modes) != j
+            wn2, z2 = 2 * np.pi * result.natural_freq_hz[keep], result.damping_ratio[keep]
+            wn, zeta, x, sse = fit(wn2, z2)
+            result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
+    if result.n_modes == 0:
+        raise FitError("fit_poles_residues: no resonance found in the band "
+                       f"{f[0]:g}..{f[-1]:g} Hz")
+    return result
