@@ -361,6 +361,12 @@ class FitResult:
         DOF label of the driving point.
     extra_dof : bool
         True when the last DOF stands for the out-of-band residual compliance.
+    frf_modal : FRF
+        The chain's masses and springs with the identified modal damping
+        ``C = M Phi diag(2 zeta_j w_j) Phi^T M`` (see :func:`modal_damping_matrix`) instead of
+        the discrete dampers. Discrete dampers ``c_i >= 0`` cannot give every mode its own
+        damping ratio (Table 4 y with 2 % in all modes needs negative ``c_2, c_5``), so
+        ``frf`` is only approximate at the peaks; ``frf_modal`` is the faithful one.
     """
 
     chain: Chain
@@ -370,6 +376,7 @@ class FitResult:
     poles: object
     label: str = "ob.y"
     extra_dof: bool = False
+    frf_modal: FRF | None = None
 
 
 def _fit_dampers(chain: Chain, wn: np.ndarray, zeta: np.ndarray, freq_hz: np.ndarray,
@@ -541,7 +548,11 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
     h_fit = chain_receptance(chain, f)
     err = _fit_error_db(chain, f, h_fit, h, float(np.median(zk)) if zk.size else 0.0)
     frf = FRF(f, h_fit[:, None, None], (label,), (label,), "receptance", {"source": "fit_chain"})
-    return FitResult(chain, frf, err, dropped, pr, label, extra)
+    M, _, K = chain_matrices(base)
+    h_modal = receptance_from_matrices(M, modal_damping_matrix(base, zk[np.argsort(fk)]), K, f)
+    frf_modal = FRF(f, h_modal[:, None, None], (label,), (label,), "receptance",
+                    {"source": "fit_chain, modal damping"})
+    return FitResult(chain, frf, err, dropped, pr, label, extra, frf_modal)
 
 
 def _fit_extra_mode(f, h, pr, rc):
