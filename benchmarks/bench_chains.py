@@ -1,0 +1,62 @@
+"""Benchmark: chain synthesis and FRF fit (times and recovery errors).
+
+Run: python benchmarks/bench_chains.py
+"""
+
+import time
+
+import numpy as np
+
+from rotormj.supports.chains import (
+    Chain, chain_matrices, chain_modes, fit_chain, modal_damping_matrix, receptance_from_matrices,
+    synthesize_chain,
+)
+
+TABLE4_Y = Chain([36, 311, 793, 868, 3650, 16760], [6.24e8, 6.23e8, 2.07e9, 1.23e9, 9.64e9, 4.68e10])
+
+
+def graded(n, rng):
+    return Chain(np.sort(10 ** rng.uniform(0, 3, n)), np.sort(10 ** rng.uniform(6, 9, n))[::-1])
+
+
+def err(a, b):
+    return max(np.max(np.abs(a.mass_kg / b.mass_kg - 1)),
+               np.max(np.abs(a.stiffness_n_per_m / b.stiffness_n_per_m - 1)))
+
+
+def timed(fn, reps):
+    t = time.perf_counter()
+    for _ in range(reps):
+        out = fn()
+    return (time.perf_counter() - t) / reps, out
+
+
+def main():
+    rng = np.random.default_rng(0)
+    rows = {}
+    for n in (6, 40):
+        c = TABLE4_Y if n == 6 else graded(n, rng)
+        f, r = chain_modes(c)
+        dt, s = timed(lambda: synthesize_chain(f, r), 200 if n == 6 else 50)
+        rows[n] = dt
+        print(f"synthesis N={n:2d}: {dt * 1e3:8.3f} ms  max relative error {err(s, c):.2e}")
+    print(f"synthesis time ratio N=40 / N=6: {rows[40] / rows[6]:.1f}")
+
+    fq = np.linspace(0.4, 800.0, 2000)
+    M, _, K = chain_matrices(TABLE4_Y)
+    h0 = receptance_from_matrices(M, modal_damping_matrix(TABLE4_Y, 0.02), K, fq)
+    g = np.random.default_rng(0)
+    h = h0 * (1 + 0.01 * (g.standard_normal(fq.size) + 1j * g.standard_normal(fq.size)) / np.sqrt(2))
+    dt, res = timed(lambda: fit_chain((fq, h)), 3)
+    hm = res.frf_modal.h[:, 0, 0]
+    hd = res.frf.h[:, 0, 0]
+    print(f"noisy fit N=6 (2000 lines, 1 % proportional noise, 2 % damping): {dt:.2f} s")
+    print(f"  max relative error in m, k vs Table 4 y: {err(res.chain, TABLE4_Y):.2e}")
+    print(f"  relative L2 of FRF vs noise-free: modal damping {np.linalg.norm(hm - h0) / np.linalg.norm(h0):.2e}, "
+          f"chain dampers {np.linalg.norm(hd - h0) / np.linalg.norm(h0):.2e}")
+    print(f"  fit error vs data (chain dampers): max {res.fit_error_db['max']:.2f} dB, rms {res.fit_error_db['rms']:.3f} dB")
+    print(f"  fit time / synthesis time: {dt / rows[6]:.0f}")
+
+
+if __name__ == "__main__":
+    main()
