@@ -367,12 +367,7 @@ def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
 
     c = _load(case)
     if c.support is None:
-        from rotormj.case.loader import loads_case, reference_case_text
-
-        if case is None:  # the built-in case with its default support: the pedestal model
-            c = loads_case(reference_case_text() + '\n[support]\nsource = "pedestal"\n', source_path="<built-in + pedestal>")
-        else:
-            _err("compare: the case has no [support]; nothing to compare")
+        _err("compare: the case has no [support]; nothing to compare")
     with _progress("compare", as_json) as cb:
         res = compare_paths(c, to_hz=to_hz, to_rpm=to_rpm, lines=lines, plot_dir=plot_dir, progress=cb)
     if as_json:

@@ -1,14 +1,20 @@
-"""``rotormj demo``: the method on a case, stage by stage, into a folder of plots and a report.
+"""``rotormj demo``: the whole method on a case, stage by stage, into plots and a report.
 
-Stages that exist so far: the rotor's modal table at rest and at the rated speed, the
-Campbell diagram with critical speeds and API 684 separation margins, and the unbalance
-response.  Each later stage (supports, coupling, MuJoCo run-up, review) adds itself here.
+1. the support's FRFs at the bearings; 2. equivalent chains fitted to them (eq. 12, m = 1);
+3. rotor FRFs, impedance coupling, improved model, full system (Figures 3, 5, 6, 7);
+4. Campbell diagram and critical speeds of the improved model with API 684 separation margins;
+5. the MJCF of the improved model; 6. a MuJoCo unbalance run-up through the first criticals
+into an MCAP log; 7. the review of that log against the coupled-FRF prediction.
+Each check compares two independent paths.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import re
+import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -17,59 +23,337 @@ RPM = math.pi / 30
 
 
 def separation_margin_pct(critical_rpm: float, rated_rpm: float) -> float:
-    """API 684 separation margin of a critical from the rated speed, % of rated speed."""
+    """Separation margin of a critical from the rated speed, % of rated speed (API 684)."""
     return abs(critical_rpm - rated_rpm) / rated_rpm * 100.0
 
 
-def run_demo(case_path, out_dir: Path, quick: bool = False, console=None) -> dict:
-    """Run every available stage; write PNGs, ``summary.json`` and ``report.md`` into ``out_dir``."""
-    from rotormj.analysis.campbell import campbell
-    from rotormj.analysis.modal import modal_analysis
-    from rotormj.analysis.unbalance import unbalance_response
+@dataclass
+class DemoSettings:
+    """What the default and ``--quick`` runs do (quick: coarser model, faster ramp)."""
+
+    lines: int = 1200
+    campbell_speeds: int = 60
+    segments: int | None = 20
+    # A ramp follows the steady-state curve when its rate alpha (rad/s^2) is small against
+    # (zeta w)^2 of the modes it crosses; with zeta ~ 1.5 % at 85-100 Hz that is ~70 rad/s^2,
+    # so 200 rpm/s (21 rad/s^2) is quasi-steady and 4000 rpm/s is not (peaks 6 % late).
+    ramp_rpm_per_s: float = 200.0
+    # run from / to these multiples of the first / last critical of interest
+    from_first: float = 0.5
+    to_last: float = 1.15
+    n_criticals: int = 2
+    record_rate_hz: float = 5000.0
+    elements_per_shaft: int = 24
+
+    @classmethod
+    def quick(cls) -> "DemoSettings":
+        return cls(lines=400, campbell_speeds=16, segments=10, ramp_rpm_per_s=200.0, from_first=0.85, to_last=1.1,
+                   n_criticals=1, record_rate_hz=4000.0, elements_per_shaft=16)
+
+
+@dataclass
+class Check:
+    name: str
+    value: float
+    bound: float
+    unit: str
+    detail: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return bool(np.isfinite(self.value) and self.value <= self.bound)
+
+    def as_dict(self):
+        return {"name": self.name, "value": self.value, "bound": self.bound, "unit": self.unit, "ok": self.ok,
+                "detail": self.detail}
+
+
+@dataclass
+class DemoResult:
+    out_dir: Path
+    stages: dict = field(default_factory=dict)
+    checks: list = field(default_factory=list)
+    plots: dict = field(default_factory=dict)
+    timings_s: dict = field(default_factory=dict)
+
+    def to_dict(self):
+        return {"out_dir": str(self.out_dir), "stages": self.stages, "checks": [c.as_dict() for c in self.checks],
+                "plots": self.plots, "timings_s": self.timings_s}
+
+
+def _slug(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_").lower() or "case"
+
+
+def demo_case(case_path):
+    """The case of the demo: the given one, or the built-in pump on its default support."""
     from rotormj.case.loader import load_case
-    from rotormj.models import build_system
-    from rotormj.plots import plot_campbell, plot_unbalance
+
+    return load_case(case_path)
+
+
+def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_dir: Path = Path("mjcf"),
+             stage_progress=None) -> DemoResult:
+    """Run every stage; write PNGs, ``summary.json`` and ``report.md`` into ``out_dir``.
+
+    ``stage_progress(name, done, total)`` is called as stages advance (the CLI draws bars).
+    """
+    from rotormj.analysis.campbell import campbell
+    from rotormj.coupling.improved import improved_system
+    from rotormj.plots import plot_campbell, plot_frfs
 
     say = console.print if console is not None else (lambda *a, **k: None)
+    prog = stage_progress or (lambda name, done, total: None)
+    st = DemoSettings.quick() if quick else DemoSettings()
+    out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    case = load_case(case_path)
-    system = build_system(case, elements_per_shaft=16 if quick else 24)
+    res = DemoResult(out_dir)
+    case = demo_case(case_path)
     rated = case.rated_speed_rpm or 1800.0
-    summary: dict = {"case": case.name, "model": system.name, "stages": {}}
+    mesh = {"elements_per_shaft": st.elements_per_shaft}
+    t0 = time.perf_counter()
 
-    say(f"[bold]rotormj demo[/bold]: {case.name}  ({system.n} DOFs)")
-    modes = {s: modal_analysis(system, s * RPM, n_modes=8) for s in (0.0, rated)}
-    summary["stages"]["modal"] = {f"{s:g} rpm": m.as_dicts() for s, m in modes.items()}
-    say(f"modal: first natural frequency at rest {modes[0.0].frequency_hz[0]:.2f} Hz")
+    def lap(name):
+        nonlocal t0
+        t = time.perf_counter()
+        res.timings_s[name] = round(t - t0, 3)
+        t0 = t
 
-    top = 2 * 3600.0 if not quick else 6000.0
-    cb = campbell(system, np.linspace(0, top, 20 if quick else 60) * RPM, n_modes=8)
-    png = plot_campbell(cb, out_dir / "campbell.png", rated, f"{case.name}: Campbell diagram")
+    say(f"[bold]rotormj demo[/bold]: {case.name}, support: {case.support.source if case.support else 'rigid'}")
+    if case.support is None:
+        raise ValueError("the demo needs a case with a [support]")
+
+    # 1. support FRFs ------------------------------------------------------------------------
+    from rotormj.supports.sources import port_labels, support_frf
+
+    prog("1 support FRFs", 0, 1)
+    freq = np.linspace(300.0 / st.lines, 300.0, st.lines)
+    sup = support_frf(case, freq)
+    ob = [b.name for b in case.bearings][-1]
+    ib = [b.name for b in case.bearings][0]
+    curves = [(f"{o}/{i}", freq, sup.values(o, i)) for o, i in ((f"{ob}.y", f"{ob}.y"), (f"{ob}.y", f"{ib}.y"),
+                                                                (f"{ob}.z", f"{ob}.z"), (f"{ob}.z", f"{ib}.z"))]
+    res.plots["support_frf"] = str(plot_frfs(curves, out_dir / "figure2_support_frf.png",
+                                             "Fig. 2: support receptance at the out-board bearing (driving and transfer)").name)
+    res.stages["support"] = {"source": case.support.source, "dofs": port_labels(case),
+                             "static_compliance_m_per_n": {c[0]: float(abs(c[2][0])) for c in curves}}
+    prog("1 support FRFs", 1, 1)
+    lap("support")
+
+    # 2. chains --------------------------------------------------------------------------------
+    prog("2 equivalent chains", 0, 1)
+    if case.support.source == "chains":
+        from rotormj.supports.sources import case_chains
+
+        chains = case_chains(case)
+        fit_err, dropped = {}, []
+    else:
+        from rotormj.supports.fitting import fit_case_support
+
+        fit = fit_case_support(case, drop_unrealizable=True)
+        chains, fit_err, dropped = fit.chains, fit.fit_error_db, fit.dropped_modes
+    res.stages["chains"] = {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
+                                  "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in chains.items()}
+    res.stages["chain_fit_error_db"] = fit_err
+    res.stages["chain_dropped_modes"] = dropped
+    prog("2 equivalent chains", 1, 1)
+    lap("chains")
+
+    # 3. the three paths ----------------------------------------------------------------------
+    from rotormj.coupling.compare import compare_paths
+
+    prog("3 coupling / improved / full", 0, 5)
+    cmp_ = compare_paths(case, lines=st.lines, plot_dir=out_dir, chains=chains,
+                         progress=lambda d, t: prog("3 coupling / improved / full", d, t), **mesh)
+    res.stages["compare"] = cmp_
+    res.plots.update({k: Path(v).name for k, v in cmp_["plots"].items()})
+    for dof, d in cmp_["frf"].items():
+        if cmp_["reference"] == "full":
+            res.checks.append(Check(f"coupled vs full, {dof}", d["paths"]["coupled"]["max_rel_error"], 1e-8, "rel",
+                                    "impedance coupling against direct assembly (exact paths)"))
+            imp = d["paths"]["improved"]
+            shift = max((abs(s["shift_pct"]) for s in imp["resonance_shifts"]), default=0.0)
+            res.checks.append(Check(f"improved vs full, {dof}: resonance shift", shift, 5.0, "%",
+                                    f"max |error| {imp['max_abs_error_db']:.2f} dB over 0-300 Hz"))
+    for d, u in cmp_["unbalance"].items():
+        pi, pc = u["improved_peaks"], u["coupled_peaks"]
+        if pi and pc:
+            big_i = max(pi, key=lambda q: q["amplitude_m"])
+            big_c = max(pc, key=lambda q: q["amplitude_m"])
+            res.checks.append(Check(f"improved vs coupled unbalance peak speed, {d}",
+                                    abs(100 * (big_i["speed_rpm"] / big_c["speed_rpm"] - 1)), 1.0, "%",
+                                    f"Figure 7; peak amplitudes {big_i['amplitude_m'] * 1e6:.3g} vs {big_c['amplitude_m'] * 1e6:.3g} um "
+                                    "(set by the damping, which the chain dampers only approximate)"))
+        res.checks.append(Check(f"improved vs coupled unbalance response off resonance, {d}",
+                                u["off_resonance_max_rel_difference"], 0.05, "rel",
+                                "Figure 7 away from the peaks (+/- 5 %): the equivalent-chain model against impedance coupling"))
+    lap("compare")
+
+    # 4. Campbell and critical speeds -----------------------------------------------------------
+    prog("4 Campbell", 0, st.campbell_speeds)
+    system = improved_system(case, chains=chains, **mesh)
+    top = 2 * 3600.0
+    cb = campbell(system, np.linspace(0, top, st.campbell_speeds) * RPM, n_modes=8,
+                  progress=lambda d, t: prog("4 Campbell", d, t))
+    res.plots["campbell"] = plot_campbell(cb, out_dir / "campbell.png", rated, f"{case.name}: Campbell diagram (improved model)").name
     crit = [{**c.as_dict(), "separation_margin_pct": separation_margin_pct(c.speed_rpm, rated)} for c in cb.critical_speeds]
-    summary["stages"]["campbell"] = {"critical_speeds": crit, "plot": png.name}
-    say("critical speeds: " + (", ".join(f"{c['speed_rpm']:.0f} rpm ({c['whirl']}, SM {c['separation_margin_pct']:.0f} %)" for c in crit) or "none"))
+    res.stages["campbell"] = {"critical_speeds": crit}
+    lap("campbell")
 
-    if case.unbalances:
-        st = [d.name for d in case.disks][:1] or [case.unbalances[0].name]
-        ur = unbalance_response(system, case.unbalances, np.linspace(top / 400, top, 400) * RPM, st)
-        y, z = ur.at(st[0])
-        png2 = plot_unbalance([(f"{st[0]}.y", ur.speeds_rpm, y), (f"{st[0]}.z", ur.speeds_rpm, z)], out_dir / "unbalance.png",
-                              f"{case.name}: unbalance response at {st[0]}", [c["speed_rpm"] for c in crit], rated)
-        summary["stages"]["unbalance"] = {"station": st[0], "peak_y_m": float(np.abs(y).max()),
-                                          "peak_z_m": float(np.abs(z).max()), "plot": png2.name}
+    # 5. MJCF ----------------------------------------------------------------------------------
+    from rotormj.mjcf.generator import write_mjcf
 
-    (out_dir / "summary.json").write_text(json.dumps(summary, indent=1))
-    lines = [f"# rotormj demo: {case.name}", "", f"Model: {system.name}, {system.n} DOFs.", "",
-             "## Natural frequencies", "", "| mode | at rest (Hz) | whirl | at rated (Hz) | whirl |", "|---|---|---|---|---|"]
-    m0, m1 = modes[0.0], modes[rated]
-    for k in range(min(m0.frequency_hz.size, m1.frequency_hz.size)):
-        lines.append(f"| {k} | {m0.frequency_hz[k]:.2f} | {m0.whirl[k]} | {m1.frequency_hz[k]:.2f} | {m1.whirl[k]} |")
-    lines += ["", "## Critical speeds (1x) and API 684 separation margins", "",
-              "| speed (rpm) | whirl | separation margin (% of rated) |", "|---|---|---|"]
-    lines += [f"| {c['speed_rpm']:.0f} | {c['whirl']} | {c['separation_margin_pct']:.1f} |" for c in crit]
-    lines += ["", "![Campbell diagram](campbell.png)", ""]
-    if "unbalance" in summary["stages"]:
-        lines += ["## Unbalance response", "", "![unbalance response](unbalance.png)", ""]
-    (out_dir / "report.md").write_text("\n".join(lines))
-    say(f"report: {out_dir / 'report.md'}")
-    return summary
+    prog("5 MJCF", 0, 1)
+    mjcf_dir.mkdir(parents=True, exist_ok=True)
+    xml = write_mjcf(case, mjcf_dir / f"{_slug(case.name)}_improved.xml", segments=st.segments, chains=chains)
+    res.stages["mjcf"] = {"path": str(xml), "segments": st.segments}
+    prog("5 MJCF", 1, 1)
+    lap("mjcf")
+
+    # 6. run-up ----------------------------------------------------------------------------------
+    from rotormj.sim.profile import SpeedProfile
+    from rotormj.sim.runup import run_profile
+
+    # on an asymmetric support both whirl directions are excited: every 1x crossing counts
+    first_two = sorted(c["speed_rpm"] for c in crit)[:st.n_criticals] or [rated]
+    to_rpm = min(st.to_last * first_two[-1], top)
+    from_rpm = st.from_first * first_two[0]
+    profile = SpeedProfile.ramp(from_rpm, to_rpm, st.ramp_rpm_per_s)
+    log = out_dir / f"{_slug(case.name)}_runup.mcap"
+    run_case, added_c = runup_case(case)
+    prog("6 MuJoCo run-up", 0, 1)
+    run = run_profile(run_case, profile, out=log, segments=st.segments, record_rate_hz=st.record_rate_hz, chains=chains,
+                      keep_arrays=False, progress=lambda t, rpm, frac: prog("6 MuJoCo run-up", frac, 1))
+    res.stages["runup"] = {"log": log.name, "from_rpm": from_rpm, "to_rpm": to_rpm, "rate_rpm_per_s": st.ramp_rpm_per_s,
+                           "added_bearing_damping_n_s_per_m": added_c,
+                           "duration_s": run.duration_s, "timestep_s": run.timestep_s, "segments": run.segments,
+                           "realtime_factor": run.realtime_factor, "max_speed_error_rpm": run.max_speed_error_rpm,
+                           "status": run.status}
+    lap("runup")
+
+    # 7. review ------------------------------------------------------------------------------------
+    prog("7 review", 0, 1)
+    _review_stage(res, log, out_dir, case, first_two, quick, (from_rpm, to_rpm))
+    prog("7 review", 1, 1)
+    lap("review")
+
+    (out_dir / "summary.json").write_text(json.dumps(res.to_dict(), indent=1, default=_json_default))
+    (out_dir / "report.md").write_text(_report(case, res))
+    return res
+
+
+# Bearing dashpots the run-up adds when the case's bearings have none.  The paper's ball
+# bearings are undamped, and on the built-in support the vertical rotor mode then has 0.03 %
+# damping: a run-up rings for seconds after each critical and never follows the steady-state
+# curve.  3e5 N s/m in y and z gives it 1.4 % (the first horizontal mode 1.6 %), the order of
+# a real bearing housing's damping; the log's attached case carries them, so the review's
+# prediction uses the same damping.
+RUNUP_BEARING_DAMPING_N_S_PER_M = 3e5
+
+
+def runup_case(case):
+    """The case the run-up simulates: ``case``, with bearing dashpots if it has no bearing damping."""
+    from dataclasses import replace
+
+    from rotormj.case.loader import loads_case
+    from rotormj.case.writer import case_to_toml
+
+    if any(np.any(b.c_n_s_per_m) for b in case.bearings):
+        return case, 0.0
+    c = RUNUP_BEARING_DAMPING_N_S_PER_M
+    bearings = tuple(replace(b, c_n_s_per_m=np.diag([c, c])) for b in case.bearings)
+    return loads_case(case_to_toml(replace(case, bearings=bearings))), c
+
+
+def _review_stage(res: DemoResult, log: Path, out_dir: Path, case, criticals_rpm, quick, run_rpm):
+    from rotormj.review import review_log
+
+    lo, hi = 1.05 * run_rpm[0] + 50, 0.98 * run_rpm[1]  # inside the tracked speeds (windows of revolutions)
+    wanted = [case.rated_speed_rpm or 1800.0] + list(criticals_rpm[:1])
+    orbit = tuple(dict.fromkeys(round(x) for x in wanted if lo <= x <= hi)) or (round(0.5 * (lo + hi)),)
+    rv = review_log(log, plot_dir=out_dir / "review", orbit_rpm=orbit, predict=True)
+    d = rv.to_dict()
+    station = case.disks[0].name if case.disks else case.unbalances[0].name
+    res.stages["review"] = {"summary": d["summary"], "criticals": d["criticals"]["peaks"],
+                            "plots": {k: str(Path(v).relative_to(out_dir)) for k, v in d["plots"].items()}}
+    for k, v in d["plots"].items():
+        if any(key in k for key in (station, "spectrogram", "orbit")):
+            res.plots[f"review_{k}"] = str(Path(v).relative_to(out_dir))
+    pred = (d.get("prediction") or {}).get("stations", {}).get(station, {})
+    crit = [c for c in criticals_rpm]
+    for direction, p in pred.items():
+        rpm = np.array(d["prediction"]["speed_rpm"], dtype=float)
+        diff = np.array(p["difference_pct"], dtype=float)
+        # a ramp is not a steady state: near a resonance the response lags and the peak is
+        # lower (sweep effect, physical); compare away from the criticals (+/- 10 %)
+        # and skip the first 10 % of the run, where the start transient (unbalance switched on
+        # at speed) has not died out
+        off = rpm > run_rpm[0] + 0.1 * (run_rpm[1] - run_rpm[0])
+        for c in crit:
+            off &= np.abs(rpm / c - 1) > 0.10
+        err = float(np.nanmax(np.abs(diff[off]))) if np.any(off) else float("nan")
+        res.checks.append(Check(f"simulated vs predicted 1x at {station}.{direction}, off resonance", err,
+                                5.0, "%",
+                                "MuJoCo run-up (fitted chains) order-tracked against impedance coupling with the support FRFs"))
+        amp_p, amp_m = np.array(p["amplitude_m"]), np.array(p["measured_amplitude_m"])
+        if amp_p.size and np.nanargmax(amp_p) not in (0, amp_p.size - 1):
+            shift = 100 * (rpm[np.nanargmax(amp_m)] / rpm[np.nanargmax(amp_p)] - 1)
+            res.checks.append(Check(f"simulated vs predicted peak speed at {station}.{direction}", abs(float(shift)),
+                                    2.0, "%", "the ramp delays the peak (sweep effect)"))
+    res.stages["review"]["prediction"] = {dr: {"max_abs_difference_pct": p["max_abs_difference_pct"],
+                                               "rms_difference_pct": p["rms_difference_pct"]} for dr, p in pred.items()}
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(type(o).__name__)
+
+
+def _report(case, res: DemoResult) -> str:
+    s = res.stages
+    L = [f"# rotormj demo: {case.name}", "",
+         "The method of the seed paper on this case, stage by stage; each check compares two independent paths.", "",
+         "## Checks", "", "| check | value | bound | ok |", "|---|---|---|---|"]
+    L += [f"| {c.name} | {c.value:.3g} {c.unit} | {c.bound:g} {c.unit} | {'yes' if c.ok else '**no**'} |" for c in res.checks]
+    L += ["", "## 1. Support FRFs", "", f"Source: `{s['support']['source']}`.", "", f"![support FRF]({res.plots['support_frf']})", ""]
+    L += ["## 2. Equivalent chains (eq. 12, m = 1)", "", "| chain | masses (kg) | stiffnesses (N/m) |", "|---|---|---|"]
+    for lab, ch in s["chains"].items():
+        L.append(f"| {lab} | {', '.join(f'{m:.4g}' for m in ch['mass_kg'])} | {', '.join(f'{k:.4g}' for k in ch['stiffness_n_per_m'])} |")
+    if s.get("chain_dropped_modes"):
+        L += ["", "Modes no chain can represent (dropped): " + "; ".join(
+            f"{m.get('dof', '')} {m.get('frequency_hz', float('nan')):.1f} Hz ({m.get('reason', '')})" for m in s["chain_dropped_modes"])]
+    L += [""] + [f"![{k}]({v})" for k, v in res.plots.items() if k.startswith("figure3")] + [""]
+    L += ["## 3. Impedance coupling, improved model, full system", "",
+          "| DOF | path | resonances (Hz) | max abs error (dB) | max rel error |", "|---|---|---|---|---|"]
+    for dof, d in s["compare"]["frf"].items():
+        for name, p in d["paths"].items():
+            peaks = ", ".join(f"{q['frequency_hz']:.1f}" for q in p["peaks"])
+            L.append(f"| {dof} | {name} | {peaks} | {p['max_abs_error_db']:.3g} | {p['max_rel_error']:.2g} |")
+    L += [""] + [f"![{k}]({v})" for k, v in res.plots.items() if k.startswith(("figure5", "figure6", "figure7"))] + [""]
+    L += ["## 4. Campbell diagram and critical speeds (improved model)", "",
+          "| speed (rpm) | whirl | separation margin from rated (%) |", "|---|---|---|"]
+    L += [f"| {c['speed_rpm']:.0f} | {c['whirl']} | {c['separation_margin_pct']:.1f} |" for c in s["campbell"]["critical_speeds"]]
+    L += ["", f"![Campbell]({res.plots['campbell']})", "", "## 5. MJCF", "", f"`{s['mjcf']['path']}` ({s['mjcf']['segments']} shaft segments).", ""]
+    r = s["runup"]
+    L += ["## 6. MuJoCo run-up", "", f"{r['from_rpm']:.0f} to {r['to_rpm']:.0f} rpm at {r['rate_rpm_per_s']:.0f} rpm/s, "
+          f"{r['duration_s']:.2f} s simulated, step {r['timestep_s']:.3g} s, realtime factor {r['realtime_factor']:.2f}, "
+          f"speed tracking error {r['max_speed_error_rpm']:.3g} rpm. Log: `{r['log']}`.", ""]
+    L += ["## 7. Review of the log", ""]
+    rv = s.get("review", {})
+    L += ["| station | speed (rpm) | amplitude (um) | AF | SM (%) | required SM (%) | API 684 verdict |", "|---|---|---|---|---|---|---|"]
+    fmt = lambda v, f: "n/a" if v is None else format(v, f)  # noqa: E731
+    for c in rv.get("criticals", []):
+        L.append(f"| {c['station']}.{c['direction']} | {c['speed_rpm']:.0f} | {c['amplitude_m'] * 1e6:.3g} | "
+                 f"{fmt(c['amplification_factor'], '.2f')} | {fmt(c['separation_margin_pct'], '.1f')} | "
+                 f"{fmt(c.get('required_margin_pct'), '.1f')} | {c['verdict']} |")
+    for dr, p in rv.get("prediction", {}).items():
+        L.append(f"\nSimulated against predicted 1x ({dr}): max |difference| {p['max_abs_difference_pct']:.2f} %, "
+                 f"RMS {p['rms_difference_pct']:.2f} % (over the whole run, resonances included).")
+    L += [""] + [f"![{k}]({v})" for k, v in res.plots.items() if k.startswith("review_")] + [""]
+    L += ["## Timings (s)", "", " ".join(f"{k} {v}" for k, v in res.timings_s.items()), ""]
+    return "\n".join(L)

@@ -10,7 +10,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 import pytest
 
-from rotormj.case.loader import loads_case, reference_case_text
+from rotormj.case.loader import loads_case, reference_case_text, reference_rotor_case_text
 
 # Table 4 of the seed paper in SI (masses in t -> kg, stiffness N/mm -> N/m; see
 # ../shared/reference/README.md for why).
@@ -23,7 +23,7 @@ TABLE4_Z = {"mass_kg": [125.0, 1067.0, 4834.0, 19060.0, 205500.0, 6264000.0],
 def table4_case_text(beta_s: float = 0.0) -> str:
     """The reference pump on the Table 4 chains (same chain at both bearings, eq. 12 m = 1),
     optionally with stiffness-proportional chain dampers c_i = beta k_i."""
-    s = reference_case_text() + '\n[support]\nsource = "chains"\n'
+    s = reference_rotor_case_text() + '\n[support]\nsource = "chains"\n'
     for b in ("ib", "ob"):
         for d, t in (("y", TABLE4_Y), ("z", TABLE4_Z)):
             s += f'\n[support.chains."{b}.{d}"]\nmass_kg = {t["mass_kg"]}\nstiffness_n_per_m = {t["stiffness_n_per_m"]}\n'
@@ -34,7 +34,8 @@ def table4_case_text(beta_s: float = 0.0) -> str:
 
 @pytest.fixture(scope="session")
 def reference_case():
-    return loads_case(reference_case_text())
+    """The reference pump rotor on rigid ground (the rotor FE tests)."""
+    return loads_case(reference_rotor_case_text())
 
 
 @pytest.fixture(scope="session")
@@ -44,7 +45,8 @@ def table4_case():
 
 @pytest.fixture(scope="session")
 def pedestal_case():
-    return loads_case(reference_case_text() + '\n[support]\nsource = "pedestal"\n')
+    """The built-in case as shipped: the pump on the pedestal support model."""
+    return loads_case(reference_case_text())
 
 
 def uniform_case_text(length_m=1.0, diameter_m=0.05, density=7800.0, e=2.1e11, nu=0.3, bearings=(), disks=(),

@@ -22,7 +22,7 @@ def test_expand_multi_values():
 
 
 def test_modal_json_contract():
-    r = run("modal", "--speed-rpm", "0", "1800", "3600", "--modes", "4", "--json")
+    r = run("modal", "--speed-rpm", "0", "1800", "3600", "--modes", "4", "--model", "rotor", "--json")
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
     assert doc["speeds_rpm"] == [0.0, 1800.0, 3600.0]
@@ -34,6 +34,11 @@ def test_modal_json_contract():
         f = [x["frequency_hz"] for x in ms]
         assert f == sorted(f)
     assert doc["modes"][0][0]["frequency_hz"] == pytest.approx(99.2, rel=1e-3)
+    # the default model of the built-in case is the improved one (pedestal support chains):
+    # its first mode is the coupled horizontal one, the full system's 85.5 Hz peak
+    # (tests/coupling/test_paper_claims.py); 0.5 %: the peak is damped, the mode is not
+    r = run("modal", "--speed-rpm", "0", "--modes", "2", "--json")
+    assert json.loads(r.stdout)["modes"][0][0]["frequency_hz"] == pytest.approx(85.5, rel=5e-3)
 
 
 def test_campbell_json_and_plot(tmp_path):
@@ -45,7 +50,7 @@ def test_campbell_json_and_plot(tmp_path):
 
 
 def test_frf_json_csv(tmp_path):
-    r = run("frf", "--out", "impeller.y", "--in", "impeller.y", "--to-hz", "300", "--lines", "300",
+    r = run("frf", "--out", "impeller.y", "--in", "impeller.y", "--to-hz", "300", "--lines", "300", "--model", "rotor",
             "--csv", str(tmp_path / "h.csv"), "--json")
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
@@ -59,11 +64,17 @@ def test_frf_json_csv(tmp_path):
 
 
 def test_unbalance_json():
-    r = run("unbalance", "--to-rpm", "6000", "--speeds", "200", "--at", "impeller", "--json")
+    r = run("unbalance", "--to-rpm", "6000", "--speeds", "200", "--at", "impeller", "--model", "rotor", "--json")
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
     s = doc["stations"]["impeller"]
+    # isotropic rotor on rigid ground: circular forward orbits
     assert len(s["y_amplitude_m"]) == 200 and set(s["whirl"]) == {"forward"}
+    np.testing.assert_allclose(s["semi_minor_m"], s["semi_major_m"], rtol=1e-6)
+    # on the asymmetric support (default model) the orbits are ellipses
+    r = run("unbalance", "--to-rpm", "6000", "--speeds", "50", "--at", "impeller", "--json")
+    s = json.loads(r.stdout)["stations"]["impeller"]
+    assert np.min(np.array(s["semi_minor_m"]) / np.array(s["semi_major_m"])) < 0.9
 
 
 def test_bad_input_exit_code_2_no_traceback(tmp_path):

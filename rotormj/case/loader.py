@@ -36,9 +36,24 @@ def reference_case_text() -> str:
     return resources.files("rotormj.case").joinpath("data", REFERENCE_CASE).read_text()
 
 
+def reference_rotor_case_text() -> str:
+    """The built-in case without its ``[support]``: the rotor on rigid ground."""
+    text = reference_case_text()
+    i = text.find("\n[support]")
+    # the data file keeps [support] last, after its comment block
+    j = text.rfind("\n\n", 0, i)
+    return text[: j + 1] if i >= 0 else text
+
+
 def load_reference_case() -> Case:
-    """The built-in reference pump (../shared/reference/README.md), bearings on rigid ground."""
+    """The built-in reference pump (../shared/reference/README.md) on its default support,
+    the built-in pedestal model."""
     return loads_case(reference_case_text(), source_path=f"<built-in {REFERENCE_CASE}>")
+
+
+def load_reference_rotor_case() -> Case:
+    """The built-in reference pump rotor on rigid ground (no ``[support]``)."""
+    return loads_case(reference_rotor_case_text(), source_path=f"<built-in {REFERENCE_CASE}, rigid supports>")
 
 
 def load_case(path: str | Path | None = None) -> Case:
@@ -313,7 +328,11 @@ _SOURCES = ("chains", "modal", "frf", "pedestal")
 
 def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> SupportSpec:
     p = "support"
-    _check_keys(t, p, ("source", "chains", "file", "modal", "pedestal", "combine", "n_dof"), required=("source",))
+    _check_keys(t, p, ("source", "chains", "file", "modal", "pedestal", "combine", "n_dof", "drop_unrealizable"),
+                required=("source",))
+    drop = t.get("drop_unrealizable", False)
+    if not isinstance(drop, bool):
+        raise CaseError(f"{p}.drop_unrealizable", f"expected true or false, got {drop!r}")
     src = _str(t, "source", p, required=True)
     if src not in _SOURCES:
         close = difflib.get_close_matches(src, _SOURCES, n=1)
@@ -378,10 +397,11 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
                 raise CaseError(f"{p}.modal.residual_flexibility_m_per_n", f"expected a {len(dofs)}x{len(dofs)} matrix")
         modal = {"frequency_hz": freqs, "damping_ratio": zeta, "shapes": np.array(shapes, float), "dofs": tuple(dofs),
                  "residual_flexibility_m_per_n": None if resid is None else np.array(resid, float)}
-        return SupportSpec(src, modal=modal, combine=combine, n_dof=n_dof)
+        return SupportSpec(src, modal=modal, combine=combine, n_dof=n_dof, drop_unrealizable=drop)
     elif src == "pedestal":
         pt = t.get("pedestal", {})
         if not isinstance(pt, dict):
             raise CaseError(f"{p}.pedestal", "expected a table of pedestal parameters")
-        return SupportSpec(src, pedestal=dict(pt), combine=combine, n_dof=n_dof)
-    return SupportSpec(src, chains=tuple(chains), frf_file=frf_file, combine=combine, n_dof=n_dof)
+        return SupportSpec(src, pedestal=dict(pt), combine=combine, n_dof=n_dof, drop_unrealizable=drop)
+    return SupportSpec(src, chains=tuple(chains), frf_file=frf_file, combine=combine, n_dof=n_dof,
+                       drop_unrealizable=drop)

@@ -164,6 +164,7 @@ class SupportSpec:
     pedestal: dict = field(default_factory=dict)
     combine: str = "coupled"  # how chains are fitted from a full support: "coupled" (eq. 12, m=1) or "driving"
     n_dof: int | None = None
+    drop_unrealizable: bool = False  # drop (and report) modes no chain can represent instead of failing
 
 
 @dataclass(frozen=True)

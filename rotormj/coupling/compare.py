@@ -93,9 +93,15 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
         a, b = ui.at(station)[k], uc.at(station)[k]
         pa = resonance_peaks(speeds * 30 / np.pi, a)
         pb = resonance_peaks(speeds * 30 / np.pi, b)
+        rpm = speeds * 30 / np.pi
+        off = np.ones(rpm.size, dtype=bool)
+        for p in pa + pb:  # away from resonances (+/- 5 %), where damping decides the amplitude
+            off &= np.abs(rpm / p["frequency_hz"] - 1) > 0.05
+        rel = np.abs(a - b) / np.abs(b)
         ub[d] = {"improved_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pa],
                  "coupled_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pb],
-                 "max_rel_difference": float(np.max(np.abs(a - b)) / np.max(np.abs(b)))}
+                 "max_rel_difference": float(np.max(np.abs(a - b)) / np.max(np.abs(b))),
+                 "off_resonance_max_rel_difference": float(np.max(rel[off])) if np.any(off) else None}
     out["unbalance"] = ub
     step(4)
 

@@ -450,11 +450,13 @@ def model_info(model: mujoco.MjModel) -> dict:
 
 
 def write_reference_models(directory=None) -> list[Path]:
-    """Regenerate the checked-in models ``mjcf/reference_pump.xml`` (grounded bearings) and
-    ``mjcf/reference_pump_table4.xml`` (Table 4 chains), default settings."""
-    from rotormj.case.loader import load_reference_case
+    """Regenerate the checked-in models, default settings: ``mjcf/reference_pump.xml`` (the
+    built-in case: the chains of the pedestal support), ``mjcf/reference_pump_rigid.xml``
+    (grounded bearings) and ``mjcf/reference_pump_table4.xml`` (Table 4 chains)."""
+    from rotormj.case.loader import load_reference_case, load_reference_rotor_case
     from rotormj.sim.cases import table4_case
 
     d = Path(directory) if directory else Path(__file__).resolve().parents[2] / "mjcf"
     return [write_mjcf(load_reference_case(), d / "reference_pump.xml"),
+            write_mjcf(load_reference_rotor_case(), d / "reference_pump_rigid.xml"),
             write_mjcf(table4_case(), d / "reference_pump_table4.xml")]

@@ -3,7 +3,7 @@ paper's Table 4 chains (../shared/reference/README.md, masses in t -> kg, N/mm -
 
 from __future__ import annotations
 
-from rotormj.case.loader import loads_case, reference_case_text
+from rotormj.case.loader import loads_case, reference_rotor_case_text
 from rotormj.case.schema import Case
 
 TABLE4_Y = {"mass_kg": [36.0, 311.0, 793.0, 868.0, 3650.0, 16760.0],
@@ -20,7 +20,7 @@ def table4_text(chain_beta_s: float = 0.0, extra: str = "", bearing_c_n_s_per_m:
     dashpots c_yy = c_zz in both bearings (the vertical rotor mode hardly moves the stiff z
     chains, so only bearing dashpots damp it).
     """
-    base = reference_case_text()
+    base = reference_rotor_case_text()
     if bearing_c_n_s_per_m:
         c = f"{bearing_c_n_s_per_m!r}"
         for k in ("2.76e8", "5.03e8"):

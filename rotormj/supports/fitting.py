@@ -31,17 +31,103 @@ class SupportFit:
 def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", n_dof: int | None = None,
                        drop_unrealizable: bool = False) -> SupportFit:
     """Fit one chain per bearing and direction to the support FRF (eq. 12 with m = 1 or 0)."""
-    from rotormj.supports.chains import chain_receptance
-    from rotormj.supports.polefit import fit_chain
+    from rotormj.errors import FitError
+    from rotormj.supports.chains import chain_receptance, fit_chain
 
     chains, errs, dropped, data = {}, {}, [], {}
     for d in ("y", "z"):
         for lab, h in combined_frf(frf, bearings, d, combine).items():
-            r = fit_chain(frf.freq_hz, h, n_dof=n_dof, drop_unrealizable=drop_unrealizable, label=lab)
+            try:
+                r = fit_chain((np.array(frf.freq_hz), h), n_dof=n_dof, drop_unrealizable=drop_unrealizable)
+            except FitError as e:
+                raise FitError(f"{lab} ({combine} FRF): {e}") from None
             chains[lab] = r.chain
-            errs[lab] = r.fit_error_db
+            errs[lab] = dict(r.fit_error_db)
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
             data[lab] = (np.array(frf.freq_hz), h, chain_receptance(r.chain, frf.freq_hz))
+    return SupportFit(chains, errs, dropped, data)
+
+
+# Modes of a structural support model kept in its chains: those up to this multiple of the
+# 0-300 Hz band of interest; the rest enter through one residual-compliance DOF (the paper's
+# "one DOF more than the resonances of interest").
+MODAL_BAND_HZ = 500.0
+# A mode whose residue at a DOF is below this fraction of the largest is not seen there
+# (e.g. the vertical modes in a horizontal FRF of a structure symmetric about x-z).
+UNSEEN = 1e-6
+
+
+def structure_chains(structure, bearings: list[str], combine: str = "coupled", band_hz: float = MODAL_BAND_HZ,
+                     drop_unrealizable: bool = True) -> SupportFit:
+    """Chains of a support that has a structural model, from its exact modes.
+
+    The poles and residues of the combined FRF (eq. 12) are known exactly from the model's
+    mass-normalised modes, r_j = phi_bj (phi_bj + sum_o phi_oj) (coupled) or phi_bj^2
+    (driving), so no identification is needed; the synthesis (Lanczos) is the same as for
+    measured data.  Modes above ``band_hz`` are lumped into one extra DOF carrying their
+    static (residual) compliance; negative residues (anti-phase modes of the bearings,
+    which eq. 12 with m = 1 cannot represent) are dropped and reported.  Dampers c_i >= 0
+    are fitted to the modal damping of the kept modes.
+    """
+    from rotormj.errors import FitError
+    from rotormj.supports.chains import _fit_dampers, chain_receptance, synthesize_chain
+    from rotormj.supports.structure import structure_modes
+
+    fr, phi = structure_modes(structure)
+    w = 2 * np.pi * fr
+    # modal damping ratio of each mode from the model's C (classical: diagonal in modal space)
+    zeta = np.diag(phi.T @ structure.C @ phi) / (2 * w)
+    freq = np.linspace(band_hz / 1000, band_hz, 1000)
+    chains, errs, dropped, data = {}, {}, [], {}
+    for d in ("y", "z"):
+        for b in bearings:
+            lab = f"{b}.{d}"
+            pb = phi[structure.index([lab])[0]]
+            if combine == "coupled":
+                po = sum(phi[structure.index([f"{o}.{d}"])[0]] for o in bearings if o != b)
+                r = pb * (pb + po)
+            else:
+                r = pb**2
+            seen = np.abs(r) > UNSEEN * np.max(np.abs(r))
+            band = seen & (fr <= band_hz)
+            neg = band & (r < 0)
+            for j in np.flatnonzero(neg):
+                m = {"dof": lab, "frequency_hz": float(fr[j]), "residue_per_kg": float(r[j]),
+                     "reason": "negative residue: the bearings move in anti-phase in this mode, which the "
+                               f"{combine} FRF (eq. 12) cannot carry as a chain"}
+                if not drop_unrealizable:
+                    raise FitError(f"{lab}: mode at {fr[j]:.2f} Hz has a negative residue ({r[j]:.3g} 1/kg): {m['reason']}")
+                dropped.append(m)
+            keep = band & ~neg
+            high = seen & (fr > band_hz)
+            resid = float(np.sum(r[high] / w[high] ** 2))
+            f_k, r_k, z_k = list(fr[keep]), list(r[keep]), list(zeta[keep])
+            if resid > 0:
+                we = 2 * np.pi * 2 * band_hz  # the residual DOF: stiff, above the band
+                f_k.append(we / (2 * np.pi))
+                r_k.append(resid * we**2)
+                # its damping is immaterial far above the band; the band's typical value keeps
+                # the damper fit (relative error per mode) from forcing every damper to zero
+                z_k.append(float(np.median(zeta[keep])) if np.any(keep) else 0.0)
+            elif resid < 0:
+                dropped.append({"dof": lab, "frequency_hz": float("nan"), "residue_per_kg": resid,
+                                "reason": "negative residual compliance of the modes above the band: not representable"})
+            order = np.argsort(f_k)
+            f_k, r_k, z_k = np.array(f_k)[order], np.array(r_k)[order], np.array(z_k)[order]
+            ch = synthesize_chain(f_k, r_k)
+            wk = 2 * np.pi * f_k
+            target = np.sum(r_k[None] / (wk[None] ** 2 - (2 * np.pi * freq[:, None]) ** 2
+                                         + 2j * z_k[None] * wk[None] * 2 * np.pi * freq[:, None]), axis=1)
+            ch = ch.with_damping(_fit_dampers(ch, wk, z_k, freq, target))
+            chains[lab] = ch
+            h_true = np.sum(r[None] / (w[None] ** 2 - (2 * np.pi * freq[:, None]) ** 2
+                                       + 2j * zeta[None] * w[None] * 2 * np.pi * freq[:, None]), axis=1)
+            h_fit = chain_receptance(ch, freq)
+            e = 20 * np.log10(np.abs(h_fit) / np.abs(h_true))
+            in300 = freq <= 300.0
+            errs[lab] = {"max": float(np.max(np.abs(e[in300]))), "rms": float(np.sqrt(np.mean(e[in300] ** 2))),
+                         "band_hz": 300.0}
+            data[lab] = (freq, h_true, h_fit)
     return SupportFit(chains, errs, dropped, data)
 
 
@@ -55,9 +141,19 @@ def support_chains(case: Case, **kw) -> dict[str, Chain]:
 
 
 def fit_case_support(case: Case, n_dof: int | None = None, combine: str | None = None,
-                     drop_unrealizable: bool = False) -> SupportFit:
-    """Fit chains to the case's support FRF over :data:`FIT_BAND_HZ`."""
+                     drop_unrealizable: bool | None = None) -> SupportFit:
+    """Chains of the case's support: exact from its modes when it has a structural model,
+    else fitted to its FRF over :data:`FIT_BAND_HZ`.  ``drop_unrealizable`` defaults to the
+    case's ``[support] drop_unrealizable``."""
     spec = case.support
+    if drop_unrealizable is None:
+        drop_unrealizable = spec.drop_unrealizable
+    comb = combine or spec.combine
+    from rotormj.supports.sources import support_structure
+
+    structure = support_structure(case)
+    if structure is not None and n_dof is None and spec.n_dof is None:
+        return structure_chains(structure, [b.name for b in case.bearings], comb, drop_unrealizable=drop_unrealizable)
     freq = np.linspace(*FIT_BAND_HZ, FIT_LINES)
     if spec.source == "frf":
         from rotormj.frf.io import read_frf

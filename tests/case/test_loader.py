@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rotormj.case.loader import load_case, load_reference_case, loads_case, reference_case_text
+from rotormj.case.loader import load_case, load_reference_case, loads_case, reference_case_text, reference_rotor_case_text
 from rotormj.case.writer import case_to_toml
 from rotormj.errors import CaseError
 from tests.conftest import table4_case_text
@@ -24,6 +24,7 @@ def test_reference_case_matches_shared_readme():
     assert (d.mass_kg, d.polar_inertia_kg_m2, d.diametral_inertia_kg_m2, d.position_m) == (53.9, 0.968, 0.750, 0.85)
     assert c.materials["steel"].youngs_modulus_pa == 1.92e11
     assert c.unbalances[0].magnitude_kg_m == 7.1e-4
+    assert c.support.source == "pedestal" and c.support.combine == "coupled"  # issue 3: the default support
 
 
 def _bad(old: str, new: str) -> str:
@@ -61,7 +62,7 @@ def test_missing_required_and_bad_toml(tmp_path):
 
 
 def test_support_errors():
-    base = reference_case_text()
+    base = reference_rotor_case_text()
     with pytest.raises(CaseError, match=r"support\.source: expected one of chains, modal, frf, pedestal, got 'chain'; did you mean 'chains'\?"):
         loads_case(base + '[support]\nsource = "chain"\n')
     t = table4_case_text()
@@ -77,7 +78,7 @@ def test_support_errors():
 
 
 def test_round_trip_reference_and_table4():
-    for text in (reference_case_text(), table4_case_text(beta_s=1e-5)):
+    for text in (reference_case_text(), reference_rotor_case_text(), table4_case_text(beta_s=1e-5)):
         c = loads_case(text)
         assert loads_case(case_to_toml(c)) == c
 

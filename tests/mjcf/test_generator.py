@@ -6,13 +6,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotormj.case.loader import load_reference_case
+from rotormj.case.loader import load_reference_case as load_pedestal_case
+from rotormj.case.loader import load_reference_rotor_case as load_reference_case  # grounded bearings
 from rotormj.mjcf.generator import (build_spec, flexibility_integral, segment_boundaries, segment_inertia, to_xml,
                                     write_mjcf)
 from rotormj.sim.cases import table4_case
 
 ROOT = Path(__file__).resolve().parents[2]
-CHECKED_IN = {"reference_pump.xml": load_reference_case, "reference_pump_table4.xml": table4_case}
+CHECKED_IN = {"reference_pump.xml": load_pedestal_case, "reference_pump_rigid.xml": load_reference_case,
+              "reference_pump_table4.xml": table4_case}
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from rotormj.analysis.modal import modal_analysis
-from rotormj.case.loader import load_reference_case
+from rotormj.case.loader import load_reference_rotor_case as load_reference_case  # grounded bearings
 from rotormj.mjcf.generator import build_spec
 from rotormj.sim.cases import table4_case
 from rotormj.sim.linearize import RK4_LIMIT, linearize, stable_timestep

@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotormj.case.loader import load_reference_case
+from rotormj.case.loader import load_reference_rotor_case as load_reference_case  # grounded bearings
 from rotormj.errors import SimulationError
 from rotormj.mjcf.generator import build_spec
 from rotormj.record import read_log

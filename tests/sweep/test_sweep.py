@@ -8,7 +8,7 @@ import pytest
 import scipy.linalg as sl
 
 from rotormj.analysis.campbell import synchronous_roots
-from rotormj.case.loader import case_from_dict, reference_case_text
+from rotormj.case.loader import case_from_dict, reference_case_text, reference_rotor_case_text
 from rotormj.rotor.assembly import rotor_system
 from rotormj.sweep import loads_study, run_study
 from rotormj.sweep.results import read_table
@@ -88,21 +88,24 @@ def test_bearing_stiffness_sweep_reproduces_the_critical_speed_map(tmp_path):
       bearings are 500x softer than the shaft, whose flexibility lowers it by ~0.3 %);
     - stiff: the lowest criticals -> those of the shaft pinned at the bearings (0.2 %: at
       1e10 N/m the bearings are 200x stiffer than the shaft, 0.12 % measured)."""
+    # the map is of the rotor on its bearings (grounded), not on the built-in pedestal support
+    (tmp_path / "rotor.toml").write_text(reference_rotor_case_text())
     study = loads_study("""
 [study]
 name = "critical speed map"
+case = "rotor.toml"
 [vary]
 "bearing[*].k_yy_n_per_m" = {logrange = [1e5, 1e10, 6], with = ["bearing[*].k_zz_n_per_m"]}
 [run]
 analyses = ["campbell"]
 to_rpm = 30000
 criticals = 3
-""")
-    r = run_study(study, tmp_path, workers=1)
+""", base_dir=tmp_path)
+    r = run_study(study, tmp_path / "out", workers=1)
     rows = read_table(r.table_path)
     assert len(rows) == 6 and all(x["status"] == "ok" for x in rows)
-    assert (tmp_path / "critical_speed_map.png").stat().st_size > 10_000
-    base = tomllib.loads(reference_case_text())
+    assert (tmp_path / "out" / "critical_speed_map.png").stat().st_size > 10_000
+    base = tomllib.loads(reference_rotor_case_text())
     ks = np.geomspace(1e5, 1e10, 6)
     for k, row in zip(ks, rows):
         assert float(row["bearing[*].k_yy_n_per_m"]) == pytest.approx(k, rel=1e-12)
@@ -112,7 +115,7 @@ criticals = 3
         got = [float(row[f"crit{i + 1}_rpm"]) for i in range(3) if row[f"crit{i + 1}_rpm"]]
         np.testing.assert_allclose(got, direct[:3], rtol=1e-9)
     # soft limit: total mass from the geometry (shaft sections + disk)
-    case = case_from_dict(tomllib.loads(reference_case_text()))
+    case = case_from_dict(tomllib.loads(reference_rotor_case_text()))
     m_total = sum(s.material.density_kg_m3 * s.area_m2 * s.length_m for s in case.shaft) + sum(d.mass_kg for d in case.disks)
     bounce_rpm = np.sqrt(2 * 1e5 / m_total) / RPM
     assert float(rows[0]["crit1_rpm"]) == pytest.approx(bounce_rpm, rel=5e-3)

@@ -1,0 +1,28 @@
+"""`rotormj demo --quick` end to end: every stage runs and every check between stages holds."""
+
+import json
+
+from click.testing import CliRunner
+
+from rotormj.cli import cli
+
+
+def test_demo_quick(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the demo writes mjcf/ beside the logs
+    r = CliRunner().invoke(cli, ["demo", "--out", "logs/demo", "--quick", "--json"], catch_exceptions=False)
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    checks = {c["name"]: c for c in doc["checks"]}
+    # each check compares two independent paths (coupling vs direct assembly, chains vs
+    # coupling, MuJoCo vs coupled FRFs); all must hold
+    assert len(checks) >= 8
+    failed = [c for c in checks.values() if not c["ok"]]
+    assert not failed, failed
+    assert any(n.startswith("simulated vs predicted 1x") for n in checks)
+    out = tmp_path / "logs" / "demo"
+    report = (out / "report.md").read_text()
+    for png in doc["plots"].values():
+        assert (out / png).stat().st_size > 5_000, png
+        assert png in report
+    assert (tmp_path / "mjcf").is_dir() and any((tmp_path / "mjcf").glob("*.xml"))
+    assert doc["stages"]["runup"]["status"] == "completed"
