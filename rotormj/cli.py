@@ -307,6 +307,76 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
             click.echo(f"{s}.{d}: {txt}")
 
 
+# --------------------------------------------------------------------------- fit-support
+@cli.command("fit-support")
+@case_argument
+@click.option("--frf", "frf_file", type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file (CSV, UFF58, npz) at <bearing>.<y|z>; default: the case's [support].")
+@click.option("--dof", "n_dof", type=click.IntRange(1), help="Chain size (default: one DOF per identified mode, "
+              "plus one for the out-of-band residual).")
+@click.option("--combine", type=click.Choice(["coupled", "driving"]), help="Eq. 12: coupled = H_driving + H_transfer "
+              "(m = 1, default from the case), driving = H_driving (m = 0).")
+@click.option("--drop-unrealizable", is_flag=True, default=None,
+              help="Drop (and report) modes no chain can represent instead of failing.")
+@click.option("--plot", type=click.Path(dir_okay=False), help="Support vs chain FRFs (the paper's Figure 3).")
+@click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
+              help='Write the case with [support] source = "chains" holding the fitted chains.')
+@json_option
+def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
+    """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
+    from rotormj.supports.fitting import fit_case_support, fit_support_chains
+
+    c = _load(case)
+    if frf_file:
+        from rotormj.frf.io import read_frf
+
+        data = read_frf(frf_file)
+        data = data.select(None, None)
+        keep = data.freq_hz > 0
+        from rotormj.frf.core import FRF
+
+        data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
+        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", n_dof, bool(drop_unrealizable))
+    else:
+        if c.support is None:
+            _err("fit-support: the case has no [support]; give --frf FILE")
+        if c.support.source == "chains":
+            _err('fit-support: the case\'s support is already chains (source = "chains")')
+        fit = fit_case_support(c, n_dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable)
+    doc = {"case": c.name,
+           "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
+                            "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
+           "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
+    if plot:
+        from rotormj.plots import plot_frfs
+
+        curves = []
+        for lab, (f, h, hf) in fit.data.items():
+            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
+        plot_frfs(curves, plot, f"{c.name}: support FRF (eq. 12) vs equivalent chains")
+        doc["plot"] = str(plot)
+    if write_to:
+        from dataclasses import replace
+
+        from rotormj.case.schema import ChainSpec, SupportSpec
+        from rotormj.case.writer import write_case
+
+        specs = tuple(ChainSpec(lab, ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m) for lab, ch in fit.chains.items())
+        write_case(replace(c, support=SupportSpec("chains", chains=specs)), write_to)
+        doc["case_file"] = str(write_to)
+    if as_json:
+        _emit(doc)
+        return
+    for lab, ch in fit.chains.items():
+        e = fit.fit_error_db.get(lab, {})
+        click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
+                   f"fit error max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB")
+    for m in fit.dropped_modes:
+        click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+    if write_to:
+        click.echo(f"case with the chains: {write_to}")
+
+
 # --------------------------------------------------------------------------- couple / compare
 @cli.command()
 @case_argument

@@ -93,8 +93,8 @@ def structure_chains(structure, bearings: list[str], combine: str = "coupled", b
             neg = band & (r < 0)
             for j in np.flatnonzero(neg):
                 m = {"dof": lab, "frequency_hz": float(fr[j]), "residue_per_kg": float(r[j]),
-                     "reason": "negative residue: the bearings move in anti-phase in this mode, which the "
-                               f"{combine} FRF (eq. 12) cannot carry as a chain"}
+                     "reason": f"negative residue in the {combine} FRF (eq. 12): the bearings move against each "
+                               "other in this mode, which no chain can carry"}
                 if not drop_unrealizable:
                     raise FitError(f"{lab}: mode at {fr[j]:.2f} Hz has a negative residue ({r[j]:.3g} 1/kg): {m['reason']}")
                 dropped.append(m)
