@@ -233,7 +233,7 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
 
     # 7. review ------------------------------------------------------------------------------------
     prog("7 review", 0, 1)
-    _review_stage(res, log, out_dir, case, first_two, quick, (from_rpm, to_rpm))
+    _review_stage(res, log, out_dir, run_case, chains, first_two, (from_rpm, to_rpm), mesh)
     prog("7 review", 1, 1)
     lap("review")
 
@@ -265,43 +265,73 @@ def runup_case(case):
     return loads_case(case_to_toml(replace(case, bearings=bearings))), c
 
 
-def _review_stage(res: DemoResult, log: Path, out_dir: Path, case, criticals_rpm, quick, run_rpm):
+def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, criticals_rpm, run_rpm, mesh):
+    """Review the log, then compare its order-tracked 1x with two predictions:
+
+    - the FE improved model without shear, with the same chains and dampers: the physics the
+      MuJoCo hinge chain carries, so the difference is the simulation's own error (the
+      check);
+    - impedance coupling of the Timoshenko rotor with the support FRFs (the review's
+      ``--predict``): the difference adds what the simulated model neglects, shear above all
+      (reported beside the check).
+    """
+    from rotormj.analysis.unbalance import unbalance_response
+    from rotormj.coupling.improved import improved_system
+    from rotormj.coupling.paths import resonance_peaks
     from rotormj.review import review_log
 
     lo, hi = 1.05 * run_rpm[0] + 50, 0.98 * run_rpm[1]  # inside the tracked speeds (windows of revolutions)
-    wanted = [case.rated_speed_rpm or 1800.0] + list(criticals_rpm[:1])
+    wanted = [run_case.rated_speed_rpm or 1800.0] + list(criticals_rpm[:1])
     orbit = tuple(dict.fromkeys(round(x) for x in wanted if lo <= x <= hi)) or (round(0.5 * (lo + hi)),)
     rv = review_log(log, plot_dir=out_dir / "review", orbit_rpm=orbit, predict=True)
     d = rv.to_dict()
-    station = case.disks[0].name if case.disks else case.unbalances[0].name
+    station = run_case.disks[0].name if run_case.disks else run_case.unbalances[0].name
     res.stages["review"] = {"summary": d["summary"], "criticals": d["criticals"]["peaks"],
                             "plots": {k: str(Path(v).relative_to(out_dir)) for k, v in d["plots"].items()}}
     for k, v in d["plots"].items():
         if any(key in k for key in (station, "spectrogram", "orbit")):
             res.plots[f"review_{k}"] = str(Path(v).relative_to(out_dir))
     pred = (d.get("prediction") or {}).get("stations", {}).get(station, {})
-    crit = [c for c in criticals_rpm]
-    for direction, p in pred.items():
-        rpm = np.array(d["prediction"]["speed_rpm"], dtype=float)
-        diff = np.array(p["difference_pct"], dtype=float)
-        # a ramp is not a steady state: near a resonance the response lags and the peak is
-        # lower (sweep effect, physical); compare away from the criticals (+/- 10 %)
-        # and skip the first 10 % of the run, where the start transient (unbalance switched on
-        # at speed) has not died out
-        off = rpm > run_rpm[0] + 0.1 * (run_rpm[1] - run_rpm[0])
-        for c in crit:
-            off &= np.abs(rpm / c - 1) > 0.10
+    if not pred:
+        return
+    rpm = np.array(d["prediction"]["speed_rpm"], dtype=float)
+    noshear = improved_system(run_case, chains=chains, shear=False, **mesh)
+    fine = np.linspace(rpm.min(), rpm.max(), 2000)
+    u_pts = unbalance_response(noshear, run_case.unbalances, rpm * RPM, [station])
+    u_fine = unbalance_response(noshear, run_case.unbalances, fine * RPM, [station])
+    # a ramp is not a steady state: near a resonance the response lags and the peak is lower
+    # (sweep effect, physical): compare away from the criticals (+/- 10 %), and skip the first
+    # 10 % of the run, where the start transient (unbalance switched on at speed) decays
+    off = rpm > run_rpm[0] + 0.1 * (run_rpm[1] - run_rpm[0])
+    for c in criticals_rpm:
+        off &= np.abs(rpm / c - 1) > 0.10
+    res.stages["review"]["prediction"] = {}
+    for k, direction in enumerate(("y", "z")):
+        if direction not in pred:
+            continue
+        p = pred[direction]
+        meas = np.array(p["measured_amplitude_m"], dtype=float)
+        model = np.abs(u_pts.at(station)[k])
+        diff = 100 * (meas / model - 1)
         err = float(np.nanmax(np.abs(diff[off]))) if np.any(off) else float("nan")
-        res.checks.append(Check(f"simulated vs predicted 1x at {station}.{direction}, off resonance", err,
-                                5.0, "%",
-                                "MuJoCo run-up (fitted chains) order-tracked against impedance coupling with the support FRFs"))
-        amp_p, amp_m = np.array(p["amplitude_m"]), np.array(p["measured_amplitude_m"])
-        if amp_p.size and np.nanargmax(amp_p) not in (0, amp_p.size - 1):
-            shift = 100 * (rpm[np.nanargmax(amp_m)] / rpm[np.nanargmax(amp_p)] - 1)
-            res.checks.append(Check(f"simulated vs predicted peak speed at {station}.{direction}", abs(float(shift)),
-                                    2.0, "%", "the ramp delays the peak (sweep effect)"))
-    res.stages["review"]["prediction"] = {dr: {"max_abs_difference_pct": p["max_abs_difference_pct"],
-                                               "rms_difference_pct": p["rms_difference_pct"]} for dr, p in pred.items()}
+        res.checks.append(Check(f"simulated vs predicted 1x at {station}.{direction}, off resonance", err, 5.0, "%",
+                                "MuJoCo run-up order-tracked against the FE improved model without shear (same chains)"))
+        peaks = resonance_peaks(fine, np.abs(u_fine.at(station)[k]))
+        sim_peaks = [q for q in d["criticals"]["peaks"] if q["station"] == station and q["direction"] == direction]
+        shift = None
+        if peaks and sim_peaks:
+            big = max(peaks, key=lambda q: q["magnitude_m_per_n"])
+            sp = min(sim_peaks, key=lambda q: abs(q["speed_rpm"] - big["frequency_hz"]))
+            shift = 100 * (sp["speed_rpm"] / big["frequency_hz"] - 1)
+            res.checks.append(Check(f"simulated vs predicted peak speed at {station}.{direction}", abs(shift), 1.0, "%",
+                                    f"{sp['speed_rpm']:.0f} rpm simulated vs {big['frequency_hz']:.0f} rpm predicted "
+                                    "(the ramp delays the peak a little)"))
+        tim = np.array(p["difference_pct"], dtype=float)
+        res.stages["review"]["prediction"][direction] = {
+            "noshear_off_resonance_max_abs_difference_pct": err, "noshear_peak_speed_difference_pct": shift,
+            "timoshenko_coupled_off_resonance_max_abs_difference_pct": float(np.nanmax(np.abs(tim[off]))) if np.any(off) else None,
+            "timoshenko_coupled_max_abs_difference_pct": p["max_abs_difference_pct"],
+            "timoshenko_coupled_rms_difference_pct": p["rms_difference_pct"]}
 
 
 def _json_default(o):
@@ -352,8 +382,12 @@ def _report(case, res: DemoResult) -> str:
                  f"{fmt(c['amplification_factor'], '.2f')} | {fmt(c['separation_margin_pct'], '.1f')} | "
                  f"{fmt(c.get('required_margin_pct'), '.1f')} | {c['verdict']} |")
     for dr, p in rv.get("prediction", {}).items():
-        L.append(f"\nSimulated against predicted 1x ({dr}): max |difference| {p['max_abs_difference_pct']:.2f} %, "
-                 f"RMS {p['rms_difference_pct']:.2f} % (over the whole run, resonances included).")
+        t = p["timoshenko_coupled_off_resonance_max_abs_difference_pct"]
+        L.append(f"\nSimulated against predicted 1x ({dr}), off resonance: {p['noshear_off_resonance_max_abs_difference_pct']:.2f} % "
+                 "against the FE improved model without shear (the simulated physics); "
+                 + (f"{t:.1f} % against impedance coupling of the Timoshenko rotor" if t is not None else "")
+                 + " (the hinge chain carries no shear: its resonances sit 1-2 % higher, which moves the response "
+                 "near them).")
     L += [""] + [f"![{k}]({v})" for k, v in res.plots.items() if k.startswith("review_")] + [""]
     L += ["## Timings (s)", "", " ".join(f"{k} {v}" for k, v in res.timings_s.items()), ""]
     return "\n".join(L)
