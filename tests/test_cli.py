@@ -113,3 +113,36 @@ def test_mjcf_and_run_up(tmp_path):
     data = read_log(log)
     assert data.t_s[-1] == pytest.approx(0.1, rel=0.02)
     np.testing.assert_allclose(data["speed_rpm"][-1], 1300.0, rtol=1e-3)
+
+
+def test_review_cli(tmp_path):
+    from tests.conftest import table4_case_text
+
+    case = tmp_path / "t4.toml"
+    case.write_text(table4_case_text(beta_s=3e-4))
+    log = tmp_path / "r.mcap"
+    r = run("run-up", str(case), "--from-rpm", "2000", "--to-rpm", "2600", "--rate-rpm-per-s", "2000",
+            "--segments", "6", "-o", str(log), "--json")
+    assert r.exit_code == 0, r.output
+    out_case = tmp_path / "x.toml"
+    r = run("review", str(log), "--json", "--quiet", "--predict", "--plot-dir", str(tmp_path / "p"),
+            "--orbit-rpm", "2300", "--extract-case", str(out_case))
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    for key in ("summary", "orders", "criticals", "orbits", "spectrogram", "prediction", "plots"):
+        assert key in doc, key
+    assert doc["summary"]["speed_max_rpm"] == pytest.approx(2600, rel=0.01)
+    from rotormj.case.loader import load_case
+
+    assert load_case(out_case) == load_case(case)
+    for p in doc["plots"].values():
+        assert (tmp_path / "p" / p).exists() or __import__("pathlib").Path(p).exists()
+    # a log cut mid-file (as by SIGKILL) is rewritten as a valid, reviewable file
+    broken = tmp_path / "broken.mcap"
+    data = log.read_bytes()
+    broken.write_bytes(data[: int(len(data) * 0.7)])
+    fixed = tmp_path / "fixed.mcap"
+    r = run("review", "--recover", str(broken), "-o", str(fixed), "--json", "--quiet")
+    assert r.exit_code == 0, r.output
+    rec = json.loads(r.stdout)["recovered"]
+    assert 0 < rec["samples"] < json.loads(run("review", str(log), "--json", "--quiet").stdout)["summary"]["samples"]
