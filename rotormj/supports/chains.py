@@ -462,13 +462,18 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
         An FRF (driving point ``dof``; receptance, or converted to it) or arrays:
         ``freq_hz`` (nf,) Hz and complex ``h`` (nf,) m/N.
     n_dof : int, optional
-        Chain size. None: one DOF per identified mode. ``n_modes + 1`` (the paper's rule,
+        Chain size. None: one DOF per identified in-band mode, plus one when poles were
+        identified above the top line (see below). ``n_modes + 1`` (the paper's rule,
         one DOF more than the resonances): the extra DOF is an undamped mode placed above
         the band that stands for the residual compliance ``R_c``: its frequency is refitted
         (bounded to >= 1.2 x the highest line) together with the in-band modes, its residue
         ``R_c w_e^2`` starts from the fitted ``R_c``. Larger: the extra in-band modes are
         forced into the fit and checked like the others (typically "lost in noise").
-        Smaller than the identified modes: FitError.
+        Smaller than the identified modes: FitError. Poles identified above the top line
+        (modes just above the band, whose skirts a constant ``R_c`` cannot follow, and poles
+        standing for the modes far above) are not chain modes: with ``R_c`` they make one
+        extra DOF whose static compliance and ``w^2`` slope match theirs (exact to
+        ``O((w / w_j)^4)``), damped like them; it counts as the ``n_modes + 1``-th DOF.
     drop_unrealizable : bool
         Drop modes no chain can represent (negative residue; residue below the noise) and
         list them in ``dropped_modes``, instead of raising FitError.
@@ -496,17 +501,22 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
     if n_dof is not None:
         if n_dof < 1:
             raise FitError(f"fit_chain: n_dof must be >= 1, got {n_dof}")
-        if n_dof < pr.n_modes:
-            raise FitError(f"fit_chain: the band holds {pr.n_modes} resonances "
-                           f"({', '.join(f'{x:.1f}' for x in pr.natural_freq_hz)} Hz); "
+        fin = pr.natural_freq_hz[pr.natural_freq_hz <= f[-1]]
+        if n_dof < fin.size:
+            raise FitError(f"fit_chain: the band holds {fin.size} resonances "
+                           f"({', '.join(f'{x:.1f}' for x in fin)} Hz); "
                            f"n_dof = {n_dof} cannot represent them")
-        if n_dof > pr.n_modes + 1:
+        if n_dof > fin.size + 1:
             pr = fit_poles_residues(f, h, n_dof - 1, noise_level=noise_level)
 
     dropped = []
-    keep = np.ones(pr.n_modes, dtype=bool)
+    # Modes above the top line (the skirt of a mode just above the band, or poles standing
+    # for the modes far above) are not the chain's own: with R_c they are the out-of-band
+    # residual, lumped into one extra DOF below.
+    above = pr.natural_freq_hz > f[-1]
+    keep = ~above
     sig = pr.significance
-    for j in range(pr.n_modes):
+    for j in np.flatnonzero(~above):
         fj, rj = float(pr.natural_freq_hz[j]), float(pr.residues_per_kg[j])
         reason = None
         if rj <= 0:
@@ -521,8 +531,29 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
             keep[j] = False
             dropped.append({"frequency_hz": fj, "residue_per_kg": rj, "reason": reason})
     fk, zk, rk = pr.natural_freq_hz[keep], pr.damping_ratio[keep], pr.residues_per_kg[keep]
+    n_in = int(np.sum(~above))
     extra = False
-    if n_dof is not None and n_dof == pr.n_modes + 1 and not dropped:
+    if np.any(above):
+        # Out-of-band content: the modes above the band and R_c, as one undamped-like DOF
+        # whose static compliance S0 and w^2 slope S1 (the first two terms of the Taylor series
+        # of r / (w_j^2 - w^2)) are those of the lumped content: exact to O((w / w_j)^4).
+        ra, wa = pr.residues_per_kg[above], 2 * np.pi * pr.natural_freq_hz[above]
+        s0 = float(np.sum(ra / wa**2)) + pr.residual_compliance_m_per_n
+        s1 = float(np.sum(ra / wa**4))
+        w_min = 2 * np.pi * 1.05 * max(f[-1], float(np.max(fk)) if fk.size else 0.0)
+        if s0 > 0:
+            we = max(np.sqrt(s0 / s1), w_min) if s1 > 0 else 2 * w_min
+            fk, rk = np.append(fk, we / (2 * np.pi)), np.append(rk, s0 * we**2)
+            # its damping: that of the lumped modes (typical), so the damper fit has a target
+            zk = np.append(zk, float(np.median(pr.damping_ratio[above])))
+            extra = True
+        else:
+            reason = (f"negative static compliance of the content above the band ({s0:.3g} m/N): "
+                      "not representable")
+            if not drop_unrealizable:
+                raise FitError(f"above {f[-1]:.6g} Hz: {reason}")
+            dropped.append({"frequency_hz": float("nan"), "residue_per_kg": s0, "reason": reason})
+    elif n_dof is not None and n_dof == n_in + 1:
         rc = pr.residual_compliance_m_per_n
         if rc > 0:
             # Fit the extra undamped out-of-band mode with the in-band ones: a one-term model

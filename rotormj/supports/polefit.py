@@ -31,6 +31,8 @@ from rotormj.errors import FitError, FRFError
 
 #: Relative residual below which the data are taken as noise-free (float64 model error).
 NOISE_FLOOR = 1e-9
+#: RMS relative residual below which a fit is taken as exact (the data are a modal model).
+EXACT_FIT = 1e-4
 #: Largest damping ratio a fitted mode may take.
 ZETA_MAX = 0.5
 
@@ -287,6 +289,95 @@ def _coalesced(fit: PoleResidueFit) -> bool:
     return bool(np.any(sep < np.maximum(np.maximum(z[1:], z[:-1]), 1e-4)))
 
 
+def _vector_fit(w, h, wt, npairs, residual_mass, n_iter=12):
+    """Poles of a rational fit of ``h`` (vector fitting, Gustavsen & Semlyen 1999).
+
+    ``npairs`` complex-conjugate pole pairs, started on a line ``-b/100 + i b`` spread over
+    the band, are relocated ``n_iter`` times: the weighted linear least-squares fit of
+    ``sigma(s) h(s) ~ p(s)`` (both partial fractions on the current poles, ``sigma``
+    monic at infinity; ``p`` also has the residual terms ``d`` and ``e / s^2``) gives the
+    zeros of ``sigma``, which are the new poles (unstable ones reflected). Unlike peak
+    picking it resolves modes closer than their bandwidth and poles above the band.
+    Returns ``(wn, zeta)`` sorted by ``wn`` (rad/s); real poles are dropped.
+    """
+    ws = w[-1]
+    s = 1j * w / ws
+    b = np.linspace(max(w[0], 0.02 * ws) / ws, 1.2, npairs)
+    poles = -0.01 * b + 1j * b
+    nf = w.size
+    res_cols = [np.ones(nf)] + ([1.0 / s**2] if residual_mass else [])
+    R = np.array(res_cols).T.astype(complex)
+    for _ in range(n_iter):
+        if poles.size == 0:
+            break
+        d1 = 1.0 / (s[:, None] - poles[None])
+        d2 = 1.0 / (s[:, None] - np.conj(poles)[None])
+        P = np.empty((nf, 2 * poles.size), dtype=complex)
+        P[:, 0::2] = d1 + d2
+        P[:, 1::2] = 1j * (d1 - d2)
+        A = np.concatenate([P, R, -h[:, None] * P], axis=1) * wt[:, None]
+        Ar = np.concatenate([A.real, A.imag])
+        br = np.concatenate([(wt * h).real, (wt * h).imag])
+        sc = np.linalg.norm(Ar, axis=0)
+        sc[sc == 0] = 1.0
+        x = np.linalg.lstsq(Ar / sc, br, rcond=None)[0] / sc
+        ct = x[P.shape[1] + R.shape[1]:]
+        n = poles.size
+        Am = np.zeros((2 * n, 2 * n))
+        bm = np.zeros(2 * n)
+        for k, a in enumerate(poles):
+            Am[2 * k: 2 * k + 2, 2 * k: 2 * k + 2] = [[a.real, a.imag], [-a.imag, a.real]]
+            bm[2 * k] = 2.0
+        z = np.linalg.eigvals(Am - np.outer(bm, ct))
+        if not np.all(np.isfinite(z)):
+            break
+        z = np.where(z.real > 0, -np.conj(z), z)
+        poles = z[z.imag > 1e-12]
+    wn = np.abs(poles) * ws
+    zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
+    o = np.argsort(wn)
+    return wn[o], zeta[o]
+
+
+def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05):
+    """Poles that persist over three successive vector-fit orders (a stabilisation diagram).
+
+    A pole of order ``n`` is stable when orders ``n - 1`` and ``n - 2`` have one within
+    ``df_tol`` in frequency and ``dz_tol`` (relative, at least 0.002 absolute) in damping.
+    Physical modes are stable from the order that first resolves them; poles that only fit
+    noise or model error move from order to order. The latest estimate of each stable pole
+    (merged within ``df_tol``) is returned, ``(wn, zeta)`` sorted.
+    """
+    history = []
+    found: list[tuple[float, float]] = []
+
+    def near(a, za, b, zb):
+        return abs(a - b) <= df_tol * a and abs(za - zb) <= max(dz_tol * za, 0.002)
+
+    for n in range(1, n_max + 1):
+        wn, z = _vector_fit(w, h, wt, n, residual_mass)
+        history.append((wn, z))
+        if len(history) < 3:
+            continue
+        for a, za in zip(wn, z):
+            if not (0 < za < ZETA_MAX):
+                continue
+            if all(any(near(a, za, b, zb) for b, zb in zip(*history[-k])) for k in (2, 3)):
+                for i, (b, zb) in enumerate(found):
+                    if abs(a - b) <= df_tol * a:
+                        found[i] = (a, za)
+                        break
+                else:
+                    found.append((a, za))
+    found.sort()
+    return np.array([x[0] for x in found]), np.array([x[1] for x in found])
+
+
+def _bic(sse, n_modes, nf2):
+    """Bayesian information criterion of a fit with ``3 n_modes`` parameters."""
+    return nf2 * np.log(max(sse, 1e-300) / nf2) + 3 * n_modes * np.log(nf2)
+
+
 def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass: bool | None = None,
                        noise_level: float | None = None, max_modes: int = 40,
                        min_significance: float = 5.0) -> PoleResidueFit:
@@ -355,11 +446,11 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
         raise FitError(f"fit_poles_residues: n_modes must be >= 0, got {n_modes}")
     target = n_modes
 
-    def fit(wn_, z_, zlo=None, max_iter=100):
+    def fit(wn_, z_, zlo=None, max_iter=100, whi_=None):
         if wn_.size == 0:
             x, r, _ = prob.linear(np.zeros(0), np.zeros(0))
             return wn_, z_, x, float(r @ r)
-        return prob.fit(wn_, z_, wlo, whi, zlo, max_iter)
+        return prob.fit(wn_, z_, wlo, whi if whi_ is None else whi_, zlo, max_iter)
 
     def candidate_sites(wn_, z_, x):
         """Lines where the smoothed squared residual is largest, away from fitted poles."""
@@ -378,6 +469,40 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
             if len(sites) >= 3:
                 break
         return sites
+
+    def prune(wn, zeta, x, sse, whi_=None):
+        """Drop modes the data do not support (noise peaks), weakest first, refitting."""
+        result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
+        while target is None and result.n_modes:
+            sig = result.significance
+            j = int(np.argmin(sig))
+            if sig[j] >= min_significance:
+                break
+            keep = np.arange(result.n_modes) != j
+            wn2, z2 = 2 * np.pi * result.natural_freq_hz[keep], result.damping_ratio[keep]
+            wn, zeta, x, sse = fit(wn2, z2, whi_=whi_)
+            result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
+        return result, sse
+
+    vf_result, vf_sse = None, np.inf
+    if target is None and not undamped:
+        # First start: the stable poles of vector fits of increasing order. It resolves
+        # modes closer than their bandwidth (no peak of their own) and places poles above
+        # the band for the skirts of the modes there, which a constant R_c cannot follow
+        # (peak picks then grow spurious, heavily damped in-band modes instead). Poles up
+        # to 2 x the top line are kept (the rest is smooth in the band: R_c). When it fits
+        # to float64 model error it is the answer; else the peak-pick start below is tried
+        # too and the lower BIC wins.
+        whi_vf = 2.0 * w[-1]
+        n_max = int(min(max_modes, 2 * max(wn.size, 1) + 8))
+        wv, zv = _stable_poles(w, hh, prob.wt, residual_mass, n_max)
+        ok = (wv > wlo) & (wv < whi_vf)
+        if np.any(ok):
+            vf_result, vf_sse = prune(*fit(wv[ok], zv[ok], max_iter=20, whi_=whi_vf), whi_=whi_vf)
+            if vf_result.n_modes == 0:
+                vf_result, vf_sse = None, np.inf
+            elif vf_result.rms_relative_error < EXACT_FIT:
+                return vf_result
 
     if target is not None and wn.size > target:
         # Keep the strongest picks: prominence order is lost after sorting, so refit and
@@ -426,18 +551,9 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
                 break
         wn, zeta, x, sse = best
 
-    result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
-    if target is None:
-        # Prune modes the data do not support (noise peaks), weakest first, and refit.
-        while result.n_modes:
-            sig = result.significance
-            j = int(np.argmin(sig))
-            if sig[j] >= min_significance:
-                break
-            keep = np.arange(result.n_modes) != j
-            wn2, z2 = 2 * np.pi * result.natural_freq_hz[keep], result.damping_ratio[keep]
-            wn, zeta, x, sse = fit(wn2, z2)
-            result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
+    result, sse = prune(wn, zeta, x, sse)
+    if vf_result is not None and _bic(vf_sse, vf_result.n_modes, nf2) < _bic(sse, result.n_modes, nf2):
+        result = vf_result
     if result.n_modes == 0:
         raise FitError("fit_poles_residues: no resonance found in the band "
                        f"{f[0]:g}..{f[-1]:g} Hz")
