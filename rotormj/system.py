@@ -17,16 +17,11 @@ from types import MappingProxyType
 import numpy as np
 
 from rotormj.errors import DOFError, RotormjError
+from rotormj.arrays import readonly_float as _ro
 
 _X_LABEL = re.compile(r"^x=([-+0-9.eE]+)\.(y|z|ry|rz)$")
 # A label "x=0.85.y" resolves to a shaft node within this distance (m).
 X_LABEL_TOL_M = 1e-6
-
-
-def _ro(a, dtype=float) -> np.ndarray:
-    a = np.array(a, dtype=dtype, copy=True)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

@@ -18,12 +18,7 @@ from scipy.optimize import linear_sum_assignment
 from rotormj.analysis.modal import modal_analysis, modal_basis
 from rotormj.analysis.pencil import synchronous_pencil
 from rotormj.system import LinearSystem
-
-
-def _ro(a):
-    a = np.array(a)
-    a.setflags(write=False)
-    return a
+from rotormj.arrays import readonly as _ro
 
 
 @dataclass(frozen=True)

@@ -8,16 +8,11 @@ import numpy as np
 import scipy.linalg as sl
 
 from rotormj.system import LinearSystem
+from rotormj.arrays import readonly as _ro
 
 # A mode whose orbit at its largest node is flatter than this (|forward - backward| radius
 # over their sum) is called planar.
 PLANAR_TOL = 1e-3
-
-
-def _ro(a):
-    a = np.array(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

@@ -11,12 +11,7 @@ from rotormj.analysis.frf import receptance
 from rotormj.case.schema import Unbalance
 from rotormj.errors import RotormjError
 from rotormj.system import LinearSystem
-
-
-def _ro(a):
-    a = np.array(a)
-    a.setflags(write=False)
-    return a
+from rotormj.arrays import readonly as _ro
 
 
 def unbalance_forces(unbalances: Sequence[Unbalance]) -> tuple[list[str], np.ndarray]:

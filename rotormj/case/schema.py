@@ -11,12 +11,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rotormj.errors import CaseError
-
-
-def _ro(a) -> np.ndarray:
-    a = np.array(a, dtype=float, copy=True)
-    a.setflags(write=False)
-    return a
+from rotormj.arrays import readonly_float as _ro
 
 
 @dataclass(frozen=True)

@@ -8,12 +8,7 @@ from typing import Sequence
 import numpy as np
 
 from rotormj.errors import DOFError, FRFError
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, copy=True)
-    a.setflags(write=False)
-    return a
+from rotormj.arrays import readonly as _readonly
 
 
 @dataclass(frozen=True)

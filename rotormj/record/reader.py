@@ -33,6 +33,7 @@ from .schema import (
     layout_from_schema,
     message_class_from_schema,
 )
+from rotormj.arrays import readonly_float as _readonly
 
 __all__ = ["LogData", "Event", "LogEntry", "ChannelInfo", "read_log", "list_channels"]
 
@@ -100,12 +101,6 @@ class ChannelInfo:
     message_encoding: str
     message_count: int
     metadata: Mapping[str, str]
-
-
-def _readonly(a) -> np.ndarray:
-    a = np.array(a, dtype=np.float64, copy=True)
-    a.flags.writeable = False
-    return a
 
 
 @dataclass(frozen=True)

@@ -23,14 +23,9 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from rotormj.review.signals import ReviewError, RunSignals
+from rotormj.arrays import readonly_float as _ro
 
 SAMPLES_PER_PERIOD = 4  # at least, of the highest order fitted (2 is Nyquist)
-
-
-def _ro(a, dtype=np.float64):
-    a = np.array(a, dtype=dtype)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

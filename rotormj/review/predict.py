@@ -19,14 +19,9 @@ import numpy as np
 from rotormj.case.schema import Case
 from rotormj.review.orders import OrderTrack
 from rotormj.review.signals import RPM, ReviewError
+from rotormj.arrays import readonly_float as _ro
 
 MAX_PREDICT_SPEEDS = 400
-
-
-def _ro(a, dtype=np.float64):
-    a = np.array(a, dtype=dtype)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ import numpy as np
 
 from rotormj.errors import RotormjError
 from rotormj.record import LogData
+from rotormj.arrays import readonly_float as _ro
 
 RPM = np.pi / 30.0
 SPEED_FIELDS_RPM = ("speed_rpm",)
@@ -28,12 +29,6 @@ _NOT_STATIONS = ("speed_rpm", "speed_rad_s", "speed_target_rpm", "spin_angle_rad
 
 class ReviewError(RotormjError, ValueError):
     """A log that cannot be reviewed (names the missing channel or field)."""
-
-
-def _ro(a) -> np.ndarray:
-    a = np.array(a, dtype=np.float64)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

@@ -9,12 +9,7 @@ import numpy as np
 from rotormj.analysis.unbalance import orbit_ellipse
 from rotormj.review.orders import OrderTrack
 from rotormj.review.signals import ReviewError, RunSignals
-
-
-def _ro(a, dtype=np.float64):
-    a = np.array(a, dtype=dtype)
-    a.setflags(write=False)
-    return a
+from rotormj.arrays import readonly_float as _ro
 
 
 @dataclass(frozen=True)

@@ -21,17 +21,12 @@ import numpy as np
 import scipy.linalg as sl
 
 from rotormj.errors import RotormjError
+from rotormj.arrays import readonly as _ro
 
 # RK4's stability limit on the imaginary axis is |lambda h| = 2 sqrt(2) = 2.83 and on the
 # negative real axis 2.785; we use the smaller.
 RK4_LIMIT = 2.78
 DEFAULT_SAFETY = 0.8
-
-
-def _ro(a):
-    a = np.array(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

@@ -35,17 +35,12 @@ from rotormj.errors import SimulationError
 from rotormj.mjcf.generator import LEVER_M, build_spec, resolve_chains
 from rotormj.sim.linearize import DEFAULT_SAFETY, stable_timestep
 from rotormj.sim.profile import RPM, SpeedProfile
+from rotormj.arrays import readonly as _ro
 
 # Lateral displacement of a shaft station (m) beyond which the state is taken as diverged.
 DIVERGED_LIMIT = 0.05
 BLOCK_SAMPLES = 2000  # samples per recorder block / progress report
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
-
-
-def _ro(a):
-    a = np.array(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ import scipy.linalg
 
 from rotormj.errors import DOFError, RotormjError
 from rotormj.frf.core import FRF
+from rotormj.arrays import readonly_float as _readonly
 
 __all__ = ["StructureError", "StructureModel", "structure_modes", "structure_receptance"]
 
@@ -32,12 +33,6 @@ _CLASSICAL_RTOL = 1e-8
 
 class StructureError(RotormjError, ValueError):
     """A malformed structure model; the message names the offending matrix or label."""
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, dtype=float, copy=True)
-    a.setflags(write=False)
-    return a
 
 
 def _check_square_symmetric(name: str, a: np.ndarray, n: int | None) -> np.ndarray:
