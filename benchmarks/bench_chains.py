@@ -58,5 +58,44 @@ def main():
     print(f"  fit time / synthesis time: {dt / rows[6]:.0f}")
 
 
+def pedestal_frf_data():
+    """Chains of the pedestal from its combined FRFs as data (the FRF-only path) against the
+    exact modal path (structure_chains: poles and residues from the model's modes)."""
+    from rotormj.case.loader import load_reference_case
+    from rotormj.supports.fitting import fit_support_chains, structure_chains
+    from rotormj.supports.sources import support_frf, support_structure
+    from rotormj.supports.structure import structure_modes
+
+    case = load_reference_case()
+    st = support_structure(case)
+    fr, phi = structure_modes(st)
+    fq = np.linspace(1.0, 800.0, 2000)
+    data = support_frf(case, fq)
+    dt, fit = timed(lambda: fit_support_chains(data, ["ib", "ob"], drop_unrealizable=True), 1)
+    dt_exact, ex = timed(lambda: structure_chains(st, ["ib", "ob"]), 1)
+    print(f"pedestal FRF data (1-800 Hz, 2000 lines, 2 % damping, noise-free): fit {dt:.2f} s, "
+          f"exact modal path {dt_exact:.3f} s (ratio {dt / dt_exact:.0f})")
+    for lab in ("ib.y", "ob.y", "ib.z", "ob.z"):
+        b, d = lab.split(".")
+        o = "ob" if b == "ib" else "ib"
+        pb, po = phi[st.index([lab])[0]], phi[st.index([f"{o}.{d}"])[0]]
+        r = pb * (pb + po)
+        from rotormj.supports.chains import fit_chain
+        pr = fit_chain((fq, data.values(lab, lab) + data.values(lab, f"{o}.{d}")), drop_unrealizable=True).poles
+        worst_f = worst_r = 0.0
+        for k, fk in enumerate(pr.natural_freq_hz):
+            if fk > fq[-1]:
+                continue
+            j = int(np.argmin(np.abs(fr - fk)))
+            worst_f = max(worst_f, abs(fk / fr[j] - 1))
+            worst_r = max(worst_r, abs(pr.residues_per_kg[k] / r[j] - 1))
+        e, x = fit.fit_error_db[lab], ex.fit_error_db[lab]
+        drops = ", ".join(f"{m['frequency_hz']:.1f}" for m in fit.dropped_modes if m["dof"] == lab) or "-"
+        print(f"  {lab}: in-band modes {', '.join(f'{v:.2f}' for v in pr.natural_freq_hz if v <= fq[-1])} Hz, "
+              f"max rel. error vs exact: f {worst_f:.1e}, r {worst_r:.1e}; dropped {drops} Hz; "
+              f"0-300 Hz error max {e['max']:.2f} dB rms {e['rms']:.2f} (exact path {x['max']:.2f} / {x['rms']:.2f})")
+
+
 if __name__ == "__main__":
     main()
+    pedestal_frf_data()

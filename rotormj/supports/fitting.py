@@ -16,6 +16,8 @@ from rotormj.supports.sources import case_chains, combined_frf, support_frf
 # 0-300 Hz band of interest that the chains' out-of-band modes carry the residual.
 FIT_BAND_HZ = (1.0, 800.0)
 FIT_LINES = 2000
+# The band of interest over which the chains' errors are reported (the paper's 0-300 Hz).
+ERROR_BAND_HZ = 300.0
 
 
 @dataclass(frozen=True)
@@ -30,7 +32,14 @@ class SupportFit:
 
 def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", n_dof: int | None = None,
                        drop_unrealizable: bool = False) -> SupportFit:
-    """Fit one chain per bearing and direction to the support FRF (eq. 12 with m = 1 or 0)."""
+    """Fit one chain per bearing and direction to the support FRF (eq. 12 with m = 1 or 0).
+
+    The FRF-data path (no structural model): :func:`~rotormj.supports.chains.fit_chain` on
+    each combined FRF; modes with negative residues are dropped and reported with their
+    frequency (``drop_unrealizable``), the modes above the data's top line become one
+    residual DOF. ``fit_error_db[label]``: max / rms dB over 0-:data:`ERROR_BAND_HZ` Hz
+    (like :func:`structure_chains`), and fit_chain's full-band figures under ``"full_band"``.
+    """
     from rotormj.errors import FitError
     from rotormj.supports.chains import chain_receptance, fit_chain
 
@@ -42,9 +51,18 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
             except FitError as e:
                 raise FitError(f"{lab} ({combine} FRF): {e}") from None
             chains[lab] = r.chain
-            errs[lab] = dict(r.fit_error_db)
+            hf = chain_receptance(r.chain, frf.freq_hz)
+            f = np.array(frf.freq_hz)
+            # As structure_chains: max / rms dB over the band of interest (anti-resonances and
+            # dropped modes included); fit_chain's own figures over the whole data band (away
+            # from the chain's anti-resonances) under "full_band".
+            sel = f <= ERROR_BAND_HZ
+            e = 20 * np.log10(np.abs(hf[sel]) / np.abs(h[sel])) if np.any(sel) else np.zeros(0)
+            errs[lab] = {"max": float(np.max(np.abs(e))) if e.size else float("nan"),
+                         "rms": float(np.sqrt(np.mean(e**2))) if e.size else float("nan"),
+                         "band_hz": ERROR_BAND_HZ, "full_band": dict(r.fit_error_db)}
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
-            data[lab] = (np.array(frf.freq_hz), h, chain_receptance(r.chain, frf.freq_hz))
+            data[lab] = (f, h, hf)
     return SupportFit(chains, errs, dropped, data)
 
 
