@@ -27,16 +27,11 @@ import scipy.optimize
 
 from rotormj.errors import FitError, RotormjError
 from rotormj.frf.core import FRF
+from rotormj.arrays import readonly_float as _readonly
 
 
 class ChainError(RotormjError, ValueError):
     """An invalid chain definition (names the offending array element)."""
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, dtype=float, copy=True)
-    a.setflags(write=False)
-    return a
 
 
 def _check_array(name: str, a, strictly_positive: bool, n: int | None) -> np.ndarray:

@@ -28,6 +28,7 @@ import scipy.optimize
 import scipy.signal
 
 from rotormj.errors import FitError, FRFError
+from rotormj.arrays import readonly_float as _readonly
 
 #: Relative residual below which the data are taken as noise-free (float64 model error).
 NOISE_FLOOR = 1e-9
@@ -35,12 +36,6 @@ NOISE_FLOOR = 1e-9
 EXACT_FIT = 1e-4
 #: Largest damping ratio a fitted mode may take.
 ZETA_MAX = 0.5
-
-
-def _readonly(a) -> np.ndarray:
-    a = np.array(a, dtype=float, copy=True)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)
