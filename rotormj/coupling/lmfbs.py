@@ -147,7 +147,15 @@ def couple(h1: FRF, h2: FRF, interface: Mapping[str, str], outputs: Sequence[str
             if not rows or not cols:
                 continue
             diag = _block(h, ro, ci) if a == b else 0.0
-            _put(H, rows, cols, diag - L @ X if X is not None else diag)
+            r, c = _as_index(rows), _as_index(cols)
+            if X is not None and isinstance(r, slice) and isinstance(c, slice):
+                # the usual layout (outputs and inputs of each side contiguous): write the
+                # product straight into H and subtract in place, no temporaries
+                view = H[:, r, c]
+                np.matmul(L, X, out=view)
+                np.subtract(diag, view, out=view)
+            else:
+                _put(H, rows, cols, diag - L @ X if X is not None else diag)
     meta = {"coupled": f"{h1.meta.get('system', 'h1')} + {h2.meta.get('system', 'h2')}", **h1.meta}
     # inputs were validated FRFs and X is finite: wrap without another pass over H
     return FRF._trusted(h1.freq_hz, H, tuple(outputs), tuple(inputs), meta=meta)
