@@ -330,11 +330,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
     if frf_file:
         from rotormj.frf.io import read_frf
 
-        data = read_frf(frf_file)
-        data = data.select(None, None)
-        keep = data.freq_hz > 0
         from rotormj.frf.core import FRF
 
+        data = read_frf(frf_file)
+        keep = data.freq_hz > 0  # a 0 Hz line carries no modal information
         data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
         fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", n_dof, bool(drop_unrealizable))
     else:
