@@ -246,15 +246,20 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     c = _load(case)
     sys_ = build_system(c, model)
     r = receptance(sys_, _freq_grid(to_hz, lines), list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous)
-    doc = {"case": c.name, "model": sys_.name, **_frf_doc(r, "synchronous" if synchronous else speed_rpm)}
+    _report_frf(c, r, sys_.name, "synchronous" if synchronous else speed_rpm, csv_path, plot,
+                f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed_rpm:g} rpm'}", as_json)
+
+
+def _report_frf(c, r, model_name, speed_label, csv_path, plot, title, as_json):
+    """The shared tail of ``frf`` and ``couple``: CSV, plot, JSON or text."""
+    doc = {"case": c.name, "model": model_name, **_frf_doc(r, speed_label)}
     if csv_path:
         _write_csv(r, csv_path)
         doc["csv"] = str(csv_path)
     if plot:
         from rotormj.plots import plot_frfs
 
-        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot,
-                  f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed_rpm:g} rpm'}")
+        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot, title)
         doc["plot"] = str(plot)
     if as_json:
         _emit(doc)
@@ -405,22 +410,8 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
         ports = port_labels(c)
         sup = data.select(ports, ports).interpolate(freq)
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous, support=sup)
-    doc = {"case": c.name, "model": "impedance coupling", **_frf_doc(r, "synchronous" if synchronous else speed_rpm)}
-    if csv_path:
-        _write_csv(r, csv_path)
-        doc["csv"] = str(csv_path)
-    if plot:
-        from rotormj.plots import plot_frfs
-
-        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot,
-                  f"{c.name}: coupled receptance")
-        doc["plot"] = str(plot)
-    if as_json:
-        _emit(doc)
-        return
-    for p in doc["pairs"]:
-        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} m/N)" for q in p["peaks"]) or "none"
-        click.echo(f"{p['output']} / {p['input']}: peaks: {pk}")
+    _report_frf(c, r, "impedance coupling", "synchronous" if synchronous else speed_rpm, csv_path, plot,
+                f"{c.name}: coupled receptance", as_json)
 
 
 @cli.command()
