@@ -28,24 +28,16 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-AF_CRITICALLY_DAMPED = 2.5
+from rotormj.api684 import AF_CRITICALLY_DAMPED, half_power, parabolic_peak, required_margin_pct  # noqa: F401
+
 VERDICT_NO_MARGIN = "no margin required (AF < 2.5)"
 VERDICT_MET = "margin met"
 VERDICT_NOT_MET = "margin NOT met"
 VERDICT_NO_AF = "AF not determined (half-power point outside the run)"
 VERDICT_NO_RATED = "no rated speed: margin not assessed"
 STANDARD = "API 684 (API 617 form)"
-PEAK_FRACTION = 0.97     # points above this fraction of the maximum enter the parabola fit
 MIN_PROMINENCE = 0.10    # of the peak height: smaller bumps are not criticals
 MIN_HEIGHT = 0.05        # of the channel's largest 1x amplitude
-
-
-def required_margin_pct(af: float, below: bool) -> float:
-    """API 684 / API 617 required separation margin, % (0 if AF < 2.5)."""
-    if not np.isfinite(af) or af < AF_CRITICALLY_DAMPED:
-        return 0.0
-    base = 17.0 * (1.0 - 1.0 / (af - 1.5))
-    return float(min(16.0, base)) if below else float(min(26.0, 10.0 + base))
 
 
 @dataclass(frozen=True)
@@ -74,48 +66,6 @@ class Critical:
 
     def to_dict(self) -> dict:
         return asdict(self)
-
-
-def parabolic_peak(x: np.ndarray, y: np.ndarray, i: int, fraction: float = PEAK_FRACTION) -> tuple[float, float]:
-    """(x, y) of the vertex of a least-squares parabola through the points around ``i``.
-
-    Uses the contiguous points around ``i`` with ``y >= fraction * y[i]`` (at least ``i-1..i+1``).
-    Falls back to the sample if the fit is not concave or its vertex leaves the points used.
-    """
-    n = x.size
-    lo = i
-    while lo > 0 and y[lo - 1] >= fraction * y[i]:
-        lo -= 1
-    hi = i
-    while hi < n - 1 and y[hi + 1] >= fraction * y[i]:
-        hi += 1
-    lo, hi = min(lo, max(i - 1, 0)), max(hi, min(i + 1, n - 1))
-    if hi - lo < 2:
-        return float(x[i]), float(y[i])
-    xs, ys = x[lo : hi + 1], y[lo : hi + 1]
-    x0 = x[i]
-    scale = max(float(np.ptp(xs)), 1e-300)
-    c2, c1, c0 = np.polyfit((xs - x0) / scale, ys, 2)
-    if c2 >= 0:
-        return float(x[i]), float(y[i])
-    u = -c1 / (2 * c2)
-    xv = x0 + u * scale
-    if not (xs.min() <= xv <= xs.max()):
-        return float(x[i]), float(y[i])
-    return float(xv), float(c0 - c1 * c1 / (4 * c2))
-
-
-def _crossing(x, y, level, i, step):
-    """First crossing of ``level`` going from index i in direction ``step`` (linear interp.)."""
-    j = i
-    while 0 <= j + step < x.size:
-        k = j + step
-        if y[k] <= level:
-            # between j (above) and k (below)
-            f = (y[j] - level) / (y[j] - y[k]) if y[j] != y[k] else 0.0
-            return float(x[j] + f * (x[k] - x[j]))
-        j = k
-    return float("nan")
 
 
 def find_criticals(speed_rpm, x1, station: str, direction: str, rated_speed_rpm: float | None = None) -> list[Critical]:
@@ -147,11 +97,8 @@ def find_criticals(speed_rpm, x1, station: str, direction: str, rated_speed_rpm:
     for i, prom in zip(k, props["prominences"]):
         if prom < MIN_PROMINENCE * amp[i]:
             continue
-        nc, ac = parabolic_peak(sp, amp, int(i))
+        nc, ac, n1, n2, af = half_power(sp, amp, int(i))
         level = ac / np.sqrt(2.0)
-        n1 = _crossing(sp, amp, level, int(i), -1)
-        n2 = _crossing(sp, amp, level, int(i), +1)
-        af = nc / (n2 - n1) if np.isfinite(n1) and np.isfinite(n2) and n2 > n1 else float("nan")
         below = bool(np.isfinite(rated) and nc < rated)
         if np.isfinite(rated):
             sm = 100.0 * (rated - nc) / rated if below else 100.0 * (nc - rated) / rated

@@ -33,54 +33,23 @@ from typing import Callable
 
 import numpy as np
 
+from rotormj.api684 import amplitude_limit_um as api684_amplitude_limit_um
+from rotormj.api684 import half_power
+from rotormj.api684 import required_margin_pct as api684_required_margin_pct
 from rotormj.errors import RotormjError
 from rotormj.sweep.study import Point, Study
 
 RPM = math.pi / 30
-RESULT_VERSION = 1
+RESULT_VERSION = 2  # 2: API 684 margins from rotormj.api684 (the review's rule)
 # Damping ratios below this are round-off of an undamped system: AF = inf.
 ZETA_UNDAMPED = 1e-9
 
 
 # ----------------------------------------------------------------------------- API 684 rules
-def api684_required_margin_pct(af: float, below: bool) -> float:
-    """Required separation margin (%) of a critical speed with amplification factor ``af``
-    (API 684 / API 617): none for AF < 2.5; for AF 2.5 .. 3.55 15 % above the maximum
-    continuous speed, 5.3 % below the minimum operating speed; above 3.55
-    ``10 + 17 (1 - 1 / (AF - 1.5))`` above and ``16 - 6 / (AF - 3)`` below (27 and
-    16, their limits for AF -> inf)."""
-    if not np.isfinite(af):
-        return 16.0 if below else 27.0
-    if af < 2.5:
-        return 0.0
-    if af <= 3.55:
-        return 5.3 if below else 15.0
-    return 16.0 - 6.0 / (af - 3.0) if below else 10.0 + 17.0 * (1.0 - 1.0 / (af - 1.5))
-
-
-def api684_amplitude_limit_um(max_continuous_rpm: float) -> float:
-    """Peak-to-peak vibration limit A1 = 25.4 sqrt(12000 / N) um (API 617), at most 25.4 um."""
-    if max_continuous_rpm <= 0:
-        return 25.4
-    return float(min(25.4, 25.4 * math.sqrt(12000.0 / max_continuous_rpm)))
-
-
 def half_power_af(speed_rpm: np.ndarray, amp: np.ndarray, i: int) -> float:
-    """N_peak / (N2 - N1) with N1, N2 where the amplitude falls to peak / sqrt 2 on either
-    side of the peak at index ``i`` (linear interpolation); NaN when a side leaves the range
-    or fewer than 3 grid speeds lie inside the band (an undamped or too sharp peak)."""
-    a0 = amp[i] / math.sqrt(2)
-    j = i
-    while j > 0 and amp[j] > a0:
-        j -= 1
-    k = i
-    while k < amp.size - 1 and amp[k] > a0:
-        k += 1
-    if amp[j] > a0 or amp[k] > a0 or k - j < 4:
-        return float("nan")  # a side outside the range, or the band not resolved by the speed grid
-    n1 = speed_rpm[j] + (a0 - amp[j]) / (amp[j + 1] - amp[j]) * (speed_rpm[j + 1] - speed_rpm[j])
-    n2 = speed_rpm[k - 1] + (a0 - amp[k - 1]) / (amp[k] - amp[k - 1]) * (speed_rpm[k] - speed_rpm[k - 1])
-    return float(speed_rpm[i] / (n2 - n1)) if n2 > n1 else float("nan")
+    """Half-power AF of the peak at index ``i`` (:func:`rotormj.api684.half_power`); NaN
+    unless at least 3 grid speeds lie inside the band (an undamped or too sharp peak)."""
+    return half_power(speed_rpm, amp, i, min_band_points=3)[4]
 
 
 # ----------------------------------------------------------------------------- one point

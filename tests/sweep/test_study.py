@@ -157,10 +157,16 @@ def test_interrupt_keeps_finished_points(tmp_path):
 def test_api684_rules():
     from rotormj.sweep import api684_amplitude_limit_um, api684_required_margin_pct
 
+    # the review's rule (one implementation, rotormj.api684): API 684 / API 617 form
+    from rotormj.review import required_margin_pct
+
+    assert api684_required_margin_pct is required_margin_pct
     assert api684_required_margin_pct(2.0, False) == 0.0
-    assert api684_required_margin_pct(3.0, False) == 15.0 and api684_required_margin_pct(3.0, True) == 5.3
+    assert api684_required_margin_pct(3.0, False) == pytest.approx(10 + 17 * (1 - 1 / 1.5))
+    assert api684_required_margin_pct(3.0, True) == pytest.approx(17 * (1 - 1 / 1.5))
     assert api684_required_margin_pct(5.0, False) == pytest.approx(10 + 17 * (1 - 1 / 3.5))
-    assert api684_required_margin_pct(5.0, True) == pytest.approx(13.0)
+    assert api684_required_margin_pct(5.0, True) == pytest.approx(17 * (1 - 1 / 3.5))
+    assert api684_required_margin_pct(float("inf"), True) == 16.0 and api684_required_margin_pct(float("inf"), False) == 26.0
     assert api684_amplitude_limit_um(12000) == pytest.approx(25.4) and api684_amplitude_limit_um(1800) == 25.4
     assert api684_amplitude_limit_um(48000) == pytest.approx(12.7)
 
