@@ -107,6 +107,20 @@ model_option = click.option("--model", default="auto", show_default=True,
                                  "auto: improved if the case has a [support], else rotor.")
 
 
+def _frf_options(f):
+    """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
+    for opt in reversed((
+        click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s)."),
+        click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s)."),
+        click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
+        click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
+        click.option("--speed-rpm", default=0.0, show_default=True, type=float),
+        click.option("--synchronous", is_flag=True, help="Rotor spin speed equal to the excitation frequency."),
+    )):
+        f = opt(f)
+    return f
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
         try:
@@ -228,12 +242,7 @@ def _write_csv(frf, path):
 
 @cli.command()
 @case_argument
-@click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s).")
-@click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s).")
-@click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
-@click.option("--lines", default=1000, show_default=True, type=click.IntRange(2))
-@click.option("--speed-rpm", default=0.0, show_default=True, type=float)
-@click.option("--synchronous", is_flag=True, help="Spin speed equal to the excitation frequency.")
+@_frf_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
 @model_option
@@ -384,12 +393,7 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
 # --------------------------------------------------------------------------- couple / compare
 @cli.command()
 @case_argument
-@click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s).")
-@click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s).")
-@click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
-@click.option("--lines", default=1000, show_default=True, type=click.IntRange(2))
-@click.option("--speed-rpm", default=0.0, show_default=True, type=float)
-@click.option("--synchronous", is_flag=True, help="Rotor spin speed equal to the excitation frequency.")
+@_frf_options
 @click.option("--support-frf", type=click.Path(dir_okay=False, exists=True),
               help="Support FRF file (CSV, UFF58, npz) instead of the case's [support].")
 @click.option("--plot", type=click.Path(dir_okay=False))

@@ -78,3 +78,15 @@ material = "steel"
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+def centre_disk_case(length_m, diameter_m, e_pa, k_n_per_m, mass_kg, ip, idd, nu=0.3):
+    """A disk at mid-span of a "massless" shaft (density 1 kg/m3, two elements) on two equal
+    bearings at its ends, and the closed-form Euler-Bernoulli stiffnesses of its modes:
+    tilt 1/k_t = L / (12 EI) + 2 / (L^2 k) (bending + bearing reactions M/L) and translation
+    1/k_y = L^3 / (48 EI) + 1 / (2 k).  Returns (case, k_t, k_y)."""
+    L, k = length_m, k_n_per_m
+    case = loads_case(uniform_case_text(L, diameter_m, density=1.0, e=e_pa, nu=nu, elements=2,
+                                        bearings=[("a", 0.0, k), ("b", L, k)], disks=[("disk", L / 2, mass_kg, ip, idd)]))
+    EI = e_pa * np.pi * diameter_m**4 / 64
+    return case, 1 / (L / (12 * EI) + 2 / (L**2 * k)), 1 / (L**3 / (48 * EI) + 1 / (2 * k))

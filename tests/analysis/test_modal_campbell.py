@@ -7,7 +7,7 @@ from rotormj.analysis.campbell import campbell, synchronous_roots
 from rotormj.analysis.modal import modal_analysis
 from rotormj.case.loader import loads_case
 from rotormj.rotor.assembly import rotor_system
-from tests.conftest import uniform_case_text
+from tests.conftest import centre_disk_case
 
 
 @pytest.fixture(scope="module")
@@ -25,13 +25,20 @@ def test_whirl_split_and_damping(pump):
 
 
 def test_damping_ratio_and_log_dec_of_rayleigh_damping(reference_case):
-    # C = beta K: each undamped mode w_n gets zeta = beta w_n / 2 at rest (classical damping).
-    case = loads_case(reference_case.source_text + "\n[damping]\nbeta_s = 2e-5\n")
-    s = rotor_system(case, bearings=True)
-    # bearings are undamped springs, so C = beta K_shaft only: not exactly proportional to K;
-    # compare against the direct eigenvalues instead of zeta = beta w / 2
-    r = modal_analysis(s, 0.0, n_modes=2)
-    assert np.all(r.damping_ratio > 0)
+    # C = beta K over the whole system (shaft Rayleigh damping beta K_shaft plus bearing
+    # dashpots c = beta k_b): classical damping, so at rest each undamped mode w_n has
+    # zeta = beta w_n / 2 exactly, and log_dec = 2 pi zeta / sqrt(1 - zeta^2).
+    beta = 2e-5
+    text = reference_case.source_text + f"\n[damping]\nbeta_s = {beta!r}\n"
+    for k in ("2.76e8", "5.03e8"):
+        c = beta * float(k)
+        text = text.replace(f"k_zz_n_per_m = {k}", f"k_zz_n_per_m = {k}\nc_yy_n_s_per_m = {c!r}\nc_zz_n_s_per_m = {c!r}")
+    s = rotor_system(loads_case(text))
+    undamped = modal_analysis(rotor_system(reference_case), 0.0, n_modes=6)
+    r = modal_analysis(s, 0.0, n_modes=6)
+    wn = 2 * np.pi * undamped.frequency_hz
+    np.testing.assert_allclose(r.damping_ratio, beta * wn / 2, rtol=1e-8)
+    np.testing.assert_allclose(r.frequency_hz, undamped.frequency_hz * np.sqrt(1 - (beta * wn / 2) ** 2), rtol=1e-8)
     np.testing.assert_allclose(r.log_dec, 2 * np.pi * r.damping_ratio / np.sqrt(1 - r.damping_ratio**2))
 
 
@@ -41,11 +48,7 @@ def test_campbell_critical_speed_disk_closed_form():
     # is speed-independent, so its critical is sqrt(k_y / m).
     L, d, E, k = 0.8, 0.04, 2.0e11, 5.0e7
     m, ip, idd = 20.0, 0.10, 0.22
-    case = loads_case(uniform_case_text(L, d, density=1.0, e=E, elements=2, bearings=[("a", 0.0, k), ("b", L, k)],
-                                        disks=[("disk", L / 2, m, ip, idd)]))
-    EI = E * np.pi * d**4 / 64
-    kt = 1 / (L / (12 * EI) + 2 / (L**2 * k))
-    ky = 1 / (L**3 / (48 * EI) + 1 / (2 * k))
+    case, kt, ky = centre_disk_case(L, d, E, k, m, ip, idd)
     w_trans, w_tilt_f = np.sqrt(ky / m), np.sqrt(kt / (idd - ip))
     w_tilt_b = np.sqrt(kt / (idd + ip))  # backward: Id w^2 + Ip w^2 = k_t
     s = rotor_system(case, shear=False)  # the closed form is Euler-Bernoulli

@@ -10,7 +10,7 @@ from rotormj.analysis.modal import modal_analysis
 from rotormj.case.loader import loads_case
 from rotormj.rotor.assembly import rotor_system
 from rotormj.rotor.mesh import DEFAULT_ELEMENTS_PER_SHAFT, mesh_case
-from tests.conftest import uniform_case_text
+from tests.conftest import centre_disk_case, uniform_case_text
 
 
 def test_reference_pump_first_natural_frequency(reference_case):
@@ -47,11 +47,7 @@ def test_disk_on_massless_shaft_gyroscopic_splitting():
     # Translation: 1/k_y = L^3 / (48 EI) + 1 / (2 k), w = sqrt(k_y / m), unaffected by spin.
     L, d, E, k = 0.8, 0.04, 2.0e11, 5.0e7
     m, ip, idd = 20.0, 0.40, 0.22
-    case = loads_case(uniform_case_text(L, d, density=1.0, e=E, elements=2, bearings=[("a", 0.0, k), ("b", L, k)],
-                                        disks=[("disk", L / 2, m, ip, idd)]))
-    EI = E * np.pi * d**4 / 64
-    kt = 1 / (L / (12 * EI) + 2 / (L**2 * k))
-    ky = 1 / (L**3 / (48 * EI) + 1 / (2 * k))
+    case, kt, ky = centre_disk_case(L, d, E, k, m, ip, idd)
     s = rotor_system(case, shear=False)
     for omega in (0.0, 300.0, 1000.0):
         r = modal_analysis(s, omega, n_modes=4)  # the 4 lowest; the end nodes' tiny masses give far higher ones
