@@ -32,6 +32,11 @@ def required_margin_pct(af: float, below: bool) -> float:
     return float(min(16.0, base)) if below else float(min(26.0, 10.0 + base))
 
 
+def separation_margin_pct(critical_rpm: float, operating_rpm: float) -> float:
+    """Separation margin of a critical from the operating speed, % of the operating speed."""
+    return abs(critical_rpm - operating_rpm) / operating_rpm * 100.0
+
+
 def amplitude_limit_um(max_continuous_rpm: float) -> float:
     """Peak-to-peak vibration limit A1 = 25.4 sqrt(12000 / N) um, at most 25.4 um."""
     if max_continuous_rpm <= 0:

@@ -19,12 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from rotormj.api684 import separation_margin_pct
+
 RPM = math.pi / 30
-
-
-def separation_margin_pct(critical_rpm: float, rated_rpm: float) -> float:
-    """Separation margin of a critical from the rated speed, % of rated speed (API 684)."""
-    return abs(critical_rpm - rated_rpm) / rated_rpm * 100.0
 
 
 @dataclass

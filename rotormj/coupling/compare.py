@@ -12,7 +12,7 @@ from rotormj.case.schema import Case
 from rotormj.coupling.improved import full_system, improved_system
 from rotormj.coupling.paths import PathComparison, coupled_receptance, coupled_unbalance_response, resonance_peaks
 from rotormj.rotor.assembly import rotor_system
-from rotormj.supports.sources import combined_frf, support_frf, support_structure
+from rotormj.supports.sources import case_chains, combined_frf, support_frf, support_structure
 
 RPM = np.pi / 30
 
@@ -32,13 +32,15 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
     station = case.disks[0].name if case.disks else case.unbalances[0].name
     dofs = [f"{station}.y", f"{station}.z"]
     has_full = case.support.source == "chains" or support_structure(case) is not None
+    fit = None
     if chains is None:
-        from rotormj.supports.fitting import fit_case_support
+        if case.support.source == "chains":
+            chains = case_chains(case)
+        else:
+            from rotormj.supports.fitting import fit_case_support
 
-        fit = fit_case_support(case) if case.support.source != "chains" else None
-        chains = fit.chains if fit is not None else None
-    else:
-        fit = None
+            fit = fit_case_support(case)
+            chains = fit.chains
     imp = improved_system(case, chains=chains, **mesh)
     rigid = rotor_system(case, **mesh)
     full = full_system(case, **mesh) if has_full and case.support.source != "chains" else (imp if has_full else None)
@@ -61,20 +63,12 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
     # Figure 3: support (combined, eq. 12) against the chain fitted to it, at each bearing
     sup = support_frf(case, freq)
     bear = [b.name for b in case.bearings]
-    from rotormj.supports.chains import Chain, chain_receptance
+    from rotormj.supports.chains import chain_receptance
 
     fig3 = {}
     for d in ("y", "z"):
         for lab, h in combined_frf(sup, bear, d, case.support.combine).items():
-            if chains is None:
-                from rotormj.supports.sources import case_chains
-
-                ch = case_chains(case)[lab]
-            else:
-                ch = chains[lab]
-                if not isinstance(ch, Chain):
-                    ch = Chain(ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
-            hfit = chain_receptance(ch, freq)
+            hfit = chain_receptance(chains[lab], freq)
             e = 20 * np.log10(np.abs(hfit) / np.abs(h))
             fig3[lab] = {"max_abs_error_db": float(np.max(np.abs(e))), "rms_error_db": float(np.sqrt(np.mean(e**2))),
                          "support_peaks": resonance_peaks(freq, h), "chain_peaks": resonance_peaks(freq, hfit),

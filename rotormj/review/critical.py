@@ -28,7 +28,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from rotormj.api684 import AF_CRITICALLY_DAMPED, half_power, parabolic_peak, required_margin_pct  # noqa: F401
+from rotormj.api684 import (AF_CRITICALLY_DAMPED, half_power, parabolic_peak,  # noqa: F401
+                            required_margin_pct, separation_margin_pct)
 
 VERDICT_NO_MARGIN = "no margin required (AF < 2.5)"
 VERDICT_MET = "margin met"
@@ -100,10 +101,7 @@ def find_criticals(speed_rpm, x1, station: str, direction: str, rated_speed_rpm:
         nc, ac, n1, n2, af = half_power(sp, amp, int(i))
         level = ac / np.sqrt(2.0)
         below = bool(np.isfinite(rated) and nc < rated)
-        if np.isfinite(rated):
-            sm = 100.0 * (rated - nc) / rated if below else 100.0 * (nc - rated) / rated
-        else:
-            sm = float("nan")
+        sm = separation_margin_pct(nc, rated) if np.isfinite(rated) else float("nan")
         req = required_margin_pct(af, below) if np.isfinite(rated) else float("nan")
         if np.isfinite(af) and af < AF_CRITICALLY_DAMPED:
             verdict = VERDICT_NO_MARGIN

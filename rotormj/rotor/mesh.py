@@ -53,16 +53,10 @@ def mesh_case(case: Case, elements_per_shaft: int = DEFAULT_ELEMENTS_PER_SHAFT) 
         if s.elements is not None:
             # user count: spread over the section, then split at named positions
             grid = np.linspace(s.start_m, s.end_m, s.elements + 1)
-            pts = np.unique(np.concatenate([grid, fixed]))
-            # remove points too close to a fixed one (avoid sliver elements)
-            keep = [pts[0]]
-            for p in pts[1:]:
-                if p - keep[-1] > 1e-6 * s.length_m or p in fixed:
-                    if p - keep[-1] <= 1e-6 * s.length_m:
-                        keep[-1] = p
-                    else:
-                        keep.append(p)
-            pts = np.array(keep)
+            # grid points that nearly coincide with a fixed one would make sliver elements
+            tol = 1e-6 * s.length_m
+            extra = [g for g in grid if np.min(np.abs(fixed - g)) > tol]
+            pts = np.unique(np.concatenate([fixed, extra]))
         else:
             pts = [fixed[0]]
             for a, b in zip(fixed[:-1], fixed[1:]):

@@ -109,3 +109,15 @@ def test_disk_on_massless_timoshenko_shaft_shear_compliance():
     # shaft mass ratio ~1e-4 as above: bound 1e-4
     np.testing.assert_allclose(np.sort(2 * np.pi * r.frequency_hz), np.sort([np.sqrt(ky / m)] * 2 + [np.sqrt(kt / idd)] * 2),
                                rtol=1e-4)
+
+
+def test_section_element_count_with_named_positions():
+    # elements = 4 over 1 m puts grid nodes at 0.25 m steps; a disk 1e-9 m off the middle one
+    # replaces it (no sliver element) and a station at 0.6 m adds a node.
+    from rotormj.rotor.mesh import mesh_case
+
+    text = uniform_case_text(1.0, 0.05, elements=4, disks=[("d", 0.5 + 1e-9, 1.0, 0.0, 0.0)],
+                             extra="[[station]]\nname = 's'\nposition_m = 0.6\n")
+    m = mesh_case(loads_case(text))
+    np.testing.assert_allclose(m.node_x_m, [0.0, 0.25, 0.5 + 1e-9, 0.6, 0.75, 1.0], atol=1e-15)
+    assert np.min(np.diff(m.node_x_m)) > 0.05
