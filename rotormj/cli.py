@@ -121,6 +121,33 @@ def _frf_options(f):
     return f
 
 
+def _data_options(f):
+    """How measured support files are read: node map and unmeasured pairs (rotormj.frf.assemble)."""
+    for opt in reversed((
+        click.option("--node-map", "node_map", metavar="11=de,12=pe",
+                     help="UFF node number -> station name (also CSV/npz stations n<k>); default the case's "
+                          "[support] nodes."),
+        click.option("--pairs", type=click.Choice(["fill", "strict"]),
+                     help="Unmeasured DOF pairs: fill = transposes by reciprocity, zero y-z cross terms when no y-z "
+                          "pair is measured (default, or [support] pairs); strict = only what was measured."),
+    )):
+        f = opt(f)
+    return f
+
+
+def _read_data(files, node_map, pairs, c):
+    """SupportData of FRF files given on the command line (defaults from the case's [support])."""
+    from rotormj.frf.assemble import parse_node_map
+    from rotormj.supports.sources import read_support_cached
+
+    sp = c.support if c.support is not None and c.support.source == "frf" else None
+    nodes = parse_node_map(node_map) if node_map else (dict(sp.nodes) if sp else {})
+    data = read_support_cached(list(files), nodes, pairs or (sp.pairs if sp else "fill"))
+    for n in data.notes:
+        click.echo(f"note: {n}", err=True)
+    return data
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
         try:
@@ -324,8 +351,10 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 # --------------------------------------------------------------------------- fit-support
 @cli.command("fit-support")
 @case_argument
-@click.option("--frf", "frf_file", type=click.Path(dir_okay=False, exists=True),
-              help="Support FRF file (CSV, UFF58, npz) at <bearing>.<y|z>; default: the case's [support].")
+@click.option("--frf", "frf_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file(s) (CSV, UFF58, npz; repeat for one file per driving point): one chain per "
+                   "y/z driving point they hold; default: the case's [support].")
+@_data_options
 @click.option("--dof", "n_dof", type=click.IntRange(1), help="Chain size (default: one DOF per identified mode, "
               "plus one for the out-of-band residual).")
 @click.option("--combine", type=click.Choice(["coupled", "driving"]), help="Eq. 12: coupled = H_driving + H_transfer "
@@ -336,21 +365,18 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
               help='Write the case with [support] source = "chains" holding the fitted chains.')
 @json_option
-def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
-    from rotormj.supports.fitting import fit_case_support, fit_support_chains
+    from rotormj.supports.fitting import fit_case_support, fit_support_data
 
     c = _load(case)
-    if frf_file:
-        from rotormj.frf.io import read_frf
-
-        from rotormj.frf.core import FRF
-
-        data = read_frf(frf_file)
-        keep = data.freq_hz > 0  # a 0 Hz line carries no modal information
-        data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
-        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", n_dof, bool(drop_unrealizable))
+    data = None
+    if frf_files:
+        data = _read_data(frf_files, node_map, pairs, c)
+        fit = fit_support_data(data, [b.name for b in c.bearings], combine or "coupled", n_dof, bool(drop_unrealizable))
     else:
+        if node_map or pairs:
+            _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
         if c.support is None:
             _err("fit-support: the case has no [support]; give --frf FILE")
         if c.support.source == "chains":
@@ -360,6 +386,12 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
            "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
            "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
+    if data is None and c.support is not None and c.support.source == "frf":
+        from rotormj.supports.sources import support_data
+
+        data = support_data(c)
+    if data is not None:
+        doc["data"] = data.summary()
     if plot:
         from rotormj.plots import plot_frfs
 
@@ -375,6 +407,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
         from rotormj.case.writer import write_case
 
         specs = tuple(ChainSpec(lab, ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m) for lab, ch in fit.chains.items())
+        missing = [p for p in (f"{b.name}.{d}" for b in c.bearings for d in ("y", "z")) if p not in fit.chains]
+        if missing:
+            _err(f"--write-case: no chain for the case's {', '.join(missing)} (fitted: {', '.join(fit.chains)}); "
+                 "a bearing direction without a chain would float")
         write_case(replace(c, support=SupportSpec("chains", chains=specs)), write_to)
         doc["case_file"] = str(write_to)
     if as_json:
@@ -394,12 +430,13 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
 @cli.command()
 @case_argument
 @_frf_options
-@click.option("--support-frf", type=click.Path(dir_okay=False, exists=True),
-              help="Support FRF file (CSV, UFF58, npz) instead of the case's [support].")
+@click.option("--support-frf", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file(s) (CSV, UFF58, npz) instead of the case's [support].")
+@_data_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
 @json_option
-def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
+def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, node_map, pairs, plot, csv_path, as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.coupling.paths import coupled_receptance
 
@@ -407,12 +444,12 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
     freq = _freq_grid(to_hz, lines)
     sup = None
     if support_frf:
-        from rotormj.frf.io import read_frf
         from rotormj.supports.sources import port_labels
 
-        data = read_frf(support_frf)
-        ports = port_labels(c)
-        sup = data.select(ports, ports).interpolate(freq)
+        data = _read_data(support_frf, node_map, pairs, c)
+        sup = data.require(port_labels(c), "couple --support-frf").interpolate(freq)
+    elif node_map or pairs:
+        _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous, support=sup)
     _report_frf(c, r, "impedance coupling", "synchronous" if synchronous else speed_rpm, csv_path, plot,
                 f"{c.name}: coupled receptance", as_json)

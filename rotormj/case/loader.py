@@ -328,8 +328,8 @@ _SOURCES = ("chains", "modal", "frf", "pedestal")
 
 def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> SupportSpec:
     p = "support"
-    _check_keys(t, p, ("source", "chains", "file", "modal", "pedestal", "combine", "n_dof", "drop_unrealizable"),
-                required=("source",))
+    _check_keys(t, p, ("source", "chains", "file", "modal", "pedestal", "combine", "n_dof", "drop_unrealizable",
+                       "nodes", "pairs"), required=("source",))
     drop = t.get("drop_unrealizable", False)
     if not isinstance(drop, bool):
         raise CaseError(f"{p}.drop_unrealizable", f"expected true or false, got {drop!r}")
@@ -365,11 +365,25 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
         if missing:
             raise CaseError(f"{p}.chains", f"missing chains for {', '.join(missing)} (a bearing direction without a chain would float)")
     elif src == "frf":
-        f = _str(t, "file", p, required=True)
-        fp = Path(f)
-        if not fp.is_absolute() and base_dir is not None:
-            fp = base_dir / fp
-        frf_file = str(fp)
+        from rotormj.frf.assemble import PAIRS, check_node_map
+
+        fv = t.get("file")
+        if isinstance(fv, list) and fv and all(isinstance(x, str) and x.strip() for x in fv):
+            names = list(fv)
+        else:
+            names = [_str(t, "file", p, required=True)]
+        paths = []
+        for f in names:
+            fp = Path(f)
+            if not fp.is_absolute() and base_dir is not None:
+                fp = base_dir / fp
+            paths.append(str(fp))
+        nodes = check_node_map(t.get("nodes", {}), f"{p}.nodes")
+        pairs = _str(t, "pairs", p, default="fill")
+        if pairs not in PAIRS:
+            raise CaseError(f"{p}.pairs", f"expected one of {', '.join(PAIRS)}, got {pairs!r}")
+        return SupportSpec(src, frf_file=paths[0], frf_files=tuple(paths[1:]), combine=combine, n_dof=n_dof,
+                           drop_unrealizable=drop, nodes=nodes, pairs=pairs)
     elif src == "modal":
         mt = _check_keys(t.get("modal", {}), f"{p}.modal",
                          ("frequency_hz", "damping_ratio", "shapes", "dofs", "residual_flexibility_m_per_n"),

@@ -160,6 +160,16 @@ class SupportSpec:
     combine: str = "coupled"  # how chains are fitted from a full support: "coupled" (eq. 12, m=1) or "driving"
     n_dof: int | None = None
     drop_unrealizable: bool = False  # drop (and report) modes no chain can represent instead of failing
+    # source = "frf": more files (one per driving point, say) beside frf_file, UFF node number ->
+    # station name, and how unmeasured DOF pairs are treated (rotormj.supports.data)
+    frf_files: tuple[str, ...] = ()
+    nodes: dict = field(default_factory=dict)
+    pairs: str = "fill"
+
+    @property
+    def files(self) -> tuple[str, ...]:
+        """Every FRF file of the support (``frf_file`` first)."""
+        return ((self.frf_file,) if self.frf_file else ()) + tuple(self.frf_files)
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,8 @@ def _v(x) -> str:
         return repr(float(x))
     if isinstance(x, str):
         return '"' + x.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{k} = {_v(v)}" for k, v in x.items()) + "}"
     if isinstance(x, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_v(e) for e in (x.tolist() if isinstance(x, np.ndarray) else x)) + "]"
     raise TypeError(f"cannot write {type(x).__name__} to TOML")
@@ -64,7 +66,9 @@ def case_to_toml(case: Case) -> str:
     sp = case.support
     if sp is not None:
         out += _table("[support]", {"source": sp.source, "combine": sp.combine, "n_dof": sp.n_dof,
-                                    "file": sp.frf_file, "drop_unrealizable": sp.drop_unrealizable})
+                                    "file": (list(sp.files) if len(sp.files) > 1 else sp.frf_file),
+                                    "drop_unrealizable": sp.drop_unrealizable,
+                                    "nodes": sp.nodes or None, "pairs": sp.pairs if sp.source == "frf" else None})
         for c in sp.chains:
             out += _table(f'[support.chains."{c.label}"]', {"mass_kg": c.mass_kg, "stiffness_n_per_m": c.stiffness_n_per_m,
                                                             "damping_n_s_per_m": c.damping_n_s_per_m})

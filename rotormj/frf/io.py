@@ -56,11 +56,15 @@ def _is_rotational(label: str) -> bool:
 
 
 def _assemble(pairs: Mapping[tuple[str, str], np.ndarray], nf: int, symmetric: bool,
-              where: str) -> tuple[np.ndarray, tuple[str, ...], tuple[str, ...]]:
+              where: str, missing_pairs: str = "error",
+              meta: dict | None = None) -> tuple[np.ndarray, tuple[str, ...], tuple[str, ...]]:
     """Full ``h[nf, n_out, n_in]`` from per-pair samples; outputs/inputs in first-seen order.
 
     With ``symmetric=True`` a missing pair (a, b) is taken from (b, a) (reciprocity).
-    A pair missing both ways is an error listing the missing pairs.
+    A pair missing both ways is an error listing the missing pairs, unless
+    ``missing_pairs="zero"``: then it is left at zero and listed in ``meta["missing_pairs"]``
+    as ``"<out>/<in>"`` (the caller decides what an unmeasured pair means; see
+    :mod:`rotormj.supports.data`).
     """
     outs: list[str] = []
     ins: list[str] = []
@@ -79,6 +83,13 @@ def _assemble(pairs: Mapping[tuple[str, str], np.ndarray], nf: int, symmetric: b
                 h[:, a, b] = pairs[(i, o)]
             else:
                 missing.append(f"{o}/{i}")
+    if meta is not None:
+        meta["missing_pairs"] = list(missing)
+    if missing and missing_pairs == "zero":
+        for m in missing:
+            o, i = m.split("/", 1)
+            h[:, outs.index(o), ins.index(i)] = 0.0
+        missing = []
     if missing:
         hint = "" if symmetric else " (pass symmetric=True to complete a reciprocal matrix from its transpose)"
         shown = ", ".join(missing[:8]) + (f", ... ({len(missing)} in all)" if len(missing) > 8 else "")
@@ -131,7 +142,8 @@ _PARTNER = {"re": "im", "im": "re", "mag": "phase_deg", "phase_deg": "mag"}
 _META_RE = re.compile(r"^#\s*([A-Za-z_]+)\s*[=:]\s*(.*?)\s*$")
 
 
-def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: bool = False) -> FRF:
+def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: bool = False,
+             missing_pairs: str = "error") -> FRF:
     """Read a support FRF from the documented CSV layout (``docs/frf-files.md``).
 
     Parameters
@@ -147,6 +159,9 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
         A mobility or accelerance cannot be converted to receptance at 0 Hz. By default a
         0 Hz line in such a file is an error; with True it is dropped. Ignored for
         receptance files (a 0 Hz receptance is the static compliance and is kept).
+    missing_pairs : {"error", "zero"}
+        A DOF pair of the outputs x inputs matrix absent from the file (and not completed
+        by ``symmetric``): an error (default), or zero and listed in ``meta["missing_pairs"]``.
 
     Returns
     -------
@@ -293,9 +308,9 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
                 raise FRFError(f"{p}, line {rows[r][0]}, column {c1 + 1} ({header[c1]}): negative magnitude")
             v = data[:, c1] * np.exp(1j * np.deg2rad(data[:, c2]))
         pairs[key] = v * factor if factor != 1.0 else v
-    h, outs, ins = _assemble(pairs, f.size, symmetric, str(p))
     meta = {"source": str(p), "format": "csv", "file_kind": kind, "file_units": units or _SI_UNITS[kind],
             **extra_meta}
+    h, outs, ins = _assemble(pairs, f.size, symmetric, str(p), missing_pairs, meta)
     zero_where = f"{p}, line {rows[0][0]}"
     return _to_receptance(f, h, outs, ins, kind, drop_zero_hz, str(p), zero_where, meta)
 
@@ -390,9 +405,43 @@ def _dof_label(node: int, direction: int, node_labels: Mapping[int, str] | None,
     return f"{station}.{_UFF_DIRS[d]}", (-1 if direction < 0 else 1)
 
 
+_G_LABELS = ("g", "g's", "gs", "g/n", "g/lbf")
+#: Standard gravity, m/s^2 (CGPM 1901), for accelerances in g.
+STANDARD_GRAVITY = 9.80665
+_ID1_RE = re.compile(r"^rotormj (receptance|mobility|accelerance) (\S+)/(\S+)$")
+
+
+def _rotormj_stations(records) -> dict[int, str] | None:
+    """Node -> station map recorded by :func:`write_uff` in every record's ``id1``, or None.
+
+    Used only when every FRF record carries ``rotormj <kind> <out>/<in>`` whose directions
+    agree with the record's direction codes and whose stations map to the node numbers
+    one-to-one; anything else (another writer, an edited file) gives None (``n<k>`` names).
+    """
+    nodes: dict[int, str] = {}
+    seen = False
+    for _, d in records:
+        if int(d.get("func_type", -1)) != 4:
+            continue
+        m = _ID1_RE.match(str(d.get("id1", "")).strip())
+        if not m:
+            return None
+        for lab, node, dcode in ((m.group(2), d.get("rsp_node"), d.get("rsp_dir")),
+                                 (m.group(3), d.get("ref_node"), d.get("ref_dir"))):
+            st, dd = _split_label(lab)
+            if not st or _UFF_DIRS.get(abs(int(dcode))) != dd:
+                return None
+            if nodes.setdefault(int(node), st) != st:
+                return None
+        seen = True
+    if not seen or len(set(nodes.values())) != len(nodes):
+        return None
+    return nodes
+
+
 def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None, *,
              kind: str | None = None, symmetric: bool = False, drop_zero_hz: bool = False,
-             skip_other_functions: bool = False) -> FRF:
+             skip_other_functions: bool = False, missing_pairs: str = "error") -> FRF:
     """Read support FRFs from a Universal File (dataset 58 records, via pyuff).
 
     Each dataset 58 record is one DOF pair: response (rsp_node, rsp_dir) over reference
@@ -406,9 +455,12 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
     path : str or path-like
         ``.uff`` / ``.unv`` file, ASCII or binary (58b).
     node_labels : dict[int, str], optional
-        UFF node number -> station name, e.g. ``{1: "ib", 2: "ob"}``. Default (None): node
+        UFF node number -> station name, e.g. ``{1: "ib", 2: "ob"}``. Default (None): the
+        station names a rotormj writer recorded (record line 1, ``id1 = "rotormj <kind>
+        <out>/<in>"``, checked against the record's node and direction codes), else node
         ``k`` becomes station ``"n<k>"`` (node 7, direction 3 -> ``"n7.z"``). A node missing
-        from a given map is an error.
+        from a given map is an error. ``meta["node_numbers"]`` maps each station back to its
+        node number.
     kind : {"receptance", "mobility", "accelerance"}, optional
         The quantity of records whose ordinate specific data type is 0 (unknown) or 1
         (general). Records typed 8 (displacement), 11 (velocity) or 12 (acceleration) over
@@ -419,7 +471,10 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
         Drop a 0 Hz line of a mobility/accelerance instead of raising (see ``read_csv``).
     skip_other_functions : bool
         Ignore dataset 58 records whose function type is not 4 (FRF), e.g. coherences.
-        Default False: such a record is an error.
+        Default False: such a record is an error. Skipped records are listed in
+        ``meta["skipped"]`` (record index, function type, DOF pair).
+    missing_pairs : {"error", "zero"}
+        As in :func:`read_csv`.
 
     Returns
     -------
@@ -427,7 +482,9 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
         Receptance, SI (m/N translational), shape (nf, n_out, n_in); outputs and inputs in
         order of first appearance. A dataset 164 (units) in the file is applied (file values
         divided by its length/force factors, per the UFF definition); without one the data
-        are taken as SI. Frequency in Hz.
+        are taken as SI. An ordinate axis labelled ``g`` (``g``, ``g's``, ``gs``;
+        accelerance in g per force unit) is converted with g = 9.80665 m/s^2 (standard
+        gravity) instead of the 164 length factor. Frequency in Hz.
 
     Raises
     ------
@@ -474,14 +531,18 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
     pairs: dict[tuple[str, str], np.ndarray] = {}
     pair_rec: dict[tuple[str, str], int] = {}
     pair_kind: dict[tuple[str, str], str] = {}
-    for i, t in enumerate(types):
-        if t != 58:
-            continue
-        d = read(i)
+    skipped: list[dict] = []
+    node_of: dict[str, int] = {}
+    records = [(i, read(i)) for i, t in enumerate(types) if t == 58]
+    written = None if node_labels is not None else _rotormj_stations(records)
+    for i, d in records:
         where = f"{p}, record {i}"
         ft = int(d.get("func_type", -1))
         if ft != 4:
             if skip_other_functions:
+                skipped.append({"record": i, "function_type": ft, "function": _FUNC_TYPES.get(ft, "unknown"),
+                                "response": f"{d.get('rsp_node')}:{d.get('rsp_dir')}",
+                                "reference": f"{d.get('ref_node')}:{d.get('ref_dir')}"})
                 continue
             raise FRFError(f"{where}: unsupported function type {ft} ({_FUNC_TYPES.get(ft, 'unknown')}); "
                            f"expected 4 (frequency response function)")
@@ -512,8 +573,11 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
         else:
             raise FRFError(f"{where}: ordinate specific data type {num}; expected 8 (displacement), "
                            f"11 (velocity) or 12 (acceleration) over force")
-        out, s_out = _dof_label(d["rsp_node"], d["rsp_dir"], node_labels, f"{where} (response)")
-        inp, s_in = _dof_label(d["ref_node"], d["ref_dir"], node_labels, f"{where} (reference)")
+        labels = node_labels if node_labels is not None else written
+        out, s_out = _dof_label(d["rsp_node"], d["rsp_dir"], labels, f"{where} (response)")
+        inp, s_in = _dof_label(d["ref_node"], d["ref_dir"], labels, f"{where} (reference)")
+        node_of[_split_label(out)[0]] = int(d["rsp_node"])
+        node_of[_split_label(inp)[0]] = int(d["ref_node"])
         x = np.asarray(d["x"], dtype=float)
         v = np.asarray(d["data"], dtype=complex)
         if x.shape != v.shape or x.size == 0:
@@ -545,8 +609,12 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
                                f"{x[j]!r} Hz vs {f0[j]!r} Hz)")
         if (out, inp) in pairs:
             raise FRFError(f"{where}: duplicate DOF pair {out}/{inp} (also record {pair_rec[(out, inp)]})")
-        scale = s_out * s_in * (1.0 if _is_rotational(out) else 1.0 / length_f) * \
-            (force_f * length_f if _is_rotational(inp) else force_f)
+        in_g = str(d.get("ordinate_axis_units_lab", "")).strip().lower() in _G_LABELS
+        if in_g and (k != "accelerance" or _is_rotational(out)):
+            raise FRFError(f"{where}: ordinate axis units 'g' on a {k} of {out}; g is a translational "
+                           f"acceleration (ordinate specific data type 12)")
+        num_f = STANDARD_GRAVITY if in_g else (1.0 if _is_rotational(out) else 1.0 / length_f)
+        scale = s_out * s_in * num_f * (force_f * length_f if _is_rotational(inp) else force_f)
         pairs[(out, inp)] = v * scale if scale != 1.0 else v
         pair_rec[(out, inp)] = i
         pair_kind[(out, inp)] = k
@@ -566,8 +634,9 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
     jw = 1j * 2 * np.pi * f0
     rec_pairs = {q: (v if pair_kind[q] == "receptance" else v / jw if pair_kind[q] == "mobility" else v / jw**2)
                  for q, v in pairs.items()}
-    h, outs, ins = _assemble(rec_pairs, f0.size, symmetric, str(p))
-    meta = {"source": str(p), "format": "uff", "file_kind": "+".join(sorted(set(pair_kind.values())))}
+    meta = {"source": str(p), "format": "uff", "file_kind": "+".join(sorted(set(pair_kind.values()))),
+            "node_numbers": node_of, "skipped": skipped, "first_line_hz": float(f0[0])}
+    h, outs, ins = _assemble(rec_pairs, f0.size, symmetric, str(p), missing_pairs, meta)
     try:
         return FRF(f0, h, outs, ins, "receptance", meta)
     except FRFError as e:

@@ -31,7 +31,7 @@ class SupportFit:
 
 
 def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", n_dof: int | None = None,
-                       drop_unrealizable: bool = False) -> SupportFit:
+                       drop_unrealizable: bool = False, *, ports: dict | None = None) -> SupportFit:
     """Fit one chain per bearing and direction to the support FRF (eq. 12 with m = 1 or 0).
 
     The FRF-data path (no structural model): :func:`~rotormj.supports.chains.fit_chain` on
@@ -45,7 +45,10 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
 
     chains, errs, dropped, data = {}, {}, [], {}
     for d in ("y", "z"):
-        for lab, h in combined_frf(frf, bearings, d, combine).items():
+        bs = bearings if ports is None else [lab.rpartition(".")[0] for lab in ports[d]]
+        if not bs:
+            continue
+        for lab, h in combined_frf(frf, bs, d, combine).items():
             try:
                 r = fit_chain((np.array(frf.freq_hz), h), n_dof=n_dof, drop_unrealizable=drop_unrealizable)
             except FitError as e:
@@ -64,6 +67,59 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
             data[lab] = (f, h, hf)
     return SupportFit(chains, errs, dropped, data)
+
+
+def chain_ports(data, bearings: list[str] | None = None) -> dict[str, list[str]]:
+    """Driving points a chain can be fitted to, per direction: ``{"y": [...], "z": [...]}``.
+
+    Every measured lateral (y, z) driving point of ``data`` (a SupportData); with
+    ``bearings`` only those stations, if the data hold any of them (a file labelled with
+    the case's bearing names), else all.
+    """
+    dps = [lab for lab in data.driving_points() if lab.rpartition(".")[2] in ("y", "z")]
+    if bearings:
+        mine = [lab for lab in dps if lab.rpartition(".")[0] in bearings]
+        if mine:
+            dps = mine
+    return {d: [lab for lab in dps if lab.endswith("." + d)] for d in ("y", "z")}
+
+
+def fit_support_data(data, bearings: list[str] | None = None, combine: str = "coupled", n_dof: int | None = None,
+                     drop_unrealizable: bool = False) -> SupportFit:
+    """One chain per measured driving point of ``data`` (a :class:`~rotormj.frf.assemble.SupportData`).
+
+    ``combine = "coupled"`` adds the transfer terms to the other driving points of the same
+    direction (eq. 12, m = 1); a transfer term the files do not hold is a FitError that says
+    so and suggests ``combine = "driving"``. A file with one driving point gives one chain.
+    """
+    from rotormj.errors import FitError
+
+    if combine not in ("coupled", "driving"):
+        raise CaseError("support.combine", f"expected 'coupled' or 'driving', got {combine!r}")
+    ports = chain_ports(data, bearings)
+    if not ports["y"] and not ports["z"]:
+        raise FitError(f"{', '.join(data.sources)}: no y or z driving-point FRF to fit a chain to "
+                       f"(the data hold {', '.join(f'{a}/{b}' for a, b in _measured_pairs(data)) or 'nothing'})")
+    if combine == "coupled":
+        for d, labs in ports.items():
+            for a in labs:
+                for b in labs:
+                    if a != b and data.is_missing(a, b):
+                        raise FitError(f"combine coupled (eq. 12, m = 1) needs the transfer FRF {a}/{b}, which "
+                                       f"{', '.join(data.sources)} does not hold; use --combine driving "
+                                       "([support] combine = \"driving\") to fit the driving points alone")
+    frf = data.frf
+    keep = frf.freq_hz > 0  # a 0 Hz line carries no modal information
+    if not np.all(keep):
+        frf = FRF(frf.freq_hz[keep], frf.h[keep], frf.outputs, frf.inputs)
+    labs = ports["y"] + ports["z"]
+    sub = frf.select(labs, labs)
+    stations = sorted({lab.rpartition(".")[0] for lab in labs}, key=lambda st: [x.rpartition(".")[0] for x in labs].index(st))
+    return fit_support_chains(sub, stations, combine, n_dof, drop_unrealizable, ports=ports)
+
+
+def _measured_pairs(data):
+    return [(a, b) for i, a in enumerate(data.labels) for j, b in enumerate(data.labels) if data.measured[i, j]]
 
 
 # Modes of a structural support model kept in its chains: those up to this multiple of the
@@ -174,10 +230,18 @@ def fit_case_support(case: Case, n_dof: int | None = None, combine: str | None =
         return structure_chains(structure, [b.name for b in case.bearings], comb, drop_unrealizable=drop_unrealizable)
     freq = np.linspace(*FIT_BAND_HZ, FIT_LINES)
     if spec.source == "frf":
-        from rotormj.frf.io import read_frf
+        from rotormj.supports.sources import port_labels, support_data
 
-        data = read_frf(spec.frf_file)
-        freq = data.freq_hz[data.freq_hz > 0]
+        data = support_data(case)
+        bnames = [b.name for b in case.bearings]
+        ports = chain_ports(data, bnames)
+        have = set(ports["y"] + ports["z"])
+        lack = [p for p in port_labels(case) if p not in have]
+        if lack:
+            raise CaseError("support.file", f"{', '.join(data.sources)}: no driving-point FRF for {', '.join(lack)} "
+                            f"(the data hold driving points {', '.join(data.driving_points()) or 'none'}; name "
+                            "stations with [support] nodes = {11 = \"de\", ...})")
+        return fit_support_data(data, bnames, comb, n_dof if n_dof is not None else spec.n_dof, drop_unrealizable)
     frf = support_frf(case, freq)
     return fit_support_chains(frf, [b.name for b in case.bearings], combine or spec.combine,
                               n_dof if n_dof is not None else spec.n_dof, drop_unrealizable)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotormj.case.schema import Case, SupportSpec
-from rotormj.errors import CaseError, RotormjError
+from rotormj.errors import CaseError, FRFError, RotormjError
 from rotormj.frf.core import FRF
 from rotormj.supports.chains import Chain, chain_receptance
 
@@ -87,19 +87,54 @@ def support_frf(case: Case, freq_hz: np.ndarray) -> FRF:
     if spec.source == "modal":
         return modal_support_frf(spec.modal, freq_hz, ports)
     if spec.source == "frf":
-        from rotormj.frf.io import read_frf
-
-        data = read_frf(spec.frf_file)
-        missing = [p for p in ports if p not in data.outputs or p not in data.inputs]
-        if missing:
-            raise CaseError("support.file", f"{spec.frf_file}: no FRF rows/columns for {', '.join(missing)} "
-                            f"(the file has outputs {list(data.outputs)}, inputs {list(data.inputs)})")
+        try:
+            data = support_data(case).require(ports, "support.file")
+        except FRFError as e:
+            raise CaseError("support.file", str(e)) from None
         lo, hi = data.freq_hz[0], data.freq_hz[-1]
         if freq_hz[0] < lo or freq_hz[-1] > hi:
             raise CaseError("support.file", f"{spec.frf_file}: covers {lo:g}..{hi:g} Hz, but {freq_hz[0]:g}..{freq_hz[-1]:g} Hz "
                             "was asked for; the support FRF cannot be extrapolated")
         return data.select(ports, ports).interpolate(freq_hz)
     raise RotormjError(f"support.source {spec.source!r} not handled")
+
+
+def support_data(case: Case):
+    """The measured support of a ``source = "frf"`` case as
+    :class:`~rotormj.frf.assemble.SupportData` (files, ``nodes``, ``pairs`` of ``[support]``).
+
+    Read once per process for the same files (content-hashed) and settings."""
+    spec = _spec(case)
+    if spec.source != "frf":
+        raise CaseError("support.source", f"expected 'frf' for measured support data, got {spec.source!r}")
+    return read_support_cached(spec.files, spec.nodes, spec.pairs)
+
+
+_DATA_MEMO: dict = {}
+
+
+def file_digest(path) -> str:
+    """SHA-256 of a file's bytes (hex); the identity of measured data for caches."""
+    import hashlib
+    from pathlib import Path
+
+    p = Path(path)
+    try:
+        return hashlib.sha256(p.read_bytes()).hexdigest()
+    except OSError as e:
+        raise FRFError(f"{p}: cannot read ({e})") from None
+
+
+def read_support_cached(files, nodes=None, pairs: str = "fill"):
+    """:func:`~rotormj.frf.assemble.read_support_frf`, memoised on file contents and settings."""
+    from rotormj.frf.assemble import read_support_frf
+
+    key = (tuple((str(f), file_digest(f)) for f in files), tuple(sorted((nodes or {}).items())), pairs)
+    if key not in _DATA_MEMO:
+        if len(_DATA_MEMO) > 8:
+            _DATA_MEMO.clear()
+        _DATA_MEMO[key] = read_support_frf(list(files), nodes, pairs)
+    return _DATA_MEMO[key]
 
 
 def modal_support_frf(modal: dict, freq_hz: np.ndarray, ports: list[str]) -> FRF:
