@@ -631,18 +631,29 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     c = s["case"]
     click.echo(f"case: {c['name'] or 'unknown'} (rated {c['rated_speed_rpm'] or '?'} rpm); "
                f"stations: {', '.join(s['stations'])}")
-    peaks = doc["criticals"]["peaks"]
-    if not peaks:
+    if s.get("station_aliases"):
+        click.echo("same station under two names (reviewed once): "
+                   + ", ".join(f"{a} = {k}" for a, k in s["station_aliases"].items()))
+    groups = doc["criticals"]["critical_speeds"]
+    if not groups:
         click.echo("no critical speed in the run")
-    for p in peaks:
-        af = "n/a" if p["amplification_factor"] is None else f"{p['amplification_factor']:.2f}"
-        click.echo(f"critical {p['station']}.{p['direction']}: {p['speed_rpm']:.0f} rpm, "
-                   f"{p['amplitude_m'] * 1e6:.3g} um, AF {af}")
-        if p["separation_margin_pct"] is not None:
-            click.echo(f"  separation margin {p['separation_margin_pct']:.1f} % ({p['position']} rated), "
-                       f"required {p['required_margin_pct']:.1f} %: {p['verdict']}")
+    for g in groups:
+        af = "n/a" if g["amplification_factor"] is None else f"{g['amplification_factor']:.2f}"
+        afp = "" if g["af_phase_slope"] is None else f" (phase slope {g['af_phase_slope']:.2f})"
+        ratio = "" if g["whirl_ratio"] is None else f" (whirl ratio {g['whirl_ratio']:+.3f} at {g['whirl_station']})"
+        click.echo(f"critical {g['speed_rpm']:.0f} rpm, {g['whirl'] or '?'} whirl{ratio}, AF {af}{afp} "
+                   f"at {g['station']}.{g['direction']}")
+        if g["separation_margin_pct"] is not None:
+            click.echo(f"  separation margin {g['separation_margin_pct']:.1f} % ({g['position']} rated), "
+                       f"required {g['required_margin_pct']:.1f} %: {g['verdict']}")
         else:
-            click.echo(f"  {p['verdict']}")
+            click.echo(f"  {g['verdict']}")
+        click.echo("  " + ", ".join(f"{c['station']}.{c['direction']} {c['amplitude_m'] * 1e6:.3g} um at "
+                                    f"{c['speed_rpm']:.0f} rpm" for c in g["stations"]))
+    rj = doc["criticals"]["rejected_peaks"]
+    if rj["count"]:
+        click.echo(f"{rj['count']} local maxima are not criticals: "
+                   + "; ".join(f"{n} {why}" for why, n in rj["by_reason"].items()))
     if doc["prediction"]:
         for st, dd in doc["prediction"]["stations"].items():
             for d, v in dd.items():

@@ -284,6 +284,7 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
     d = rv.to_dict()
     station = run_case.disks[0].name if run_case.disks else run_case.unbalances[0].name
     res.stages["review"] = {"summary": d["summary"], "criticals": d["criticals"]["peaks"],
+                            "critical_speeds": d["criticals"]["critical_speeds"],
                             "plots": {k: str(Path(v).relative_to(out_dir)) for k, v in d["plots"].items()}}
     for k, v in d["plots"].items():
         if any(key in k for key in (station, "spectrogram", "orbit")):
@@ -372,12 +373,17 @@ def _report(case, res: DemoResult) -> str:
           f"speed tracking error {r['max_speed_error_rpm']:.3g} rpm. Log: `{r['log']}`.", ""]
     L += ["## 7. Review of the log", ""]
     rv = s.get("review", {})
-    L += ["| station | speed (rpm) | amplitude (um) | AF | SM (%) | required SM (%) | API 684 verdict |", "|---|---|---|---|---|---|---|"]
+    L += ["| critical (rpm) | whirl (ratio) | largest at | amplitude (um) | AF half-power | AF phase slope | SM (%) | "
+          "required SM (%) | API 684 verdict | seen at |", "|---|---|---|---|---|---|---|---|---|---|"]
     fmt = lambda v, f: "n/a" if v is None else format(v, f)  # noqa: E731
-    for c in rv.get("criticals", []):
-        L.append(f"| {c['station']}.{c['direction']} | {c['speed_rpm']:.0f} | {c['amplitude_m'] * 1e6:.3g} | "
-                 f"{fmt(c['amplification_factor'], '.2f')} | {fmt(c['separation_margin_pct'], '.1f')} | "
-                 f"{fmt(c.get('required_margin_pct'), '.1f')} | {c['verdict']} |")
+    for c in rv.get("critical_speeds", []):
+        seen = ", ".join(f"{q['station']}.{q['direction']} {q['amplitude_m'] * 1e6:.3g} um" for q in c["stations"])
+        L.append(f"| {c['speed_rpm']:.0f} | {c['whirl']} ({fmt(c['whirl_ratio'], '+.3f')}) | {c['station']}.{c['direction']} | "
+                 f"{c['amplitude_m'] * 1e6:.3g} | {fmt(c['amplification_factor'], '.2f')} | {fmt(c['af_phase_slope'], '.2f')} | "
+                 f"{fmt(c['separation_margin_pct'], '.1f')} | {fmt(c.get('required_margin_pct'), '.1f')} | {c['verdict']} | {seen} |")
+    if s.get("review", {}).get("summary", {}).get("station_aliases"):
+        L.append("\nStations under two names, reviewed once: " + ", ".join(
+            f"{a} = {k}" for a, k in s["review"]["summary"]["station_aliases"].items()) + ".")
     for dr, p in rv.get("prediction", {}).items():
         t = p["timoshenko_coupled_off_resonance_max_abs_difference_pct"]
         L.append(f"\nSimulated against predicted 1x ({dr}), off resonance: {p['noshear_off_resonance_max_abs_difference_pct']:.2f} % "

@@ -75,19 +75,33 @@ def _yz_pairs(system: LinearSystem):
     return np.array(iy, dtype=int), np.array(iz, dtype=int)
 
 
+def whirl_ratio(vy, vz) -> np.ndarray:
+    """(r_f - r_b) / (r_f + r_b) of the orbits y = Re(vy e^{jwt}), z = Re(vz e^{jwt}), w > 0.
+
+    r(t) = y + j z = rf e^{jwt} + rb e^{-jwt} with |rf| = |vy + j vz| / 2, |rb| = |vy - j vz| / 2:
+    +1 circular forward (turning from +y towards +z, with the spin), -1 circular backward.
+    The one definition of whirl used by the modal analysis, the Campbell diagram, the unbalance
+    response and the log review.
+    """
+    vy, vz = np.asarray(vy, complex), np.asarray(vz, complex)
+    f, b = np.abs(vy + 1j * vz) / 2, np.abs(vy - 1j * vz) / 2
+    return (f - b) / np.maximum(f + b, 1e-300)
+
+
+def whirl_label(ratio: float) -> str:
+    """``"planar"`` if |ratio| < PLANAR_TOL, else ``"forward"`` (ratio > 0) or ``"backward"``."""
+    return "planar" if abs(ratio) < PLANAR_TOL else ("forward" if ratio > 0 else "backward")
+
+
 def whirl_of(shapes: np.ndarray, system: LinearSystem, lam_imag: np.ndarray):
     """Whirl direction of each mode from the orbit of its largest-moving translational node."""
     iy, iz = _yz_pairs(system)
     vy, vz = shapes[iy], shapes[iz]
-    # r(t) = y + j z = rf e^{jwt} + rb e^{-jwt}: |rf| = |vy + j vz| / 2, |rb| = |vy - j vz| / 2 (w > 0)
-    rf = np.abs(vy + 1j * vz) / 2
-    rb = np.abs(vy - 1j * vz) / 2
-    k = np.argmax(rf + rb, axis=0)
+    k = np.argmax(np.abs(vy + 1j * vz) + np.abs(vy - 1j * vz), axis=0)
     cols = np.arange(shapes.shape[1])
-    f, b = rf[k, cols], rb[k, cols]
-    ratio = (f - b) / np.maximum(f + b, 1e-300)
+    ratio = whirl_ratio(vy[k, cols], vz[k, cols])
     ratio = np.where(lam_imag < 0, -ratio, ratio)
-    whirl = tuple("planar" if abs(r) < PLANAR_TOL else ("forward" if r > 0 else "backward") for r in ratio)
+    whirl = tuple(whirl_label(r) for r in ratio)
     return whirl, ratio
 
 

@@ -1,4 +1,21 @@
-"""Critical speeds from a run-up: peaks of the 1x amplitude, amplification factor, separation margin.
+"""Critical speeds from a run-up: resonances of the 1x response, amplification factor, margins.
+
+A critical is a resonance, not a local maximum of a tracked amplitude.  A peak of one channel's
+1x amplitude against speed is a critical only if
+
+1. its rise and fall are resolved inside the run: the amplitude drops to peak / sqrt(2) on both
+   sides before it rises above the peak again, with at least ``MIN_BAND_POINTS`` tracked points
+   in the half-power band (so no peak at the run's ends, and no shoulder of a larger peak);
+2. the phase changes with it: across the half-power band the phase lags by at least
+   ``MIN_PHASE_CHANGE_DEG`` (90 deg for an isolated mode: near a pole the response is
+   R / (lambda - j Omega), whose phase falls by 90 deg as Omega crosses the band);
+3. it stands out of the transients and the noise: its height is at least ``MIN_HEIGHT`` of the
+   channel's largest 1x amplitude, and its prominence at least ``MIN_SNR`` times the scatter of
+   the curve (robust second differences of the phasors over independent windows).
+
+Peaks that fail are returned by `classify_peaks` with the reason, and counted in the review.
+The criticals of the channels (station x direction) are then merged (`merge_criticals`): one
+critical seen at several stations is one entry, with each station's amplitude.
 
 Formulas (API 684, 2nd ed., 2005, "Tutorial on the API standard paragraphs covering rotor
 dynamics", in the form it shares with API 617, 7th ed., lateral analysis):
@@ -6,6 +23,11 @@ dynamics", in the form it shares with API 617, 7th ed., lateral analysis):
 - Amplification factor by the half-power bandwidth method, read off the 1x amplitude-speed
   (Bode) curve:  AF = N_c / (N_2 - N_1), N_c the speed of the peak, N_1 < N_c < N_2 the speeds
   where the amplitude is peak / sqrt(2).
+- Amplification factor by the phase-slope method, where the phase is clean:
+  AF = (N_c / 2) |d phi / d N| at N_c, phi in radians (for a single-DOF system both give
+  1 / (2 zeta)).  The slope is the derivative at N_c of a cubic fitted to the unwrapped phase
+  over N_c +/- (N_2 - N_1) / 4 (bias < 0.5 % on a single-DOF curve); it is reported only when
+  the fit's rms residual is below ``PHASE_CLEAN_DEG`` and the phase lags.
 - AF < 2.5: the response is critically damped; no separation margin is required.
 - AF >= 2.5, critical below the operating speed:
       SM_required = min(16, 17 (1 - 1 / (AF - 1.5))) %
@@ -19,7 +41,10 @@ API 610 (pumps) words its lateral-analysis margins differently (it asks for 20 %
 below the operating range for AF >= 2.5 on wet criticals, with its own exemptions); that rule is
 not applied here.  The peak speed is interpolated by a least-squares parabola in the amplitude
 over the points within 3 % of the maximum (at least 3), the half-power speeds by linear
-interpolation between the tracked points.
+interpolation between the tracked points.  The margins use the half-power AF.
+
+The whirl of a merged critical is that of the 1x orbit at its speed at the station that moves
+most, by the same definition as the Campbell diagram's (`rotormj.analysis.modal.whirl_ratio`).
 """
 
 from __future__ import annotations
@@ -34,20 +59,31 @@ from rotormj.api684 import (AF_CRITICALLY_DAMPED, half_power, parabolic_peak,  #
 VERDICT_NO_MARGIN = "no margin required (AF < 2.5)"
 VERDICT_MET = "margin met"
 VERDICT_NOT_MET = "margin NOT met"
-VERDICT_NO_AF = "AF not determined (half-power point outside the run)"
+VERDICT_NO_AF = "AF not determined"
 VERDICT_NO_RATED = "no rated speed: margin not assessed"
 STANDARD = "API 684 (API 617 form)"
-MIN_PROMINENCE = 0.10    # of the peak height: smaller bumps are not criticals
-MIN_HEIGHT = 0.05        # of the channel's largest 1x amplitude
+MIN_HEIGHT = 0.05            # of the channel's largest 1x amplitude
+MIN_BAND_POINTS = 5          # tracked points inside the half-power band
+MIN_PHASE_CHANGE_DEG = 45.0  # phase lag across the half-power band (90 deg for an isolated mode)
+MIN_SNR = 5.0                # prominence over the scatter of the curve
+PHASE_CLEAN_DEG = 3.0        # rms residual of the phase-slope fit
+HALF = 1.0 / np.sqrt(2.0)
+
+REJECT_END = "half-power point outside the run (peak at the run's end)"
+REJECT_SHOULDER = "no half-power fall before a larger peak (shoulder or ripple)"
+REJECT_BAND = "half-power band not resolved (too few tracked points)"
+REJECT_PHASE = "no phase lag across the half-power band (not a resonance)"
+REJECT_NOISE = "does not stand out of the noise and transients"
+REJECT_SMALL = "smaller than 5 % of the channel's largest amplitude"
 
 
 @dataclass(frozen=True)
 class Critical:
-    """A critical speed seen in the 1x amplitude of one channel.
+    """A critical speed seen in the 1x response of one channel (station, direction).
 
-    ``n1_rpm``/``n2_rpm``/``amplification_factor`` are ``nan`` when a half-power point lies
-    outside the run; ``separation_margin_pct``/``required_margin_pct`` are ``nan`` without a
-    rated speed.
+    ``af_phase_slope`` is ``nan`` where the phase is not clean; ``separation_margin_pct`` /
+    ``required_margin_pct`` are ``nan`` without a rated speed.  ``phase_change_deg``: phase at
+    N_2 minus phase at N_1 (negative: lag).  ``snr``: prominence over the curve's scatter.
     """
 
     station: str
@@ -64,18 +100,118 @@ class Critical:
     separation_margin_pct: float
     required_margin_pct: float
     verdict: str
+    af_phase_slope: float = float("nan")
+    phase_change_deg: float = float("nan")
+    snr: float = float("nan")
 
     def to_dict(self) -> dict:
         return asdict(self)
 
 
-def find_criticals(speed_rpm, x1, station: str, direction: str, rated_speed_rpm: float | None = None) -> list[Critical]:
-    """Critical speeds of one channel from its 1x phasors against speed.
+@dataclass(frozen=True)
+class RejectedPeak:
+    """A local maximum of a channel's 1x amplitude that is not a critical, and why."""
 
-    The samples are sorted by speed (a run-up or a coast-down; for a run with dwells the
-    repeated speeds are averaged in order).  A critical is a local maximum of the amplitude with
-    a prominence of at least 10 % of its height and a height of at least 5 % of the channel's
-    maximum.
+    station: str
+    direction: str
+    speed_rpm: float
+    amplitude_m: float
+    reason: str
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """One physical critical: the channels' criticals within each other's half-power bands.
+
+    The speed, AF and verdict are those of the channel with the largest amplitude
+    (``station``/``direction``); ``channels`` holds every channel's `Critical`.  ``whirl`` from
+    the 1x orbit at ``speed_rpm`` of the station that moves most (``whirl_station``),
+    ``whirl_ratio`` = (r_f - r_b) / (r_f + r_b) there.  ``amplitudes_m``: (station, direction,
+    1x amplitude, phase in deg) of every tracked station at ``speed_rpm``, whether or not its
+    own peak is resolved.
+    """
+
+    speed_rpm: float
+    station: str
+    direction: str
+    amplitude_m: float
+    amplification_factor: float
+    af_phase_slope: float
+    n1_rpm: float
+    n2_rpm: float
+    rated_speed_rpm: float
+    position: str
+    separation_margin_pct: float
+    required_margin_pct: float
+    verdict: str
+    whirl: str
+    whirl_ratio: float
+    whirl_station: str
+    channels: tuple
+    amplitudes_m: tuple = ()
+
+    def to_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k not in ("channels", "amplitudes_m")}
+        d["amplitudes_at_speed"] = [{"station": s, "direction": dd, "amplitude_m": a, "phase_deg": p}
+                                    for s, dd, a, p in self.amplitudes_m]
+        d["stations"] = [{"station": c.station, "direction": c.direction, "speed_rpm": c.speed_rpm,
+                          "amplitude_m": c.amplitude_m, "phase_deg": c.phase_deg,
+                          "amplification_factor": c.amplification_factor, "af_phase_slope": c.af_phase_slope}
+                         for c in self.channels]
+        return d
+
+
+def _verdict(af: float, rated: float, sm: float, req: float) -> str:
+    if np.isfinite(af) and af < AF_CRITICALLY_DAMPED:
+        return VERDICT_NO_MARGIN
+    if not np.isfinite(af):
+        return VERDICT_NO_AF
+    if not np.isfinite(rated):
+        return VERDICT_NO_RATED
+    return VERDICT_MET if sm >= req else VERDICT_NOT_MET
+
+
+def curve_noise(x1: np.ndarray, lag: int = 1) -> float:
+    """Scatter (1 sigma, m) of a phasor curve from robust second differences at ``lag`` points.
+
+    Windows ``lag`` apart do not overlap, so their noise is independent; the median ignores the
+    few points where a resonance curves the response.  d2 = x[i] - 2 x[i+lag] + x[i+2 lag] has
+    6 sigma^2 of complex noise; 1.4826 MAD of each component estimates its sigma.
+    """
+    lag = max(int(lag), 1)
+    if x1.size < 2 * lag + 3:
+        return 0.0
+    d2 = x1[2 * lag:] - 2 * x1[lag:-lag] + x1[:-2 * lag]
+    s = [1.4826 * np.median(np.abs(c - np.median(c))) for c in (d2.real, d2.imag)]
+    return float(np.hypot(*s) / np.sqrt(6.0))
+
+
+def phase_slope_af(sp: np.ndarray, x1: np.ndarray, nc: float, n1: float, n2: float) -> float:
+    """API 684 phase-slope AF = (N_c / 2) |d phi / d N| at N_c, or nan where the phase is not clean."""
+    half = 0.25 * (n2 - n1)
+    sel = np.abs(sp - nc) <= half
+    if np.count_nonzero(sel) < 6:
+        return float("nan")
+    u = (sp[sel] - nc) / half
+    phi = np.unwrap(np.angle(x1[sel]))
+    c = np.polyfit(u, phi, 3)
+    resid = phi - np.polyval(c, u)
+    slope = c[2] / half  # d phi / d N at u = 0, rad/rpm
+    if np.sqrt(np.mean(resid**2)) > np.radians(PHASE_CLEAN_DEG) or slope >= 0:
+        return float("nan")
+    return float(0.5 * nc * abs(slope))
+
+
+def classify_peaks(speed_rpm, x1, station: str, direction: str, rated_speed_rpm: float | None = None, *,
+                   noise_lag: int = 1) -> tuple[list[Critical], list[RejectedPeak]]:
+    """Criticals and rejected peaks of one channel from its 1x phasors against speed.
+
+    The samples are sorted by speed (a run-up or a coast-down).  ``noise_lag``: the number of
+    tracked points between independent windows (revolutions per window / step), for the noise
+    estimate.  See the module docstring for the rules.
     """
     from scipy.signal import find_peaks
 
@@ -84,34 +220,137 @@ def find_criticals(speed_rpm, x1, station: str, direction: str, rated_speed_rpm:
     good = np.isfinite(sp) & np.isfinite(x1)
     sp, x1 = sp[good], x1[good]
     if sp.size < 5:
-        return []
+        return [], []
     order = np.argsort(sp, kind="stable")
     sp, x1 = sp[order], x1[order]
     amp = np.abs(x1)
     top = float(amp.max())
     if not top > 0:
-        return []
-    # find_peaks never takes a maximum at the edge of the run as a peak
-    k, props = find_peaks(amp, prominence=0.0, height=MIN_HEIGHT * top)
+        return [], []
+    noise = curve_noise(x1, noise_lag)
+    # find_peaks never takes a sample at the edge of the run as a peak
+    k, props = find_peaks(amp, prominence=0.0)
     rated = float(rated_speed_rpm) if rated_speed_rpm and rated_speed_rpm > 0 else float("nan")
-    out = []
+    out, rejected = [], []
+    phase = np.unwrap(np.angle(x1))
     for i, prom in zip(k, props["prominences"]):
-        if prom < MIN_PROMINENCE * amp[i]:
+        i = int(i)
+        nc, ac, n1, n2, af = half_power(sp, amp, i)
+
+        def reject(reason):
+            rejected.append(RejectedPeak(station, direction, float(nc), float(ac), reason))
+
+        if amp[i] < MIN_HEIGHT * top:
+            reject(REJECT_SMALL)
             continue
-        nc, ac, n1, n2, af = half_power(sp, amp, int(i))
-        level = ac / np.sqrt(2.0)
+        if not (np.isfinite(n1) and np.isfinite(n2)):
+            left = np.flatnonzero(amp[:i] > amp[i])
+            right = np.flatnonzero(amp[i + 1:] > amp[i])
+            # the walk to peak/sqrt(2) ran off the run: was a larger peak in the way?
+            reject(REJECT_SHOULDER if (left.size or right.size) and prom < (1 - HALF) * amp[i] else REJECT_END)
+            continue
+        band = (sp >= n1) & (sp <= n2)
+        if amp[band].max() > amp[i]:
+            reject(REJECT_SHOULDER)
+            continue
+        if np.count_nonzero(band) < MIN_BAND_POINTS:
+            reject(REJECT_BAND)
+            continue
+        if noise > 0 and prom < MIN_SNR * noise:
+            reject(REJECT_NOISE)
+            continue
+        dphi = float(np.degrees(np.interp(n2, sp, phase) - np.interp(n1, sp, phase)))
+        if dphi > -MIN_PHASE_CHANGE_DEG:
+            reject(REJECT_PHASE)
+            continue
         below = bool(np.isfinite(rated) and nc < rated)
         sm = separation_margin_pct(nc, rated) if np.isfinite(rated) else float("nan")
         req = required_margin_pct(af, below) if np.isfinite(rated) else float("nan")
-        if np.isfinite(af) and af < AF_CRITICALLY_DAMPED:
-            verdict = VERDICT_NO_MARGIN
-        elif not np.isfinite(af):
-            verdict = VERDICT_NO_AF
-        elif not np.isfinite(rated):
-            verdict = VERDICT_NO_RATED
-        else:
-            verdict = VERDICT_MET if sm >= req else VERDICT_NOT_MET
         ph = float(np.degrees(np.angle(np.interp(nc, sp, x1.real) + 1j * np.interp(nc, sp, x1.imag))))
-        out.append(Critical(station, direction, float(nc), float(ac), ph, n1, n2, float(level), float(af),
-                            rated, "below" if below else "above", float(sm), float(req), verdict))
+        out.append(Critical(station, direction, float(nc), float(ac), ph, n1, n2, float(ac * HALF), float(af),
+                            rated, "below" if below else "above", float(sm), float(req), _verdict(af, rated, sm, req),
+                            phase_slope_af(sp, x1, nc, n1, n2), dphi,
+                            float(prom / noise) if noise > 0 else float("inf")))
+    return out, rejected
+
+
+def find_criticals(speed_rpm, x1, station: str, direction: str, rated_speed_rpm: float | None = None, *,
+                   noise_lag: int = 1) -> list[Critical]:
+    """Critical speeds of one channel from its 1x phasors against speed (`classify_peaks`'s first part)."""
+    return classify_peaks(speed_rpm, x1, station, direction, rated_speed_rpm, noise_lag=noise_lag)[0]
+
+
+def merge_criticals(crits, track=None) -> list[CriticalSpeed]:
+    """One `CriticalSpeed` per physical critical, from the channels' criticals.
+
+    Taken in decreasing amplitude, each critical not yet assigned starts a group; another
+    channel's critical joins it when each lies in the other's half-power band (one per channel).
+    With ``track`` (an `OrderTrack`) the whirl at the group's speed is computed.
+    """
+    from rotormj.analysis.modal import whirl_label
+
+    todo = sorted(crits, key=lambda c: -c.amplitude_m)
+    used = [False] * len(todo)
+    out = []
+    for a, ref in enumerate(todo):
+        if used[a]:
+            continue
+        used[a] = True
+        group = [ref]
+        seen = {(ref.station, ref.direction)}
+        for b in range(a + 1, len(todo)):
+            c = todo[b]
+            if used[b] or (c.station, c.direction) in seen:
+                continue
+            if ref.n1_rpm <= c.speed_rpm <= ref.n2_rpm and c.n1_rpm <= ref.speed_rpm <= c.n2_rpm:
+                used[b] = True
+                seen.add((c.station, c.direction))
+                group.append(c)
+        whirl, ratio, wst, amps = "", float("nan"), "", []
+        if track is not None and track.speed_rpm.size:
+            ratio, wst = resonant_whirl(track, ref.speed_rpm, ref.n1_rpm, ref.n2_rpm)
+            whirl = whirl_label(ratio) if wst else ""
+            o = np.argsort(track.speed_rpm, kind="stable")
+            sp = track.speed_rpm[o]
+            for s in track.stations:
+                for d in ("y", "z"):
+                    x = track.get(s, d)[o]
+                    v = np.interp(ref.speed_rpm, sp, x.real) + 1j * np.interp(ref.speed_rpm, sp, x.imag)
+                    amps.append((s, d, float(abs(v)), float(np.degrees(np.angle(v)))))
+        group.sort(key=lambda c: (-c.amplitude_m))
+        out.append(CriticalSpeed(ref.speed_rpm, ref.station, ref.direction, ref.amplitude_m, ref.amplification_factor,
+                                 ref.af_phase_slope, ref.n1_rpm, ref.n2_rpm, ref.rated_speed_rpm, ref.position,
+                                 ref.separation_margin_pct, ref.required_margin_pct, ref.verdict, whirl, ratio, wst,
+                                 tuple(group), tuple(amps)))
+    out.sort(key=lambda g: g.speed_rpm)
     return out
+
+
+def resonant_whirl(track, nc: float, n1: float, n2: float) -> tuple[float, str]:
+    """Whirl ratio of the mode behind a critical, and the station it is read at.
+
+    Near a pole the 1x phasors are Y = A_y / (j Omega - lambda) + background (and Z likewise,
+    same lambda), so dY/dOmega = -j A_y / (j Omega - lambda)^2: at the critical the derivative
+    of the response with speed is the mode's shape times one complex factor, and the orbit
+    (dY/dN, dZ/dN) whirls like the mode.  The total orbit does not: on an anisotropic support
+    the modes are nearly planar and the background of the others can turn a backward mode's
+    forced orbit forward.  The derivatives are the slopes of straight lines fitted to the
+    phasors over N_c +/- (N_2 - N_1) / 4; the station is the one whose derivative orbit is
+    largest, as the Campbell diagram takes the node that moves most.
+    """
+    from rotormj.analysis.modal import whirl_ratio
+
+    sp = track.speed_rpm
+    half = 0.25 * (n2 - n1)
+    sel = np.abs(sp - nc) <= half
+    if np.count_nonzero(sel) < 3:
+        sel = np.argsort(np.abs(sp - nc))[:3]
+    u = sp[sel] - nc
+    best, ratio, station = -1.0, float("nan"), ""
+    for s in track.stations:
+        dy = np.polyfit(u, track.get(s, "y")[sel], 1)[0]
+        dz = np.polyfit(u, track.get(s, "z")[sel], 1)[0]
+        size = abs(dy + 1j * dz) + abs(dy - 1j * dz)
+        if size > best:
+            best, station, ratio = size, s, float(whirl_ratio(dy, dz))
+    return ratio, station

@@ -100,8 +100,13 @@ def plot_polar(track, station: str, path, criticals=(), title: str = "") -> Path
     return _save(fig, path)
 
 
-def plot_orbits(orbits: Sequence, path, title: str = "") -> Path:
-    """Orbits of several stations at one speed: raw trace (mean removed) and the 1x ellipse."""
+def plot_orbits(orbits: Sequence, path, title: str = "", critical_speeds=()) -> Path:
+    """Orbits of several stations at one speed: raw trace (mean removed) and the 1x ellipse.
+
+    The title of each orbit says how the 1x orbit itself whirls; a critical whose half-power
+    band holds the speed is named with its mode's whirl (`rotormj.review.critical.resonant_whirl`),
+    which can differ from the orbit's when the modes are nearly planar.
+    """
     n = len(orbits)
     ncol = min(n, 3)
     nrow = int(np.ceil(n / ncol))
@@ -114,8 +119,10 @@ def plot_orbits(orbits: Sequence, path, title: str = "") -> Path:
         ax.set_xlabel("y (um)")
         ax.set_ylabel("z (um)")
         ax.grid(alpha=0.3)
-        ax.set_title(f"{o.station} at {o.speed_rpm:.0f} rpm\n{o.whirl}, "
-                     f"{o.semi_major_m * UM:.3g} x {o.semi_minor_m * UM:.3g} um", fontsize=9)
+        near = [g for g in critical_speeds if g.n1_rpm <= o.speed_rpm <= g.n2_rpm]
+        crit = "".join(f"\ncritical {g.speed_rpm:.0f} rpm: {g.whirl} mode" for g in near)
+        ax.set_title(f"{o.station} at {o.speed_rpm:.0f} rpm\n1x orbit {o.whirl}, "
+                     f"{o.semi_major_m * UM:.3g} x {o.semi_minor_m * UM:.3g} um{crit}", fontsize=9)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     axes.flat[0].legend(fontsize=7, loc="upper right")

@@ -12,7 +12,7 @@ import numpy as np
 
 from rotormj.record import read_log
 from rotormj.review import critical as _crit
-from rotormj.review.critical import Critical, find_criticals
+from rotormj.review.critical import Critical, classify_peaks, merge_criticals
 from rotormj.review.orders import OrderTrack, order_track
 from rotormj.review.predict import Prediction, predict_synchronous
 from rotormj.review.signals import ReviewError, run_signals
@@ -25,6 +25,9 @@ FORMULAS = {
     "required_margin_below_pct": "min(16, 17 (1 - 1/(AF - 1.5)))",
     "required_margin_above_pct": "min(26, 10 + 17 (1 - 1/(AF - 1.5)))",
     "separation_margin_pct": "100 |N_rated - N_c| / N_rated",
+    "amplification_factor_phase_slope": "AF = (N_c / 2) |d phi / d N| at N_c, phi in rad (where the phase is clean)",
+    "critical": ("a peak whose half-power band lies inside the run, with >= 45 deg phase lag across it, "
+                 ">= 5 % of the channel's largest 1x and a prominence >= 5 x the curve's scatter"),
     "source": "API 684 2nd ed. (2005) tutorial, API 617 7th ed. form",
 }
 
@@ -56,6 +59,11 @@ class Review:
     summary : Mapping (JSON-ready)
     track : OrderTrack
     criticals : tuple of Critical
+        Per channel (station, direction): resonances only (`rotormj.review.critical`).
+    critical_speeds : tuple of CriticalSpeed
+        The same merged: one entry per physical critical, with each station's amplitude.
+    rejected_peaks : tuple of RejectedPeak
+        Local maxima that are not criticals, with the reason.
     rated_speed_rpm : float or None
     orbits : tuple of Orbit
     spectrogram : Spectrogram or None
@@ -73,8 +81,12 @@ class Review:
     spectrogram: Spectrogram | None = None
     prediction: Prediction | None = None
     plots: Mapping = field(default_factory=dict)
+    critical_speeds: tuple = ()
+    rejected_peaks: tuple = ()
 
     def __post_init__(self):
+        object.__setattr__(self, "critical_speeds", tuple(self.critical_speeds))
+        object.__setattr__(self, "rejected_peaks", tuple(self.rejected_peaks))
         object.__setattr__(self, "summary", MappingProxyType(dict(self.summary)))
         object.__setattr__(self, "criticals", tuple(self.criticals))
         object.__setattr__(self, "orbits", tuple(self.orbits))
@@ -88,12 +100,23 @@ class Review:
             "summary": dict(self.summary),
             "orders": self.track.to_dict(),
             "criticals": {"standard": _crit.STANDARD, "rated_speed_rpm": self.rated_speed_rpm,
-                          "formulas": FORMULAS, "peaks": [c.to_dict() for c in self.criticals]},
+                          "formulas": FORMULAS, "peaks": [c.to_dict() for c in self.criticals],
+                          "critical_speeds": [g.to_dict() for g in self.critical_speeds],
+                          "rejected_peaks": _rejected_summary(self.rejected_peaks)},
             "orbits": [o.to_dict() for o in self.orbits],
             "spectrogram": self.spectrogram.to_dict() if self.spectrogram is not None else None,
             "prediction": self.prediction.to_dict() if self.prediction is not None else None,
             "plots": dict(self.plots),
         })
+
+
+def _rejected_summary(rejected) -> dict:
+    """Count of the rejected peaks by reason, and the 20 largest."""
+    counts: dict[str, int] = {}
+    for r in rejected:
+        counts[r.reason] = counts.get(r.reason, 0) + 1
+    top = sorted(rejected, key=lambda r: -r.amplitude_m)[:20]
+    return {"count": len(rejected), "by_reason": counts, "largest": [r.to_dict() for r in top]}
 
 
 def _safe(name: str) -> str:
@@ -138,18 +161,22 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
             progress(done, stages)
 
     log = read_log(path)
-    sig = run_signals(log, stations)
     case, problem = log_case(log)
+    sig = run_signals(log, stations, case)
     rated = rated_speed_rpm(log, case)
     step()
     summary = summarize(path, log, sig, case, problem)
     step()
     track = order_track(sig, orders=orders, revs_per_window=revs_per_window, step_revs=step_revs)
     step()
-    crits = []
+    crits, rejected = [], []
+    lag = max(1, revs_per_window // max(step_revs, 1))  # tracked points between independent windows
     for s in track.stations:
         for d in ("y", "z"):
-            crits += find_criticals(track.speed_rpm, track.get(s, d, 1), s, d, rated)
+            c, r = classify_peaks(track.speed_rpm, track.get(s, d, 1), s, d, rated, noise_lag=lag)
+            crits += c
+            rejected += r
+    merged = merge_criticals(crits, track)
     step()
     orbits = []
     for rpm in orbit_rpm:
@@ -178,11 +205,12 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
         for rpm in orbit_rpm:
             group = [o for o in orbits if o.requested_rpm == float(rpm)]
             plots[f"orbits.{float(rpm):g}"] = str(P.plot_orbits(group, out / f"orbits_{float(rpm):g}rpm.png",
-                                                                f"{title}: orbits near {float(rpm):g} rpm"))
+                                                                f"{title}: orbits near {float(rpm):g} rpm", merged))
         plots["spectrogram"] = str(P.plot_spectrogram(spec, out / f"spectrogram_{_safe(spec.field)}.png",
                                                       track.orders, f"{title}: {spec.field} spectrogram"))
         step()
-    return Review(str(path), summary, track, tuple(crits), rated, tuple(orbits), spec, pred, plots)
+    return Review(str(path), summary, track, tuple(crits), rated, tuple(orbits), spec, pred, plots,
+                  tuple(merged), tuple(rejected))
 
 
 def extract_case(path, out_toml, out_mjcf=None) -> dict:

@@ -9,7 +9,7 @@ in between), else the integral of the speed (phase reference then arbitrary).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Mapping, Sequence
 
@@ -49,6 +49,9 @@ class RunSignals:
         The field the speed came from, or ``"angle"``.
     record_rate_hz : float
         Median sample rate.
+    aliases : Mapping str -> str
+        Stations of the log not reviewed because they are another station under a second name
+        (same shaft position in the case, or identical records), and the name kept.
     """
 
     t_s: np.ndarray
@@ -60,8 +63,10 @@ class RunSignals:
     angle_source: str
     speed_source: str
     record_rate_hz: float
+    aliases: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self):
+        object.__setattr__(self, "aliases", MappingProxyType(dict(self.aliases)))
         for k in ("t_s", "speed_rpm", "angle_rad"):
             object.__setattr__(self, k, _ro(getattr(self, k)))
         for k in ("y_m", "z_m"):
@@ -105,8 +110,11 @@ def find_stations(fields: Sequence[str]) -> list[tuple[str, str, str]]:
     return out
 
 
-def run_signals(log: LogData, stations: Sequence[str] | None = None) -> RunSignals:
+def run_signals(log: LogData, stations: Sequence[str] | None = None, case=None) -> RunSignals:
     """Resolve speed, spin angle and station signals of a log.
+
+    ``case`` (the log's case, optional) tells which stations share a shaft position: those are
+    reviewed once, under the disk's (or bearing's) name (`RunSignals.aliases`).
 
     Raises
     ------
@@ -164,10 +172,51 @@ def run_signals(log: LogData, stations: Sequence[str] | None = None) -> RunSigna
         speed = np.abs(speed)
     dt = np.diff(t)
     rate = float(1.0 / np.median(dt[dt > 0])) if np.any(dt > 0) else float("nan")
+    found, aliases = _physical_stations(log, found, case, explicit=bool(stations))
     return RunSignals(
         t_s=t[keep], speed_rpm=speed[keep], angle_rad=angle[keep],
         stations=tuple(s for s, _, _ in found),
         y_m={s: np.asarray(log.fields[fy])[keep] for s, fy, _ in found},
         z_m={s: np.asarray(log.fields[fz])[keep] for s, _, fz in found},
-        angle_source=angle_source, speed_source=speed_source, record_rate_hz=rate,
+        angle_source=angle_source, speed_source=speed_source, record_rate_hz=rate, aliases=aliases,
     )
+
+
+# Which name a physical station keeps when several name it: disks, then bearings, then the
+# [[station]] outputs, then unbalances (an unbalance sits on a disk in most cases).
+_KIND_RANK = {"disk": 0, "bearing": 1, "station": 2, "unbalance": 3}
+
+
+def _physical_stations(log: LogData, found, case, explicit: bool):
+    """Drop stations that are another one under a second name: one entry per physical station.
+
+    Two stations are one when the case puts them at the same shaft position (a disk and the
+    unbalance on it), or, without a case, when their y and z records are identical.  Returns the
+    kept ``found`` entries and ``{alias: kept name}``.  Stations asked for explicitly are kept.
+    """
+    if explicit or len(found) < 2:
+        return found, {}
+    where = {}
+    if case is not None:
+        for kind, items in (("disk", case.disks), ("bearing", case.bearings), ("station", case.stations),
+                            ("unbalance", case.unbalances)):
+            for it in items:
+                where.setdefault(it.name, (round(float(it.position_m), 9), _KIND_RANK[kind]))
+    kept, aliases = [], {}
+    for st, fy, fz in sorted(found, key=lambda f: where.get(f[0], (0, 0))[1]):
+        twin = None
+        for k, ky, kz in kept:
+            if st in where and k in where:
+                same = where[st][0] == where[k][0]
+            else:
+                same = np.array_equal(log.fields[fy], log.fields[ky]) and np.array_equal(log.fields[fz], log.fields[kz])
+            if same:
+                twin = k
+                break
+        if twin is None:
+            kept.append((st, fy, fz))
+        else:
+            aliases[st] = twin
+    order = {f[0]: i for i, f in enumerate(found)}
+    kept.sort(key=lambda f: order[f[0]])
+    return kept, aliases

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotormj.analysis.modal import whirl_label, whirl_ratio
 from rotormj.analysis.unbalance import orbit_ellipse
 from rotormj.review.orders import OrderTrack
 from rotormj.review.signals import ReviewError, RunSignals
@@ -137,7 +138,7 @@ def orbits_at(sig: RunSignals, track: OrderTrack, rpm: float, stations=None, rev
         ry, rz = sig.y_m[s][sel], sig.z_m[s][sel]
         out.append(Orbit(s, float(rpm), float(sp[i]), t0, complex(Y), complex(Z), float(e.semi_major_m[0]),
                          float(e.semi_minor_m[0]), float(np.degrees(e.inclination_rad[0])),
-                         "forward" if bool(e.forward[0]) else "backward",
+                         whirl_label(float(whirl_ratio(Y, Z))),
                          (Y * np.exp(1j * th)).real, (Z * np.exp(1j * th)).real, sig.t_s[sel],
                          ry - ry.mean(), rz - rz.mean(), float(ry.mean()), float(rz.mean())))
     return out

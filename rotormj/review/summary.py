@@ -91,6 +91,7 @@ def summarize(path, log: LogData, sig: RunSignals, case, case_problem: str) -> d
         "phase_reference": sig.angle_source,
         "speed_source": sig.speed_source,
         "stations": list(sig.stations),
+        "station_aliases": dict(sig.aliases),
         "case": {
             "name": case.name if case is not None else model_md.get("case"),
             "rated_speed_rpm": rated,

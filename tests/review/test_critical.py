@@ -4,9 +4,11 @@ import numpy as np
 import pytest
 
 from rotormj.review.critical import (
-    VERDICT_MET, VERDICT_NO_AF, VERDICT_NO_MARGIN, VERDICT_NO_RATED, VERDICT_NOT_MET, find_criticals,
-    parabolic_peak, required_margin_pct,
+    REJECT_END, VERDICT_MET, VERDICT_NO_MARGIN, VERDICT_NO_RATED, VERDICT_NOT_MET, classify_peaks, find_criticals,
+    merge_criticals, parabolic_peak, required_margin_pct, resonant_whirl,
 )
+from rotormj.analysis.modal import whirl_label, whirl_ratio
+from rotormj.review.orders import OrderTrack
 
 
 def sdof(r, zeta):
@@ -71,8 +73,99 @@ def test_verdicts():
         min(26, 10 + 17 * (1 - 1 / (c.amplification_factor - 1.5))))
     (c,) = find_criticals(rpm, sdof(rpm / 3000, 0.02), "r", "y", None)
     assert c.verdict == VERDICT_NO_RATED
-    cut = rpm < 3040  # the peak is in the run (down to 84 % after it) but N_2 is not
-    (c,) = find_criticals(rpm[cut], sdof(rpm[cut] / 3000, 0.02), "r", "y", 3600.0)
-    assert c.verdict == VERDICT_NO_AF and np.isnan(c.amplification_factor)
+    cut = rpm < 3040  # the peak is in the run (down to 84 % after it) but N_2 is not: no critical
+    crit, rej = classify_peaks(rpm[cut], sdof(rpm[cut] / 3000, 0.02), "r", "y", 3600.0)
+    assert crit == [] and [r.reason for r in rej] == [REJECT_END]
     # a monotonic curve has no critical
     assert find_criticals(rpm, 1e-6 * rpm, "r", "y", 3600.0) == []
+
+
+def exact_phase_slope_af(zeta):
+    """API 684 phase-slope AF (N_c / 2) d phi / d N at the amplitude peak of |sdof|, in closed
+    form: phi = atan2(2 zeta r, 1 - r^2), d phi / d r = 2 zeta (1 + r^2) / ((1 - r^2)^2 + 4 zeta^2 r^2),
+    the peak at r_p = 1 / sqrt(1 - 2 zeta^2)."""
+    r = 1 / np.sqrt(1 - 2 * zeta**2)
+    return 0.5 * r * 2 * zeta * (1 + r**2) / ((1 - r**2) ** 2 + 4 * zeta**2 * r**2)
+
+
+@pytest.mark.parametrize("zeta", [0.02, 0.05])
+def test_phase_slope_af_on_a_sampled_curve(zeta):
+    rpm = np.linspace(1000, 5000, 801)
+    (c,) = find_criticals(rpm, 1e-5 * sdof(rpm / 3000, zeta), "r", "y")
+    # cubic over N_c +/- (N_2 - N_1) / 4 on 5 rpm steps: bias < 0.5 % (module docstring)
+    assert c.af_phase_slope == pytest.approx(exact_phase_slope_af(zeta), rel=5e-3)
+    assert c.phase_change_deg == pytest.approx(-90.0, abs=3.0)  # across the half-power band
+
+
+def _ramp_with_start_transient(rng):
+    """A run-up's tracked 1x: an isolated mode at 3000 rpm (zeta 0.03) on a rising background
+    (a second mode above the run), the start transient of an unbalance switched on at speed (the
+    free vibration beating with 1x: a ripple of 30 % decaying over the first 300 rpm) and 0.3 %
+    noise.  The run ends on a rising flank: its last point is the largest of its neighbourhood."""
+    rpm = np.linspace(2000, 3600, 400)
+    base = 1e-5 * (sdof(rpm / 3000, 0.03) + 0.5 * sdof(rpm / 3800, 0.01))
+    ripple = 0.3 * np.abs(base[0]) * np.exp(-(rpm - rpm[0]) / 100) * np.exp(1j * (rpm - rpm[0]) / 12)
+    noise = 0.003 * np.abs(base).max() * (rng.normal(size=rpm.size) + 1j * rng.normal(size=rpm.size))
+    return rpm, base + ripple + noise
+
+
+def test_ripples_and_run_ends_are_not_criticals(rng):
+    """The start transient's ripples were each listed as a critical (their prominence is
+    > 10 % of their height) and so were peaks at the run's end; only the resonance is one."""
+    rpm, x = _ramp_with_start_transient(rng)
+    crit, rej = classify_peaks(rpm, x, "r", "y", 1800.0, noise_lag=1)
+    assert len(crit) == 1, [(c.speed_rpm, c.amplitude_m) for c in crit]
+    (c,) = crit
+    assert c.speed_rpm == pytest.approx(3000 / np.sqrt(1 - 2 * 0.03**2), rel=5e-3)
+    assert rpm[0] < c.n1_rpm and c.n2_rpm < rpm[-1]
+    assert sum(r.speed_rpm < 2300 for r in rej) >= 3  # the ripples are seen, and rejected
+
+
+def _track(rpm, phasors):
+    stations = sorted({s for s, _ in phasors})
+    return OrderTrack(np.arange(rpm.size, dtype=float), rpm, (1,), 4, 1, tuple(stations),
+                      {(s, d, 1): v for (s, d), v in phasors.items()})
+
+
+def _mode(rpm, shape, bg=(0.0, 0.0)):
+    """Phasors (Y, Z) of an isolated mode, shape (A_y, A_z) / (j Omega - lambda), plus a constant
+    background (B_y, B_z) in units of the peak of the pole term."""
+    w, wn, z = rpm * np.pi / 30, 3000 * np.pi / 30, 0.02
+    lam = -z * wn + 1j * wn * np.sqrt(1 - z**2)
+    pole = (z * wn) / (1j * w - lam)  # 1 at the peak
+    return shape[0] * pole + bg[0], shape[1] * pole + bg[1]
+
+
+def test_merge_one_critical_seen_at_several_stations():
+    """One backward-whirling mode seen at two stations in y and z is one critical with four
+    amplitudes, its speed and AF those of the largest; a mode far away is a second critical."""
+    rpm = np.linspace(2000, 4000, 801)
+    ph = {}
+    for s, shape in {"a": (1.0, 0.5j), "b": (0.4, 0.2j)}.items():
+        ph[(s, "y")], ph[(s, "z")] = _mode(rpm, shape)
+    track = _track(rpm, ph)
+    crits = [c for (s, d), v in ph.items() for c in find_criticals(rpm, v, s, d)]
+    assert len(crits) == 4
+    (g,) = merge_criticals(crits, track)
+    assert {(c.station, c.direction) for c in g.channels} == set(ph)
+    assert g.station == "a" and g.direction == "y" and g.whirl_station == "a"
+    assert g.amplification_factor == pytest.approx(max(crits, key=lambda c: c.amplitude_m).amplification_factor)
+    assert g.whirl == "backward" and g.whirl_ratio == pytest.approx(float(whirl_ratio(1.0, 0.5j)), abs=0.02)
+    assert [q["amplitude_m"] for q in g.to_dict()["stations"]] == sorted((c.amplitude_m for c in crits), reverse=True)
+    far = _mode(rpm * 3000 / 3700, (0.5, 0.0))[0]  # a mode at 3700 rpm
+    more = find_criticals(rpm, ph[("a", "y")] + far, "a", "y") + crits[1:]
+    assert sorted(round(g.speed_rpm, -2) for g in merge_criticals(more, track)) == [3000, 3700]
+
+
+def test_critical_whirl_is_the_modes_not_the_total_orbits():
+    """A backward mode (whirl ratio -0.5) on a forward background of 0.8 of its peak: the total
+    1x orbit at the peak whirls forward, the critical's whirl (the speed derivative of the
+    phasors, `resonant_whirl`) is the mode's, as the Campbell diagram reports it."""
+    rpm = np.linspace(2000, 4000, 801)
+    Y, Z = _mode(rpm, (1.0, 0.5j), (0.8j, 0.8))
+    track = _track(rpm, {("a", "y"): Y, ("a", "z"): Z})
+    i = int(np.argmax(np.abs(Y)))
+    assert whirl_label(float(whirl_ratio(Y[i], Z[i]))) == "forward"
+    ratio, station = resonant_whirl(track, rpm[i], rpm[i] - 60, rpm[i] + 60)  # half-power band 2 zeta N = 120 rpm
+    assert station == "a" and whirl_label(ratio) == "backward"
+    assert ratio == pytest.approx(float(whirl_ratio(1.0, 0.5j)), abs=0.02)

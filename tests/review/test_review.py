@@ -221,8 +221,8 @@ def test_sim_plots_and_no_false_criticals(sim_review):
     assert "bode.impeller" in sim_review.plots and "orbits.1800" in sim_review.plots
     for p in sim_review.plots.values():
         assert Path(p).stat().st_size > 10_000
-    # the run stays below the first critical (5330 rpm): no critical on the rotor stations
-    assert not [c for c in sim_review.criticals if c.station in ("impeller", "ib", "ob")]
+    # the run stays below the first critical (5304 rpm): no critical at any station
+    assert sim_review.criticals == () and sim_review.critical_speeds == ()
     (o,) = [o for o in sim_review.orbits if o.station == "impeller"]
     assert o.speed_rpm == pytest.approx(1800, abs=15)
 
@@ -247,3 +247,43 @@ def test_review_of_a_recovered_truncated_log(sim_log, tmp_path):
     r = review_log(fixed)
     assert r.summary["duration_s"] < 2.5 and r.track.t_s.size > 10
     assert read_log(fixed).attachments["case.toml"] == read_log(sim_log).attachments["case.toml"]
+
+
+# ---------------------------------------------------------------------------------------------
+# a short simulated run-up through the first critical (the issue-14 reproduction, cut down)
+CRIT_RAMP = (4600.0, 5750.0, 900.0)  # rpm, rpm, rpm/s: 1.28 s, the 5304 rpm critical and no other
+
+
+@pytest.fixture(scope="session")
+def crit_review(sim_case, tmp_path_factory):
+    out = tmp_path_factory.mktemp("crit") / "through.mcap"
+    run_profile(sim_case, SpeedProfile.ramp(*CRIT_RAMP), out=out, segments=8, record_rate_hz=2500)
+    return review_log(out)
+
+
+def test_sim_run_through_a_critical_lists_one_resonance(crit_review, sim_case):
+    """A run-up started at speed rings (the unbalance is switched on at 4600 rpm): the old peak
+    picking listed 10 criticals here, five of them within 1 % of the run's start and one per
+    station for the one critical.  The improved model's Campbell diagram has one 1x crossing in
+    the run, 5304 rpm, backward.  Measured: 5406 rpm (+1.9 %: the 8-segment hinge chain has no
+    shear and is stiffer, +1 %, and a 900 rpm/s ramp delays the peak, ~1 %), whirl ratio -0.36."""
+    import numpy as np
+    from rotormj.analysis.campbell import campbell
+    from rotormj.coupling.improved import improved_system
+
+    r = crit_review
+    cb = campbell(improved_system(sim_case), np.linspace(4000, 6500, 26) * RPM)
+    lo, hi = CRIT_RAMP[0], CRIT_RAMP[1]
+    (ref,) = [c for c in cb.critical_speeds if lo < c.speed_rpm < hi]
+    (g,) = r.critical_speeds
+    assert g.speed_rpm == pytest.approx(ref.speed_rpm, rel=0.03)
+    assert g.speed_rpm > ref.speed_rpm  # stiffer chain and ramp lag: never early
+    assert g.whirl == ref.whirl
+    for c in r.criticals:  # no peak within 2 % of the run's ends, every half-power band inside it
+        assert lo * 1.02 < c.speed_rpm < hi * 0.98 and lo < c.n1_rpm and c.n2_rpm < hi
+    # one entry per physical station: the unbalance sits on the impeller disk
+    assert "impeller_unbalance" not in r.track.stations
+    assert r.summary["station_aliases"] == {"impeller_unbalance": "impeller"}
+    assert {a[0] for a in g.amplitudes_m} == set(r.track.stations)
+    d = r.to_dict()["criticals"]
+    assert len(d["critical_speeds"]) == 1 and d["rejected_peaks"]["count"] >= 5
