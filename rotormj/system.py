@@ -20,6 +20,17 @@ from rotormj.errors import DOFError, RotormjError
 from rotormj.arrays import readonly_float as _ro
 
 _X_LABEL = re.compile(r"^x=([-+0-9.eE]+)\.(y|z|ry|rz)$")
+# Canonical labels of shaft node DOFs are ``node=<i>.<dir>``: case-file names cannot contain
+# "=", so no station, bearing or UFF-derived name ("n7") can collide with them (issue 16).
+NODE_LABEL_PREFIX = "node="
+
+
+def node_label(i: int, direction: str) -> str:
+    """Canonical label of shaft node ``i``'s DOF ``direction`` (y, z, ry, rz): ``node=<i>.<dir>``.
+
+    Internal: users address shaft nodes by station name or ``x=<position>.<dir>``.
+    """
+    return f"{NODE_LABEL_PREFIX}{i}.{direction}"
 # A label "x=0.85.y" resolves to a shaft node within this distance (m).
 X_LABEL_TOL_M = 1e-6
 
@@ -34,11 +45,11 @@ class LinearSystem:
         kg (or kg m^2), N s/m, kg (per rad/s of spin), N/m.  M symmetric positive
         definite; G skew-symmetric; K may be unsymmetric (cross-coupled bearings).
     labels : tuple of str, length n
-        Canonical DOF labels, e.g. ``"n12.y"`` for shaft node 12, ``"ib.chain1.y"``.
+        Canonical DOF labels, e.g. ``"node=12.y"`` for shaft node 12 (:func:`node_label`), ``"ib.chain1.y"``.
     aliases : mapping str -> str
-        Extra names of DOFs, e.g. ``"impeller.y" -> "n21.y"``.
+        Extra names of DOFs, e.g. ``"impeller.y" -> "node=21.y"``; aliases win over canonical labels.
     node_x_m : ndarray, shape (n_nodes,)
-        Axial positions of the shaft nodes ``n0 .. n{n_nodes-1}`` (for shapes and ``x=`` labels).
+        Axial positions of the shaft nodes ``node=0 .. node=<n_nodes-1>`` (for shapes and ``x=`` labels).
     name : str
     """
 
@@ -78,11 +89,15 @@ class LinearSystem:
         return len(self.labels)
 
     def resolve(self, label: str) -> str:
-        """Canonical label of ``label`` (an alias, ``x=0.85.y`` or a canonical label)."""
-        if label in self._index_map:
-            return label
+        """Canonical label of ``label`` (an alias, ``x=0.85.y`` or a canonical label).
+
+        Station names (aliases) are looked up first: a user's name always means the user's
+        station.
+        """
         if label in self.aliases:
             return self.aliases[label]
+        if label in self._index_map:
+            return label
         m = _X_LABEL.match(label)
         if m and self.node_x_m.size:
             x = float(m.group(1))
@@ -90,7 +105,7 @@ class LinearSystem:
             if abs(self.node_x_m[i] - x) > X_LABEL_TOL_M:
                 raise DOFError(f"DOF {label!r}: no shaft node at x = {x:g} m (nearest {self.node_x_m[i]:g} m); "
                                "add a [[station]] there so the mesher places a node")
-            return f"n{i}.{m.group(2)}"
+            return node_label(i, m.group(2))
         stations = sorted({a.rsplit(".", 1)[0] for a in self.aliases})
         raise DOFError(f"unknown DOF {label!r}: expected <station>.<y|z|ry|rz> with a station among "
                        f"{', '.join(stations)}, or x=<position>.<dir>")
@@ -112,4 +127,4 @@ class LinearSystem:
 
     def shaft_dofs(self, direction: str) -> np.ndarray:
         """Indices of the shaft nodes' DOFs in ``direction`` (y, z, ry, rz), in node order."""
-        return self.index([f"n{i}.{direction}" for i in range(self.node_x_m.size)])
+        return self.index([node_label(i, direction) for i in range(self.node_x_m.size)])

@@ -13,6 +13,12 @@ from rotormj.arrays import readonly as _ro
 # A mode whose orbit at its largest node is flatter than this (|forward - backward| radius
 # over their sum) is called planar.
 PLANAR_TOL = 1e-3
+# Roots damped more than this are overdamped, not vibration modes: their damped frequency is
+# under 10 % of their natural frequency (sqrt(1 - 0.995^2) = 0.0999), so they decay within a
+# tenth of a cycle.  Stiffness-proportional shaft damping (beta K) makes the mesh's high
+# element modes such roots; the gyroscopic coupling gives them small imaginary parts (a few
+# Hz) that would otherwise sort them before every real mode (issue 16).
+OVERDAMPED_ZETA = 0.995
 
 
 @dataclass(frozen=True)
@@ -107,8 +113,8 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
                    min_frequency_hz: float = 1e-3, basis: np.ndarray | None = None) -> ModalResult:
     """Damped modes of ``system`` spinning at ``speed_rad_s`` (rad/s).
 
-    Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body and
-    overdamped roots (below ``min_frequency_hz``) are dropped.
+    Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body roots (below
+    ``min_frequency_hz``) and overdamped ones (damping ratio >= ``OVERDAMPED_ZETA``) are dropped.
 
     Parameters
     ----------
@@ -131,7 +137,7 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
             A = _state(*(basis.T @ X @ basis for X in (system.M, system.C, system.G, system.K)), speed_rad_s)
         lam, V = sl.eig(A, check_finite=False)
         nq = A.shape[0] // 2
-        keep = lam.imag > 2 * np.pi * min_frequency_hz
+        keep = (lam.imag > 2 * np.pi * min_frequency_hz) & (-lam.real < OVERDAMPED_ZETA * np.abs(lam))
         lam, V = lam[keep], V[:nq, keep]
         if basis is not None:
             V = basis @ V

@@ -136,9 +136,9 @@ def _str(table: dict, key: str, path: str, *, default=None, required=False) -> s
 
 def _name(table: dict, path: str, default: str) -> str:
     n = _str(table, "name", path, default=default)
-    bad = set(n) & set(" \t\n=,;")
-    if bad or n.startswith("x="):
-        raise CaseError(f"{path}.name", f"{n!r}: names are used in DOF labels like '{n}.y'; avoid spaces, '=', ',' and ';'")
+    bad = set(n) & set(" \t\n=,;.")
+    if bad or not n:
+        raise CaseError(f"{path}.name", f"{n!r}: names are used in DOF labels like '{n}.y'; avoid spaces, '=', ',', ';' and '.'")
     return n
 
 

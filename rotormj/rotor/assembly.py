@@ -15,7 +15,7 @@ from rotormj.case.schema import Case
 from rotormj.errors import CaseError
 from rotormj.rotor.elements import disk_matrices, shaft_element
 from rotormj.rotor.mesh import DEFAULT_ELEMENTS_PER_SHAFT, Mesh, mesh_case
-from rotormj.system import LinearSystem
+from rotormj.system import LinearSystem, node_label
 
 DIRS = ("y", "z", "ry", "rz")
 
@@ -72,14 +72,14 @@ def rotor_system(case: Case, *, attached: LinearSystem | None = None,
     Returns
     -------
     LinearSystem
-        Rotor DOFs ``n{i}.{y,z,ry,rz}`` first; aliases ``<station>.<dir>`` for every disk,
+        Rotor DOFs ``node=<i>.<y|z|ry|rz>`` first (:func:`rotormj.system.node_label`); aliases ``<station>.<dir>`` for every disk,
         bearing, unbalance and station; the attached DOFs keep their labels.
     """
     mesh = mesh_case(case, elements_per_shaft)
     M, C, G, K = shaft_matrices(case, mesh, shear=shear, rotary_inertia=rotary_inertia)
     nn = mesh.node_x_m.size
-    labels = [f"n{i}.{d}" for i in range(nn) for d in DIRS]
-    aliases = {f"{st}.{d}": f"n{i}.{d}" for st, i in mesh.station_node.items() for d in DIRS}
+    labels = [node_label(i, d) for i in range(nn) for d in DIRS]
+    aliases = {f"{st}.{d}": node_label(i, d) for st, i in mesh.station_node.items() for d in DIRS}
     nr = 4 * nn
     if attached is not None:
         clash = set(attached.labels) & set(labels)

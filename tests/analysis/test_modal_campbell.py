@@ -42,6 +42,22 @@ def test_damping_ratio_and_log_dec_of_rayleigh_damping(reference_case):
     np.testing.assert_allclose(r.log_dec, 2 * np.pi * r.damping_ratio / np.sqrt(1 - r.damping_ratio**2))
 
 
+def test_stiffness_proportional_damping_keeps_the_modes_at_speed(reference_case):
+    """Issue 16, item 2: with [damping] beta_s the shaft's high element modes are overdamped;
+    their roots, nearly real, must not push the rotor's modes out of the list.  Reference: the
+    undamped system at the same speed.  With beta = 1e-5 s the listed modes have zeta <= 1.1 %;
+    damping moves the frequencies at second order in zeta, more where modes are close (441,
+    450 and 454 Hz here): measured 0.067 %, bound 0.2 %.  Before the fix the list began with
+    overdamped roots at 15, 16 and 22 Hz."""
+    beta, w = 1e-5, 9000 * np.pi / 30
+    damped = rotor_system(loads_case(reference_case.source_text + f"\n[damping]\nbeta_s = {beta!r}\n"))
+    undamped = modal_analysis(rotor_system(reference_case), w, n_modes=6)
+    r = modal_analysis(damped, w, n_modes=6)
+    np.testing.assert_allclose(r.frequency_hz, undamped.frequency_hz, rtol=2e-3)
+    assert r.whirl == undamped.whirl
+    assert np.all(r.damping_ratio < 0.1)
+
+
 def test_campbell_critical_speed_disk_closed_form():
     # Disk on a massless shaft (see test_assembly): the forward tilt branch crosses 1x where
     # Id w^2 - Ip w^2 - k_t = 0 -> w = sqrt(k_t / (Id - Ip)) (Id > Ip); the translational mode
