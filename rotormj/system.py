@@ -6,6 +6,12 @@ with ``Omega`` the spin speed in rad/s.  A rotor on grounded bearings, the impro
 model (rotor plus equivalent chains) and the full system (rotor plus a support FE model) are
 all :class:`LinearSystem` objects, so modal, Campbell, FRF and unbalance analyses work on each
 unchanged.
+
+Bearings whose coefficients depend on the spin speed (tables over speed) are held as
+:class:`SpeedTerm` objects beside the constant matrices: ``K(Omega) = K + sum T' k(Omega) T``
+(and the same for C).  :meth:`LinearSystem.at_speed` evaluates them and returns the constant
+system at one speed; the analyses call it wherever they fix a speed, so a speed-dependent
+system is never analysed with the bearings left out.
 """
 
 from __future__ import annotations
@@ -25,6 +31,39 @@ X_LABEL_TOL_M = 1e-6
 
 
 @dataclass(frozen=True)
+class SpeedTerm:
+    """A bearing whose 2x2 stiffness and damping follow the spin speed.
+
+    Parameters
+    ----------
+    idx : tuple of int
+        System DOFs the bearing acts on (journal y, z, then housing y, z if not grounded).
+    T : ndarray, shape (2, len(idx))
+        Relative-motion map: bearing deflection (y, z) = T q[idx].
+    bearing : object
+        Anything with ``name`` and ``coefficients_at(speeds_rad_s) -> (k, c)``, each
+        shape (ns, 2, 2) (a :class:`rotormj.case.schema.Bearing`).
+    """
+
+    idx: tuple
+    T: np.ndarray
+    bearing: object
+
+    def __post_init__(self):
+        object.__setattr__(self, "idx", tuple(int(i) for i in self.idx))
+        T = _ro(self.T)
+        if T.shape != (2, len(self.idx)):
+            raise RotormjError(f"SpeedTerm {getattr(self.bearing, 'name', '?')}: T has shape {T.shape}, "
+                               f"expected (2, {len(self.idx)})")
+        object.__setattr__(self, "T", T)
+
+    def matrices_at(self, speeds_rad_s) -> tuple[np.ndarray, np.ndarray]:
+        """T' k T and T' c T at each speed: two arrays of shape (ns, m, m), m = len(idx)."""
+        k, c = self.bearing.coefficients_at(np.atleast_1d(np.asarray(speeds_rad_s, dtype=float)))
+        return (np.einsum("ai,sab,bj->sij", self.T, k, self.T), np.einsum("ai,sab,bj->sij", self.T, c, self.T))
+
+
+@dataclass(frozen=True)
 class LinearSystem:
     """Mass, damping, gyroscopic and stiffness matrices with DOF labels.
 
@@ -40,6 +79,9 @@ class LinearSystem:
     node_x_m : ndarray, shape (n_nodes,)
         Axial positions of the shaft nodes ``n0 .. n{n_nodes-1}`` (for shapes and ``x=`` labels).
     name : str
+    speed_terms : tuple of SpeedTerm
+        Bearings with speed-dependent coefficients, not included in ``K`` and ``C``: use
+        :meth:`at_speed` (or :meth:`stiffness_damping_at`) to get the matrices at a speed.
     """
 
     M: np.ndarray
@@ -50,6 +92,7 @@ class LinearSystem:
     aliases: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     node_x_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
     name: str = ""
+    speed_terms: tuple = ()
 
     def __post_init__(self):
         n = len(self.labels)
@@ -72,6 +115,51 @@ class LinearSystem:
         object.__setattr__(self, "aliases", MappingProxyType(dict(self.aliases)))
         object.__setattr__(self, "node_x_m", _ro(self.node_x_m))
         object.__setattr__(self, "_index_map", {lab: i for i, lab in enumerate(self.labels)})
+        terms = tuple(self.speed_terms)
+        for t in terms:
+            if not isinstance(t, SpeedTerm):
+                raise RotormjError(f"LinearSystem.speed_terms: expected SpeedTerm objects, got {type(t).__name__}")
+            if any(i < 0 or i >= n for i in t.idx):
+                raise RotormjError(f"LinearSystem.speed_terms: bearing {t.bearing.name!r} acts on DOFs outside the system")
+        object.__setattr__(self, "speed_terms", terms)
+
+    @property
+    def speed_dependent(self) -> bool:
+        """True if some bearing coefficients follow the spin speed (see :meth:`at_speed`)."""
+        return bool(self.speed_terms)
+
+    def at_speed(self, speed_rad_s: float) -> "LinearSystem":
+        """The constant system at spin speed ``speed_rad_s`` (rad/s): speed-dependent bearing
+        coefficients evaluated there and added to K and C.  ``self`` if nothing depends on speed.
+
+        Raises :class:`~rotormj.errors.CaseError` (naming the bearing and the speed) outside a
+        bearing's coefficient table unless it holds its end values.
+        """
+        if not self.speed_terms:
+            return self
+        K, C = self.stiffness_damping_at([speed_rad_s])
+        return LinearSystem(self.M, C[0], self.G, K[0], self.labels, self.aliases, self.node_x_m, self.name)
+
+    def stiffness_damping_at(self, speeds_rad_s) -> tuple[np.ndarray, np.ndarray]:
+        """K and C at each of ``speeds_rad_s``: two arrays of shape (ns, n, n)."""
+        w = np.atleast_1d(np.asarray(speeds_rad_s, dtype=float))
+        K = np.repeat(self.K[None], w.size, axis=0)
+        C = np.repeat(self.C[None], w.size, axis=0)
+        for t in self.speed_terms:
+            kt, ct = t.matrices_at(w)
+            ix = np.ix_(t.idx, t.idx)
+            K[(slice(None),) + ix] += kt
+            C[(slice(None),) + ix] += ct
+        return K, C
+
+    def speed_range_rad_s(self) -> tuple[float, float] | None:
+        """Spin speeds (rad/s) every bearing table covers; None: any speed."""
+        lo, hi = -np.inf, np.inf
+        for t in self.speed_terms:
+            r = t.bearing.speed_range_rad_s() if hasattr(t.bearing, "speed_range_rad_s") else None
+            if r is not None:
+                lo, hi = max(lo, r[0]), min(hi, r[1])
+        return None if (lo == -np.inf and hi == np.inf) else (float(lo), float(hi))
 
     @property
     def n(self) -> int:

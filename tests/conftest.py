@@ -90,3 +90,31 @@ def centre_disk_case(length_m, diameter_m, e_pa, k_n_per_m, mass_kg, ip, idd, nu
                                         bearings=[("a", 0.0, k), ("b", L, k)], disks=[("disk", L / 2, mass_kg, ip, idd)]))
     EI = e_pa * np.pi * diameter_m**4 / 64
     return case, 1 / (L / (12 * EI) + 2 / (L**2 * k)), 1 / (L**3 / (48 * EI) + 1 / (2 * k))
+
+
+def table_bearing_lines(name: str, x: float, speeds_rpm, **coefs) -> str:
+    """A ``[[bearing]]`` with a coefficient table; ``coefs``: k_yy=[...], c_yz=... (units implied)."""
+    s = f'[[bearing]]\nname = "{name}"\nposition_m = {x!r}\nspeeds_rpm = {[float(v) for v in speeds_rpm]!r}\n'
+    for key, v in coefs.items():
+        unit = "n_per_m" if key.startswith("k") else "n_s_per_m"
+        v = [float(a) for a in v] if isinstance(v, (list, tuple, np.ndarray)) else float(v)
+        s += f"{key}_{unit} = {v!r}\n"
+    return s
+
+
+def rigid_rotor_text(length_m=1.0, diameter_m=0.1, e=2.1e15, k0=1e7, k1=0.0, q1=0.0, c=0.0, top_rpm=6000.0,
+                     elements=4, extra="") -> str:
+    """A uniform, practically rigid shaft (E = 2.1e15 Pa: 1e4 x steel) on two equal bearings at
+    its ends whose coefficients are linear in the spin speed W (rad/s), tabulated at 0 and
+    ``top_rpm`` (so the table's linear interpolation is exact):
+    k_yy = k_zz = k0 + k1 W, k_yz = -k_zy = q1 W, c_yy = c_zz = c.
+
+    Its cylindrical (translational) forward mode obeys m s^2 + 2 c s + 2 (k0 + k1 W) - 2 j q1 W = 0
+    for r = y + j z (m the shaft mass), independent of the conical modes (bearings symmetric
+    about the centre of mass) and of the gyroscopic terms (which act on rotations only)."""
+    top = top_rpm * np.pi / 30
+    s = uniform_case_text(length_m, diameter_m, e=e, elements=elements)
+    for name, x in (("a", 0.0), ("b", length_m)):
+        s += table_bearing_lines(name, x, [0.0, top_rpm], k_yy=[k0, k0 + k1 * top], k_zz=[k0, k0 + k1 * top],
+                                 k_yz=[0.0, q1 * top], k_zy=[0.0, -q1 * top], c_yy=c, c_zz=c)
+    return s + extra

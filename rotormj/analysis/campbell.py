@@ -75,16 +75,85 @@ def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return num / np.outer(np.sum(np.abs(a) ** 2, 0), np.sum(np.abs(b) ** 2, 0))
 
 
-def synchronous_roots(system: LinearSystem, max_speed_rad_s: float) -> np.ndarray:
-    """Speeds w > 0 (rad/s) with det(K + j w C - w^2 (M - j G)) = 0, real part, ascending.
-
-    For an undamped system these are real: the critical speeds.  With damping the roots are
-    complex; their real parts are returned (a damped critical speed).
-    """
+def _constant_synchronous_roots(system: LinearSystem, max_speed_rad_s: float) -> np.ndarray:
     mu = synchronous_pencil(system).mu
     # undamped: mu real; keep roots near the real axis (|Im| < 20 % of Re: lightly damped)
     sel = (mu.real > 0) & (mu.real <= max_speed_rad_s * 1.0000001) & (np.abs(mu.imag) < 0.2 * np.abs(mu.real))
     return np.sort(mu.real[sel])
+
+
+# Fixed-point refinement of a critical speed with speed-dependent bearings: relative step
+# below which the root is converged, and the iteration budget.
+_ROOT_RTOL = 1e-10
+_ROOT_ITER = 40
+
+
+def _refine_speed_dependent_root(system: LinearSystem, w: float, max_speed_rad_s: float) -> float | None:
+    """The speed w* at which w* is a synchronous root of ``system.at_speed(w*)``, starting at w.
+
+    Secant iteration on h(w) = (the root of the constant system at w nearest w) - w; the
+    bearing coefficients change slowly with speed, so h is smooth and nearly -1 in slope.
+    None if it does not converge (no critical speed near w).
+    """
+    def h(x):
+        r = _constant_synchronous_roots(system.at_speed(x), 2 * max_speed_rad_s + 1.0)
+        return float(r[np.argmin(np.abs(r - x))] - x) if r.size else np.nan
+
+    x0 = w
+    h0 = h(x0)
+    if not np.isfinite(h0):
+        return None
+    x1 = x0 + h0  # one fixed-point step
+    for _ in range(_ROOT_ITER):
+        if abs(x1 - x0) <= _ROOT_RTOL * max(abs(x1), 1.0):
+            return x1
+        h1 = h(x1)
+        if not np.isfinite(h1):
+            return None
+        x2 = x1 + h1 if h1 == h0 else x1 - h1 * (x1 - x0) / (h1 - h0)
+        x0, h0, x1 = x1, h1, x2
+    return None
+
+
+def synchronous_roots(system: LinearSystem, max_speed_rad_s: float, n_grid: int = 24) -> np.ndarray:
+    """Speeds w > 0 (rad/s) with det(K(w) + j w C(w) - w^2 (M - j G)) = 0, real part, ascending.
+
+    For an undamped system these are real: the critical speeds.  With damping the roots are
+    complex; their real parts are returned (a damped critical speed).  With speed-dependent
+    bearings the coefficients follow w: the roots are the fixed points w = root(at_speed(w)),
+    found from sign changes of root - speed on a grid of ``n_grid`` speeds (plus the table
+    speeds) and refined by a secant iteration.
+    """
+    if not system.speed_dependent:
+        return _constant_synchronous_roots(system, max_speed_rad_s)
+    rng = system.speed_range_rad_s()
+    lo, hi = (0.0, max_speed_rad_s) if rng is None else (max(0.0, rng[0]), min(max_speed_rad_s, rng[1]))
+    if hi <= lo:
+        return np.array([])
+    grid = set(np.linspace(lo, hi, n_grid).tolist())
+    for t in system.speed_terms:
+        sp = getattr(t.bearing, "speeds_rad_s", None)
+        if sp is not None:
+            grid |= {float(x) for x in sp if lo <= x <= hi}
+    grid = np.array(sorted(grid))
+    # the j-th root's distance above the speed; a sign change brackets a fixed point
+    roots = [_constant_synchronous_roots(system.at_speed(w), 2 * hi + 1.0) for w in grid]
+    nr = min(r.size for r in roots)
+    found = []
+    for j in range(nr):
+        g = np.array([r[j] for r in roots]) - grid
+        for k in range(grid.size - 1):
+            if g[k] == 0:
+                found.append(grid[k])
+            elif g[k] * g[k + 1] < 0:
+                w = grid[k] + g[k] / (g[k] - g[k + 1]) * (grid[k + 1] - grid[k])
+                x = _refine_speed_dependent_root(system, w, hi)
+                if x is not None and lo - 1e-9 <= x <= hi * 1.0000001:
+                    found.append(x)
+    found = np.sort(np.array(found))
+    if found.size > 1:  # the same root bracketed twice (a table speed on a grid speed)
+        found = found[np.concatenate([[True], np.diff(found) > 1e-8 * np.maximum(found[1:], 1.0)])]
+    return found
 
 
 def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n_basis: int | None = None,
@@ -103,7 +172,9 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
         default ``max(6 n_modes, 48)``; ``0`` solves the full system at every speed.  With the
         default the tracked frequencies of the reference pump agree with the full solution to
         better than 1e-6 relative (tests/analysis/test_campbell.py).  The critical speeds are
-        refined on the full synchronous problem either way.
+        refined on the full synchronous problem either way.  Speed-dependent bearings are
+        taken at each speed (and the basis is rebuilt at each speed); the 1x crossings are
+        refined with the coefficients following the speed (:func:`synchronous_roots`).
     progress : callable(done, total), optional
     """
     speeds = np.asarray(speeds_rad_s, dtype=float)
@@ -115,8 +186,12 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
     whirl = []
     prev = None
     nb = max(6 * n_modes, 48) if n_basis is None else n_basis
-    basis = modal_basis(system, nb) if 0 < nb < system.n else None
+    use_basis = 0 < nb < system.n
+    basis = modal_basis(system, nb, speeds[0] if speeds.size else 0.0) if use_basis and speeds.size else None
     for k, w in enumerate(speeds):
+        if use_basis and system.speed_dependent and k > 0:
+            # the bearings change with speed: a basis of the real modes at this speed
+            basis = modal_basis(system, nb, w)
         r = modal_analysis(system, w, n_modes=n_cand, basis=basis)
         shapes = r.shapes
         if prev is None:

@@ -7,7 +7,7 @@ from typing import Sequence
 import numpy as np
 
 from rotormj.analysis.pencil import (direct_receptance, fixed_speed_pencil, pencil_receptance,
-                                     synchronous_pencil)
+                                     synchronous_direct_receptance, synchronous_pencil)
 from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
 from rotormj.system import LinearSystem
@@ -36,9 +36,10 @@ def receptance(system: LinearSystem, freq_hz: np.ndarray, outputs: Sequence[str]
     outputs, inputs : sequence of str
         DOF labels (``impeller.y``, ``x=0.85.z``, ``n3.ry``...).
     speed_rad_s : float
-        Spin speed (ignored when ``synchronous``).
+        Spin speed (ignored when ``synchronous``); speed-dependent bearings are taken there.
     synchronous : bool
-        Spin speed equal to the excitation frequency at every line (unbalance-type forcing).
+        Spin speed equal to the excitation frequency at every line (unbalance-type forcing);
+        speed-dependent bearings follow it, line by line (direct solves).
     method : {"auto", "modal", "direct"}
         ``modal``: one eigendecomposition, then a modal sum (fast); ``direct``: batched
         solves (robust for free-free systems); ``auto`` picks modal when it is well conditioned.
@@ -54,7 +55,14 @@ def receptance(system: LinearSystem, freq_hz: np.ndarray, outputs: Sequence[str]
     if method not in ("auto", "modal", "direct"):
         raise RotormjError(f"method: expected auto, modal or direct, got {method!r}")
     h = None
-    if method in ("auto", "modal"):
+    if synchronous and system.speed_dependent:
+        if method == "modal":
+            raise RotormjError("method='modal': the bearing coefficients depend on speed, so the synchronous receptance "
+                               "has no single modal decomposition; use 'auto' or 'direct'")
+        h = synchronous_direct_receptance(system, omega, oi, ii)
+    elif not synchronous:
+        system = system.at_speed(speed_rad_s)
+    if h is None and method in ("auto", "modal"):
         p = synchronous_pencil(system) if synchronous else fixed_speed_pencil(system, speed_rad_s)
         rigid = np.min(np.abs(p.mu)) < 1e-6 * max(1.0, np.max(np.abs(p.mu)))
         if method == "modal" or (p.cond < _MAX_COND and not rigid):

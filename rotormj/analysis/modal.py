@@ -50,7 +50,8 @@ class ModalResult:
 
 
 def state_matrix(system: LinearSystem, speed_rad_s: float) -> np.ndarray:
-    """First-order form x' = A x with x = [q; q']."""
+    """First-order form x' = A x with x = [q; q'] (bearing coefficients at ``speed_rad_s``)."""
+    system = system.at_speed(speed_rad_s)
     return _state(system.M, system.C, system.G, system.K, speed_rad_s)
 
 
@@ -91,12 +92,14 @@ def whirl_of(shapes: np.ndarray, system: LinearSystem, lam_imag: np.ndarray):
     return whirl, ratio
 
 
-def modal_basis(system: LinearSystem, n_basis: int) -> np.ndarray:
+def modal_basis(system: LinearSystem, n_basis: int, speed_rad_s: float = 0.0) -> np.ndarray:
     """The ``n_basis`` lowest real modes of (K_sym, M), mass-normalised, shape (n, n_basis).
 
     A Galerkin basis for the pseudo-modal reduction of the spinning system: gyroscopic and
     damping couplings between these modes are kept; modes above the basis are dropped.
+    Speed-dependent bearings are taken at ``speed_rad_s`` (rad/s).
     """
+    system = system.at_speed(speed_rad_s)
     ks = 0.5 * (system.K + system.K.T)
     nb = min(n_basis, system.n)
     _, phi = sl.eigh(ks, system.M, subset_by_index=(0, nb - 1), check_finite=False)
@@ -106,6 +109,8 @@ def modal_basis(system: LinearSystem, n_basis: int) -> np.ndarray:
 def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int | None = None,
                    min_frequency_hz: float = 1e-3, basis: np.ndarray | None = None) -> ModalResult:
     """Damped modes of ``system`` spinning at ``speed_rad_s`` (rad/s).
+
+    Speed-dependent bearing coefficients are taken at ``speed_rad_s``.
 
     Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body and
     overdamped roots (below ``min_frequency_hz``) are dropped.
@@ -117,6 +122,7 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
         At rest without damping and with symmetric K the modes are the real ones of
         (K, M), so their whirl is planar.
     """
+    system = system.at_speed(speed_rad_s)
     n = system.n
     sym = np.allclose(system.K, system.K.T, rtol=0, atol=1e-12 * np.max(np.abs(system.K)))
     if speed_rad_s == 0 and not np.any(system.C) and sym and basis is None:

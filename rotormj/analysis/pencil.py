@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sl
 
+from rotormj.errors import RotormjError
 from rotormj.system import LinearSystem
 
 
@@ -63,7 +64,8 @@ def quadratic_pencil(A0: np.ndarray, A1: np.ndarray, A2: np.ndarray) -> Pencil:
 def fixed_speed_pencil(system: LinearSystem, speed_rad_s: float) -> Pencil:
     """Fixed spin speed: the real first-order form x' = A x, x = [q; q' / w0] (real eig is
     ~2.5x cheaper than the complex companion form).  (jw - lambda)^-1 = -j (w - mu)^-1,
-    mu = -j lambda."""
+    mu = -j lambda.  Speed-dependent bearings are taken at ``speed_rad_s``."""
+    system = system.at_speed(speed_rad_s)
     n = system.n
     Minv = np.linalg.inv(system.M)
     w0 = _w0(system.K, system.M)
@@ -82,7 +84,13 @@ def synchronous_pencil(system: LinearSystem) -> Pencil:
     Without damping this is a linear pencil in w^2 of half the companion size:
     K V = M' V L, M' = M - j G, so P^-1 = V diag(1 / (L - w^2)) V^-1 M'^-1, written as modal
     fractions in w with 1 / (L - w^2) = (1 / 2s) (1 / (w + s) - 1 / (w - s)), s = sqrt(L).
+
+    Only for constant coefficients: with bearings that follow the spin speed the synchronous
+    problem is not a polynomial pencil (see :func:`synchronous_direct_receptance`).
     """
+    if system.speed_dependent:
+        raise RotormjError(f"{system.name or 'system'}: bearing coefficients depend on speed, so the synchronous "
+                           "problem has no single pencil; evaluate it speed by speed")
     Mp = system.M - 1j * system.G
     if np.any(system.C):
         return quadratic_pencil(system.K.astype(complex), 1j * system.C.astype(complex), -Mp)
@@ -118,6 +126,26 @@ def direct_receptance(A0, A1, A2, omega, out_idx, in_idx, chunk: int = 64) -> np
     for s in range(0, omega.size, chunk):
         w = omega[s:s + chunk, None, None]
         P = A0[None] + w * A1[None] + w**2 * A2[None]
+        x = np.linalg.solve(P, np.broadcast_to(rhs, (P.shape[0], n, len(in_idx))))
+        out[s:s + chunk] = x[:, out_idx, :]
+    return out
+
+
+def synchronous_direct_receptance(system: LinearSystem, omega: np.ndarray, out_idx, in_idx, chunk: int = 32) -> np.ndarray:
+    """Synchronous receptance by direct solves with the bearing coefficients at each line:
+    P(w) = K(w) + j w C(w) - w^2 (M - j G), shape (nf, n_out, n_in).  Works for constant and
+    speed-dependent systems alike (the reference for both)."""
+    n = system.n
+    omega = np.asarray(omega, dtype=float)
+    out = np.empty((omega.size, len(out_idx), len(in_idx)), dtype=complex)
+    rhs = np.zeros((n, len(in_idx)), dtype=complex)
+    rhs[in_idx, np.arange(len(in_idx))] = 1.0
+    Mp = system.M - 1j * system.G
+    for s in range(0, omega.size, chunk):
+        w = omega[s:s + chunk]
+        K, C = system.stiffness_damping_at(w)
+        wb = w[:, None, None]
+        P = K + 1j * wb * C - wb**2 * Mp[None]
         x = np.linalg.solve(P, np.broadcast_to(rhs, (P.shape[0], n, len(in_idx))))
         out[s:s + chunk] = x[:, out_idx, :]
     return out

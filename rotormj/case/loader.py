@@ -163,6 +163,23 @@ def _array(table: dict, key: str, path: str, *, n=None, positive=False, nonneg=F
     return np.array(v, dtype=float)
 
 
+def _coefficient(t: dict, key: str, path: str, speeds_rpm, *, positive=False, nonneg=False):
+    """A bearing coefficient: a number, or with ``speeds_rpm`` a number (constant) or a list of
+    one value per table speed.  Returns a float, or an array of shape (ns,) with a table."""
+    full = f"{path}.{key}"
+    v = t.get(key, 0.0)
+    if speeds_rpm is None:
+        if isinstance(v, list):
+            raise CaseError(full, "a list of values needs speeds_rpm (the table speeds) in the same [[bearing]]")
+        return _num(t, key, path, default=0.0, positive=positive, nonneg=nonneg)
+    ns = speeds_rpm.size
+    if not isinstance(v, list):
+        return np.full(ns, _num(t, key, path, default=0.0, positive=positive, nonneg=nonneg))
+    if len(v) != ns:
+        raise CaseError(full, f"expected {ns} values to match speeds_rpm, got {len(v)}")
+    return _array(t, key, path, positive=positive, nonneg=nonneg)
+
+
 def _list_of_tables(data: dict, key: str) -> list:
     v = data.get(key, [])
     if isinstance(v, dict):
@@ -260,12 +277,33 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
         p = f"bearing[{i}]"
         kk = [f"k_{a}_n_per_m" for a in ("yy", "yz", "zy", "zz")]
         cc = [f"c_{a}_n_s_per_m" for a in ("yy", "yz", "zy", "zz")]
-        _check_keys(t, p, ("name", "position_m", *kk, *cc), required=("position_m", "k_yy_n_per_m", "k_zz_n_per_m"))
-        k = np.array([[_num(t, "k_yy_n_per_m", p, positive=True), _num(t, "k_yz_n_per_m", p, default=0.0)],
-                      [_num(t, "k_zy_n_per_m", p, default=0.0), _num(t, "k_zz_n_per_m", p, positive=True)]])
-        cm = np.array([[_num(t, "c_yy_n_s_per_m", p, default=0.0, nonneg=True), _num(t, "c_yz_n_s_per_m", p, default=0.0)],
-                       [_num(t, "c_zy_n_s_per_m", p, default=0.0), _num(t, "c_zz_n_s_per_m", p, default=0.0, nonneg=True)]])
-        b = Bearing(_name(t, p, f"bearing{i}"), _num(t, "position_m", p, required=True), k, cm)
+        _check_keys(t, p, ("name", "position_m", "speeds_rpm", "outside_table", *kk, *cc),
+                    required=("position_m", "k_yy_n_per_m", "k_zz_n_per_m"))
+        speeds_rpm = _array(t, "speeds_rpm", p, nonneg=True, required=False)
+        if speeds_rpm is not None and np.any(np.diff(speeds_rpm) <= 0):
+            j = int(np.flatnonzero(np.diff(speeds_rpm) <= 0)[0])
+            raise CaseError(f"{p}.speeds_rpm", f"speeds must be strictly increasing, got {speeds_rpm[j]:g} then "
+                            f"{speeds_rpm[j + 1]:g} rpm at positions {j} and {j + 1}")
+        outside = _str(t, "outside_table", p, default="error")
+        if outside not in ("error", "hold"):
+            raise CaseError(f"{p}.outside_table", f"expected \"error\" or \"hold\", got {outside!r}")
+        if speeds_rpm is None and "outside_table" in t:
+            raise CaseError(f"{p}.outside_table", "only applies to a coefficient table: give speeds_rpm too")
+
+        def coef(key, positive=False, nonneg=False):
+            return _coefficient(t, key, p, speeds_rpm, positive=positive, nonneg=nonneg)
+
+        k = np.stack([[coef("k_yy_n_per_m", positive=True), coef("k_yz_n_per_m")],
+                      [coef("k_zy_n_per_m"), coef("k_zz_n_per_m", positive=True)]])
+        cm = np.stack([[coef("c_yy_n_s_per_m", nonneg=True), coef("c_yz_n_s_per_m")],
+                       [coef("c_zy_n_s_per_m"), coef("c_zz_n_s_per_m", nonneg=True)]])
+        speeds = None
+        if speeds_rpm is not None:
+            # (2, 2, ns) -> (ns, 2, 2)
+            k, cm = np.moveaxis(k, -1, 0), np.moveaxis(cm, -1, 0)
+            speeds = speeds_rpm * (np.pi / 30)
+        b = Bearing(_name(t, p, f"bearing{i}"), _num(t, "position_m", p, required=True), k, cm,
+                    speeds_rad_s=speeds, outside_table=outside, speeds_rpm=speeds_rpm)
         on_shaft(b.position_m, p)
         claim(b.name, p)
         for j, other in enumerate(bearings):

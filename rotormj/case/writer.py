@@ -47,12 +47,16 @@ def case_to_toml(case: Case) -> str:
                                    "polar_inertia_kg_m2": d.polar_inertia_kg_m2, "diametral_inertia_kg_m2": d.diametral_inertia_kg_m2})
     for b in case.bearings:
         items = {"name": b.name, "position_m": b.position_m}
-        for i, a in enumerate("yz"):
-            for j, c in enumerate("yz"):
-                items[f"k_{a}{c}_n_per_m"] = float(b.k_n_per_m[i, j])
-        for i, a in enumerate("yz"):
-            for j, c in enumerate("yz"):
-                items[f"c_{a}{c}_n_s_per_m"] = float(b.c_n_s_per_m[i, j])
+        k, c = b.k_n_per_m, b.c_n_s_per_m
+        if b.speed_dependent:
+            items["speeds_rpm"] = b.speeds_rpm if b.speeds_rpm is not None else b.speeds_rad_s * (30 / np.pi)
+            items["outside_table"] = b.outside_table
+        for name, a, unit in (("k", k, "n_per_m"), ("c", c, "n_s_per_m")):
+            for i, r in enumerate("yz"):
+                for j, q in enumerate("yz"):
+                    v = a[..., i, j]
+                    # a table column that does not vary is written as the scalar it was
+                    items[f"{name}_{r}{q}_{unit}"] = float(v.flat[0]) if np.all(v == v.flat[0]) else v
         out += _table("[[bearing]]", items)
     for u in case.unbalances:
         out += _table("[[unbalance]]", {"name": u.name, "position_m": u.position_m, "magnitude_kg_m": u.magnitude_kg_m,

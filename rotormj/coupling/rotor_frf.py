@@ -28,6 +28,8 @@ def rotor_housing_frf(case: Case, freq_hz: np.ndarray, outputs: Sequence[str], i
 
     with H_ff the free-free rotor (no bearings) and j the journal of bearing b.  This is exact
     and avoids massless DOFs in the mass matrix.  The free-free rotor is singular at 0 Hz.
+    Bearings with coefficient tables are taken at ``speed_rad_s``, or (``synchronous``) at
+    each line's frequency.
 
     Parameters
     ----------
@@ -61,7 +63,9 @@ def rotor_housing_frf(case: Case, freq_hz: np.ndarray, outputs: Sequence[str], i
             po, pi = lo.split("."), li.split(".")
             if len(po) == 3 and po[1] == "housing" and len(pi) == 3 and pi[1] == "housing" and po[0] == pi[0]:
                 b = bear[po[0]]
-                kb = b.k_n_per_m[None] + jw[:, None, None] * b.c_n_s_per_m[None]
+                # the bearing's coefficients at the spin speed: fixed, or the line's own frequency
+                kk, cc = b.coefficients_at(2 * np.pi * freq_hz if synchronous else np.full(freq_hz.size, speed_rad_s))
+                kb = kk + jw[:, None, None] * cc
                 flex = np.linalg.inv(kb)  # (nf, 2, 2)
                 h[:, a, c] += flex[:, "yz".index(po[2]), "yz".index(pi[2])]
     meta = dict(ff.meta)

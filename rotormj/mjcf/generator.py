@@ -353,8 +353,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
 
     # support chains and bearings
     for b in case.bearings:
-        if abs(b.k_n_per_m[0, 1]) > 0 or abs(b.k_n_per_m[1, 0]) > 0 or abs(b.c_n_s_per_m[0, 1]) > 0 or abs(b.c_n_s_per_m[1, 0]) > 0:
-            raise CaseError(f"bearing {b.name}", "cross-coupled coefficients (k_yz, k_zy, c_yz, c_zy) are not supported by the MuJoCo model")
+        if b.cross_coupled or b.speed_dependent:
+            raise CaseError(f"bearing {b.name}", "cross-coupled or speed-dependent coefficients (k_yz, k_zy, c_yz, c_zy, "
+                            "speeds_rpm) are not supported by the MuJoCo model yet")
         for j, d in enumerate(DIRS):
             off = [0.0, 0.0, 0.0]
             off[1 + j] = -lever_m

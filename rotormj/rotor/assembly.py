@@ -15,7 +15,7 @@ from rotormj.case.schema import Case
 from rotormj.errors import CaseError
 from rotormj.rotor.elements import disk_matrices, shaft_element
 from rotormj.rotor.mesh import DEFAULT_ELEMENTS_PER_SHAFT, Mesh, mesh_case
-from rotormj.system import LinearSystem
+from rotormj.system import LinearSystem, SpeedTerm
 
 DIRS = ("y", "z", "ry", "rz")
 
@@ -72,7 +72,8 @@ def rotor_system(case: Case, *, attached: LinearSystem | None = None,
     Returns
     -------
     LinearSystem
-        Rotor DOFs ``n{i}.{y,z,ry,rz}`` first; aliases ``<station>.<dir>`` for every disk,
+        Bearings with coefficient tables over speed are its ``speed_terms`` (use
+        ``at_speed``); constant bearings are in K and C.  Rotor DOFs ``n{i}.{y,z,ry,rz}`` first; aliases ``<station>.<dir>`` for every disk,
         bearing, unbalance and station; the attached DOFs keep their labels.
     """
     mesh = mesh_case(case, elements_per_shaft)
@@ -82,6 +83,9 @@ def rotor_system(case: Case, *, attached: LinearSystem | None = None,
     aliases = {f"{st}.{d}": f"n{i}.{d}" for st, i in mesh.station_node.items() for d in DIRS}
     nr = 4 * nn
     if attached is not None:
+        if attached.speed_dependent:
+            raise CaseError("support", f"attached system {attached.name!r} has speed-dependent terms; only the rotor's "
+                            "bearings may depend on speed")
         clash = set(attached.labels) & set(labels)
         if clash:
             raise CaseError("support", f"attached DOF labels clash with rotor labels: {sorted(clash)}")
@@ -98,6 +102,7 @@ def rotor_system(case: Case, *, attached: LinearSystem | None = None,
     unknown = set(housings) - {b.name for b in case.bearings}
     if unknown:
         raise CaseError("support", f"housing given for unknown bearings {sorted(unknown)}")
+    terms: list[SpeedTerm] = []
     if bearings:
         for b in case.bearings:
             j = mesh.station_node[b.name]
@@ -114,10 +119,14 @@ def rotor_system(case: Case, *, attached: LinearSystem | None = None,
             else:
                 idx = shaft_idx
                 T = np.eye(2)
-            K[np.ix_(idx, idx)] += T.T @ b.k_n_per_m @ T
-            C[np.ix_(idx, idx)] += T.T @ b.c_n_s_per_m @ T
+            if b.speed_dependent:
+                terms.append(SpeedTerm(tuple(idx), T, b))
+            else:
+                K[np.ix_(idx, idx)] += T.T @ b.k_n_per_m @ T
+                C[np.ix_(idx, idx)] += T.T @ b.c_n_s_per_m @ T
             if b.name in housings:
                 aliases[f"{b.name}.housing.y"] = labels[h_idx[0]]
                 aliases[f"{b.name}.housing.z"] = labels[h_idx[1]]
     return LinearSystem(M, C, G, K, tuple(labels), aliases, mesh.node_x_m,
-                        name or (case.name if attached is None else f"{case.name} + {attached.name}"))
+                        name or (case.name if attached is None else f"{case.name} + {attached.name}"),
+                        speed_terms=tuple(terms))

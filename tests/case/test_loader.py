@@ -99,3 +99,81 @@ def test_round_trip_random_cases(n, seed, phase):
     c2 = loads_case(case_to_toml(c))
     assert c2 == c
     assert math.isclose(c2.unbalances[0].phase_rad, math.radians(phase), rel_tol=1e-15, abs_tol=1e-15)
+
+
+# ----------------------------------------------------------------------------- bearing tables
+def _table_case(bearing_lines: str) -> str:
+    """The reference rotor with its in-board bearing replaced by ``bearing_lines``."""
+    t = reference_rotor_case_text()
+    i = t.index("[[bearing]]")
+    j = t.index("[[bearing]]", i + 1)
+    return t[:i] + "[[bearing]]\nname = \"ib\"\nposition_m = 0.25\n" + bearing_lines + "\n" + t[j:]
+
+
+def test_bearing_table_parses_to_si_and_interpolates_linearly():
+    c = loads_case(_table_case("speeds_rpm = [0.0, 3000.0, 6000.0]\nk_yy_n_per_m = [1.0e8, 1.2e8, 1.8e8]\n"
+                               "k_zz_n_per_m = 2e8\nk_yz_n_per_m = [0.0, 1e7, 4e7]\nc_zy_n_s_per_m = [-10.0, -20.0, -30.0]\n"))
+    b = c.bearings[0]
+    assert b.speed_dependent and b.cross_coupled and b.outside_table == "error"
+    np.testing.assert_allclose(b.speeds_rad_s, np.array([0.0, 3000.0, 6000.0]) * np.pi / 30, rtol=1e-15)
+    # 4500 rpm is half way between the 2nd and 3rd table speeds
+    k, cm = b.coefficients(4500 * np.pi / 30)
+    np.testing.assert_allclose(k, [[1.5e8, 2.5e7], [0.0, 2e8]], rtol=1e-12)
+    np.testing.assert_allclose(cm, [[0.0, 0.0], [-25.0, 0.0]], rtol=1e-12)
+    # table ends exactly
+    np.testing.assert_allclose(b.coefficients(0.0)[0], [[1e8, 0], [0, 2e8]])
+    np.testing.assert_allclose(b.coefficients(6000 * np.pi / 30)[0], [[1.8e8, 4e7], [0, 2e8]], rtol=1e-12)
+    with pytest.raises(CaseError, match=r"bearing 'ib'.*6500 rpm.*outside its coefficient table \(0 to 6000 rpm\)"):
+        b.coefficients(6500 * np.pi / 30)
+
+
+def test_bearing_table_hold_keeps_end_values():
+    c = loads_case(_table_case('speeds_rpm = [1000.0, 2000.0]\nk_yy_n_per_m = [1e8, 2e8]\nk_zz_n_per_m = 2e8\noutside_table = "hold"\n'))
+    b = c.bearings[0]
+    assert b.coefficients(0.0)[0][0, 0] == 1e8 and b.coefficients(1e4)[0][0, 0] == 2e8
+
+
+@pytest.mark.parametrize("lines, match", [
+    ("speeds_rpm = [0.0, 1.0, 2.0, 3.0]\nk_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8\nk_yz_n_per_m = [1.0, 2.0, 3.0]",
+     r"bearing\[0\]\.k_yz_n_per_m: expected 4 values to match speeds_rpm, got 3"),
+    ("speeds_rpm = [0.0, 2.0, 2.0]\nk_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8",
+     r"bearing\[0\]\.speeds_rpm: speeds must be strictly increasing, got 2 then 2 rpm"),
+    ("speeds_rpm = [-1.0, 2.0]\nk_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8", r"bearing\[0\]\.speeds_rpm\[0\]: must be >= 0"),
+    ("k_yy_n_per_m = [1e8, 2e8]\nk_zz_n_per_m = 1e8", r"bearing\[0\]\.k_yy_n_per_m: a list of values needs speeds_rpm"),
+    ("speeds_rpm = [0.0, 2.0]\nk_yy_n_per_m = [1e8, -2e8]\nk_zz_n_per_m = 1e8", r"bearing\[0\]\.k_yy_n_per_m\[1\]: must be > 0"),
+    ("speeds_rpm = [0.0, 2.0]\nk_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8\nc_zz_n_s_per_m = [1.0, -2.0]",
+     r"bearing\[0\]\.c_zz_n_s_per_m\[1\]: must be >= 0"),
+    ('speeds_rpm = [0.0, 2.0]\nk_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8\noutside_table = "extrapolate"',
+     r"bearing\[0\]\.outside_table: expected \"error\" or \"hold\""),
+    ('k_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8\noutside_table = "hold"', r"bearing\[0\]\.outside_table: only applies to a coefficient table"),
+    ("speeds_rpm = [0.0, 2.0]\nk_yy_n_per_m = 1e8\nk_zz_n_per_m = 1e8\nk_yz_n_per_m = [1.0, 'a']",
+     r"bearing\[0\]\.k_yz_n_per_m\[1\]: expected a finite number"),
+])
+def test_bearing_table_errors_name_the_key(lines, match):
+    with pytest.raises(CaseError, match=match):
+        loads_case(_table_case(lines))
+
+
+_coef = st.floats(1e6, 1e9, allow_nan=False)
+
+
+@settings(max_examples=25, deadline=None)
+@given(speeds=st.lists(st.floats(0.0, 2e4, allow_nan=False), min_size=1, max_size=6, unique=True),
+       data=st.data(), hold=st.booleans())
+def test_round_trip_bearing_tables(speeds, data, hold):
+    speeds = sorted(speeds)
+    ns = len(speeds)
+    lines = f"speeds_rpm = {speeds!r}\n"
+    for key in ("k_yy_n_per_m", "k_yz_n_per_m", "k_zy_n_per_m", "k_zz_n_per_m",
+                "c_yy_n_s_per_m", "c_yz_n_s_per_m", "c_zy_n_s_per_m", "c_zz_n_s_per_m"):
+        kind = data.draw(st.sampled_from(["list", "scalar", "absent"] if key[2] != key[3] else ["list", "scalar"]))
+        if kind == "list":
+            lines += f"{key} = {data.draw(st.lists(_coef, min_size=ns, max_size=ns))!r}\n"
+        elif kind == "scalar":
+            lines += f"{key} = {data.draw(_coef)!r}\n"
+    if hold:
+        lines += 'outside_table = "hold"\n'
+    c = loads_case(_table_case(lines))
+    c2 = loads_case(case_to_toml(c))
+    assert c2 == c
+    np.testing.assert_array_equal(c2.bearings[0].speeds_rpm, speeds)
