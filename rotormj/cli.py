@@ -59,15 +59,9 @@ def _load(case_path):
 
 
 def _emit(doc: dict):
-    click.echo(json.dumps(doc, indent=1, allow_nan=False, default=_json_default))
+    from rotormj.api._common import dumps
 
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+    click.echo(dumps(doc))
 
 
 def _stderr_console():
@@ -147,28 +141,23 @@ def cli():
 @json_option
 def modal(case, speed_rpm, modes, model, as_json):
     """Damped natural frequencies, damping and whirl at spin speeds."""
-    from rotormj.analysis.modal import modal_analysis
-    from rotormj.models import build_system
+    from rotormj.api.modal import modal as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
-    speeds = list(speed_rpm) or [0.0]
-    results = [modal_analysis(sys_, s * RPM, n_modes=modes) for s in speeds]
-    doc = {"case": c.name, "model": sys_.name, "speeds_rpm": speeds, "modes": [r.as_dicts() for r in results]}
+    res = run(case, speed_rpm=list(speed_rpm) or 0.0, modes=modes, model=model)
     if as_json:
-        _emit(doc)
+        _emit(res.to_dict())
         return
     from rich.table import Table
 
     from rich.console import Console
 
-    t = Table(title=f"{c.name}: natural frequencies (Hz)")
+    t = Table(title=f"{res.case}: natural frequencies (Hz)")
     t.add_column("mode")
-    for s in speeds:
+    for s in res.speeds_rpm:
         t.add_column(f"{s:g} rpm")
     for k in range(modes):
         row = [str(k)]
-        for r in results:
+        for r in res.per_speed:
             if k < r.frequency_hz.size:
                 row.append(f"{r.frequency_hz[k]:.2f} {r.whirl[k][:3]} z={r.damping_ratio[k]:.3g}")
             else:
@@ -189,21 +178,12 @@ def modal(case, speed_rpm, modes, model, as_json):
 @json_option
 def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
     """Campbell diagram with tracked modes and 1x critical speeds."""
-    from rotormj.analysis.campbell import campbell as run
-    from rotormj.models import build_system
+    from rotormj.api.campbell import campbell as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
     with _progress("Campbell", as_json) as cb:
-        r = run(sys_, np.linspace(from_rpm, to_rpm, n_speeds) * RPM, n_modes=modes, progress=cb)
-    doc = {"case": c.name, "model": sys_.name, **r.to_dict()}
-    if plot:
-        from rotormj.plots import plot_campbell
-
-        plot_campbell(r, plot, c.rated_speed_rpm, f"{c.name}: Campbell diagram")
-        doc["plot"] = str(plot)
+        r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb)
     if as_json:
-        _emit(doc)
+        _emit(r.to_dict())
         return
     click.echo(f"critical speeds (1x): " + (", ".join(f"{x.speed_rpm:.1f} rpm ({x.whirl})" for x in r.critical_speeds) or "none in range"))
     if plot:
@@ -211,35 +191,6 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
 
 
 # --------------------------------------------------------------------------- frf
-def _freq_grid(to_hz: float, lines: int) -> np.ndarray:
-    # no 0 Hz line: free-free substructures are singular there
-    return np.linspace(to_hz / lines, to_hz, lines)
-
-
-def _frf_doc(frf, speed_label):
-    pairs = []
-    for i, o in enumerate(frf.outputs):
-        for j, n in enumerate(frf.inputs):
-            h = frf.h[:, i, j]
-            pairs.append({"output": o, "input": n, "real": h.real.tolist(), "imag": h.imag.tolist(),
-                          "magnitude_m_per_n": np.abs(h).tolist(), "phase_deg": np.degrees(np.angle(h)).tolist(),
-                          "peaks": _peaks(frf.freq_hz, np.abs(h), "frequency_hz", "magnitude_m_per_n")})
-    return {"freq_hz": frf.freq_hz.tolist(), "speed_rpm": speed_label, "pairs": pairs}
-
-
-def _peaks(x, y, xname, yname):
-    from scipy.signal import find_peaks
-
-    k, _ = find_peaks(y)
-    return [{xname: float(x[i]), yname: float(y[i])} for i in k]
-
-
-def _write_csv(frf, path):
-    from rotormj.frf.io import write_csv
-
-    write_csv(frf, path)
-
-
 @cli.command()
 @case_argument
 @_frf_options
@@ -249,27 +200,15 @@ def _write_csv(frf, path):
 @json_option
 def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, as_json):
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
-    from rotormj.analysis.frf import receptance
-    from rotormj.models import build_system
+    from rotormj.api.frf import frf as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
-    r = receptance(sys_, _freq_grid(to_hz, lines), list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous)
-    _report_frf(c, r, sys_.name, "synchronous" if synchronous else speed_rpm, csv_path, plot,
-                f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed_rpm:g} rpm'}", as_json)
+    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+                    synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
 
-def _report_frf(c, r, model_name, speed_label, csv_path, plot, title, as_json):
-    """The shared tail of ``frf`` and ``couple``: CSV, plot, JSON or text."""
-    doc = {"case": c.name, "model": model_name, **_frf_doc(r, speed_label)}
-    if csv_path:
-        _write_csv(r, csv_path)
-        doc["csv"] = str(csv_path)
-    if plot:
-        from rotormj.plots import plot_frfs
-
-        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot, title)
-        doc["plot"] = str(plot)
+def _report_frf(res, as_json):
+    """The shared tail of ``frf`` and ``couple``: JSON or text."""
+    doc = res.to_dict()
     if as_json:
         _emit(doc)
         return
@@ -290,31 +229,14 @@ def _report_frf(c, r, model_name, speed_label, csv_path, plot, title, as_json):
 @json_option
 def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
-    from rotormj.analysis.unbalance import unbalance_response
-    from rotormj.models import build_system
+    from rotormj.api.unbalance import unbalance as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
-    st = list(stations) or [d.name for d in c.disks] + [b.name for b in c.bearings]
-    lo = max(from_rpm, to_rpm / n_speeds)
-    speeds = np.linspace(lo, to_rpm, n_speeds) * RPM
-    r = unbalance_response(sys_, c.unbalances, speeds, st)
-    doc = {"case": c.name, "model": sys_.name, **r.to_dict()}
-    doc["peaks"] = {s: {d: _peaks(r.speeds_rpm, np.abs(x), "speed_rpm", "amplitude_m")
-                        for d, x in zip(("y", "z"), r.at(s))} for s in st}
-    if plot:
-        from rotormj.plots import plot_unbalance
-
-        curves = []
-        for s in st[:2]:
-            y, z = r.at(s)
-            curves += [(f"{s}.y", r.speeds_rpm, y), (f"{s}.z", r.speeds_rpm, z)]
-        plot_unbalance(curves, plot, f"{c.name}: unbalance response", rated_speed_rpm=c.rated_speed_rpm)
-        doc["plot"] = str(plot)
+    r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)
+    doc = r.to_dict()
     if as_json:
         _emit(doc)
         return
-    for s in st:
+    for s in r.stations:
         for d in ("y", "z"):
             pk = doc["peaks"][s][d]
             txt = ", ".join(f"{p['speed_rpm']:.0f} rpm: {p['amplitude_m'] * 1e6:.2f} um" for p in pk) or "no peak in range"
@@ -401,21 +323,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
 @json_option
 def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
-    from rotormj.coupling.paths import coupled_receptance
+    from rotormj.api.frf import couple as run
 
-    c = _load(case)
-    freq = _freq_grid(to_hz, lines)
-    sup = None
-    if support_frf:
-        from rotormj.frf.io import read_frf
-        from rotormj.supports.sources import port_labels
-
-        data = read_frf(support_frf)
-        ports = port_labels(c)
-        sup = data.select(ports, ports).interpolate(freq)
-    r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous, support=sup)
-    _report_frf(c, r, "impedance coupling", "synchronous" if synchronous else speed_rpm, csv_path, plot,
-                f"{c.name}: coupled receptance", as_json)
+    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+                    synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
 
 
 @cli.command()

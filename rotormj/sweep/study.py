@@ -160,6 +160,28 @@ def _num(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def apply_path(data: dict, path: str, value: Any, where: str, *, scale: bool = False) -> dict:
+    """Set (or, with ``scale``, multiply) every target of ``path`` in the case dict ``data``
+    in place; returns {case key path: new value}.
+
+    A scalar set on an array key fills the array; a list replaces it.  The sweeps and
+    :func:`rotormj.with_values` share this, so a path means the same in a study and a script.
+    """
+    applied = {}
+    for node, key, cpath in resolve(data, path, where):
+        old = node[key] if (isinstance(node, list) or key in node) else None
+        if scale:
+            if old is None:
+                raise StudyError(where, f"{cpath} is not in the base case: nothing to scale"
+                                 f"{_hint(key, node.keys())} (or give values instead)")
+            new = [x * value for x in old] if isinstance(old, list) else old * value
+        else:
+            new = value if isinstance(value, list) else [value] * len(old) if isinstance(old, list) else value
+        node[key] = new
+        applied[cpath] = new
+    return applied
+
+
 # ----------------------------------------------------------------------------- parameters
 @dataclass(frozen=True)
 class Parameter:
@@ -400,18 +422,8 @@ class Study:
         for name, v in values.items():
             p = byname[name]
             for path in p.paths:
-                for node, key, cpath in resolve(data, path, f'vary."{name}"' if path == name else f'vary."{name}".with'):
-                    if p.mode == "scale" or p.relative:
-                        old = node[key] if (isinstance(node, list) or key in node) else None
-                        if old is None:
-                            raise StudyError(f'vary."{name}"', f"{cpath} is not in the base case: nothing to scale"
-                                             f"{_hint(key, node.keys())} (or give values instead)")
-                        new = [x * v for x in old] if isinstance(old, list) else old * v
-                    else:
-                        old = node[key] if (isinstance(node, list) or key in node) else None
-                        new = [v] * len(old) if isinstance(old, list) else v
-                    node[key] = new
-                    applied[cpath] = new
+                applied.update(apply_path(data, path, v, f'vary."{name}"' if path == name else f'vary."{name}".with',
+                                          scale=p.mode == "scale" or p.relative))
         return data, applied
 
     def points(self) -> list[Point]:

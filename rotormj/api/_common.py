@@ -1,0 +1,138 @@
+"""Shared pieces of the API: case coercion, argument checks, JSON-ready documents.
+
+Every API function checks its own arguments (the CLI's option ranges) so that a script gets
+the same :class:`~rotormj.errors.RotormjError` a command line would, naming the argument.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Mapping, Sequence, Union
+
+import numpy as np
+
+from rotormj.case.schema import Case
+from rotormj.errors import RotormjError
+
+RPM = math.pi / 30.0  # rad/s per rpm
+
+#: What every API function accepts as its case: a :class:`~rotormj.case.schema.Case`, a case
+#: file path, TOML text, a dict shaped like the TOML, or None (the built-in reference pump).
+CaseLike = Union[Case, str, Path, Mapping[str, Any], None]
+PathLike = Union[str, Path]
+
+
+def as_case(case: CaseLike) -> Case:
+    from rotormj.api.case import load_case  # noqa: PLC0415  (case.py imports this module)
+
+    return case if isinstance(case, Case) else load_case(case)
+
+
+def jsonable(o: Any) -> Any:
+    """``o`` with numpy scalars/arrays, tuples and Paths turned into JSON types (lists, floats)."""
+    if isinstance(o, dict) or isinstance(o, Mapping):
+        return {str(k): jsonable(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [jsonable(v) for v in o]
+    if isinstance(o, np.ndarray):
+        return jsonable(o.tolist())
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, Path):
+        return str(o)
+    return o
+
+
+def dumps(doc: Mapping) -> str:
+    """The JSON text the CLI prints for ``--json`` (no NaN: a NaN is a bug, not a number)."""
+    return json.dumps(jsonable(doc), indent=1, allow_nan=False)
+
+
+class CommandResult:
+    """Base of the API's result objects: ``to_dict()`` is the CLI's ``--json`` document."""
+
+    def _doc(self) -> dict:  # pragma: no cover - every result defines it
+        raise NotImplementedError
+
+    def to_dict(self) -> dict:
+        """The JSON document of the matching CLI command's ``--json`` (plain lists, floats, str)."""
+        return jsonable(self._doc())
+
+    def to_json(self) -> str:
+        """:meth:`to_dict` as the JSON text the CLI prints."""
+        return dumps(self._doc())
+
+
+# ----------------------------------------------------------------------------- argument checks
+def _is_num(v) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
+
+
+def check_number(name: str, v, *, minimum: float | None = None, open_min: bool = False) -> float:
+    """``v`` as a finite float, or a RotormjError naming ``name``."""
+    if not _is_num(v) or not math.isfinite(float(v)):
+        raise RotormjError(f"{name}: expected a finite number, got {v!r}")
+    v = float(v)
+    if minimum is not None and (v < minimum or (open_min and v == minimum)):
+        raise RotormjError(f"{name}: expected a number {'>' if open_min else '>='} {minimum:g}, got {v:g}")
+    return v
+
+
+def check_optional_number(name: str, v, **kw) -> float | None:
+    return None if v is None else check_number(name, v, **kw)
+
+
+def check_int(name: str, v, minimum: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise RotormjError(f"{name}: expected an integer >= {minimum}, got {v!r}")
+    if v < minimum:
+        raise RotormjError(f"{name}: expected an integer >= {minimum}, got {v}")
+    return int(v)
+
+
+def check_optional_int(name: str, v, minimum: int) -> int | None:
+    return None if v is None else check_int(name, v, minimum)
+
+
+def check_labels(name: str, v: str | Sequence[str]) -> tuple[str, ...]:
+    """One label or a sequence of them."""
+    labels = (v,) if isinstance(v, str) else tuple(v)
+    if not labels or not all(isinstance(x, str) for x in labels):
+        raise RotormjError(f"{name}: expected one or more labels (str), got {v!r}")
+    return labels
+
+
+def check_choice(name: str, v, choices: Sequence[str]) -> str:
+    if v not in choices:
+        raise RotormjError(f"{name}: expected one of {', '.join(choices)}, got {v!r}")
+    return v
+
+
+def speed_range(from_rpm: float, to_rpm: float) -> tuple[float, float]:
+    lo = check_number("from_rpm", from_rpm, minimum=0.0)
+    hi = check_number("to_rpm", to_rpm, minimum=0.0, open_min=True)
+    if hi <= lo:
+        raise RotormjError(f"to_rpm: must exceed from_rpm ({lo:g} rpm), got {hi:g}")
+    return lo, hi
+
+
+def freq_grid(to_hz: float, lines: int) -> np.ndarray:
+    """``lines`` lines up to ``to_hz``; no 0 Hz line: free-free substructures are singular there."""
+    return np.linspace(to_hz / lines, to_hz, lines)
+
+
+def peaks(x: np.ndarray, y: np.ndarray, xname: str, yname: str) -> list[dict]:
+    """Local maxima of ``y`` over ``x`` as ``[{xname: x, yname: y}, ...]``."""
+    from scipy.signal import find_peaks  # noqa: PLC0415
+
+    k, _ = find_peaks(np.asarray(y))
+    return [{xname: float(x[i]), yname: float(y[i])} for i in k]
+
+
+def slug(name: str) -> str:
+    """A file-name-safe lower-case form of a case name (default log and MJCF names)."""
+    import re  # noqa: PLC0415
+
+    return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_").lower() or "case"

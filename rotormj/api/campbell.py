@@ -1,0 +1,121 @@
+"""``rotormj campbell`` as a function: tracked modes over speed and the 1x critical speeds."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, speed_range
+
+
+@dataclass(frozen=True)
+class CampbellResult(CommandResult):
+    """A Campbell diagram (``rotormj campbell``).
+
+    Attributes
+    ----------
+    case, model : str
+        Case name and the system analysed.
+    rated_speed_rpm : float
+        The case's rated speed, rpm (drawn on the plot).
+    diagram : rotormj.analysis.campbell.CampbellResult
+        Tracked branches and critical speeds.
+    plot_path : str or None
+        The PNG written by the call (``plot=``), if any.
+    """
+
+    case: str
+    model: str
+    rated_speed_rpm: float
+    diagram: object
+    plot_path: str | None = None
+
+    @property
+    def speeds_rpm(self) -> np.ndarray:
+        """Spin speeds, rpm, shape (ns,)."""
+        return self.diagram.speeds_rpm
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """Branch frequencies, Hz, shape (ns, n_branches)."""
+        return self.diagram.frequency_hz
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """Branch damping ratios, shape (ns, n_branches)."""
+        return self.diagram.damping_ratio
+
+    @property
+    def whirl(self) -> tuple:
+        """Whirl direction per speed and branch."""
+        return self.diagram.whirl
+
+    @property
+    def critical_speeds(self) -> tuple:
+        """1x crossings (``CriticalSpeed``: speed_rpm, frequency_hz, branch, whirl, damping_ratio)."""
+        return self.diagram.critical_speeds
+
+    @property
+    def critical_speeds_rpm(self) -> np.ndarray:
+        """The 1x critical speeds, rpm, ascending."""
+        return np.array([c.speed_rpm for c in self.diagram.critical_speeds], float)
+
+    def plot(self, path: PathLike) -> Path:
+        """Write the Campbell diagram PNG (the CLI's ``--plot``); returns the path."""
+        from rotormj.plots import plot_campbell  # noqa: PLC0415
+
+        return plot_campbell(self.diagram, path, self.rated_speed_rpm, f"{self.case}: Campbell diagram")
+
+    def _doc(self) -> dict:
+        doc = {"case": self.case, "model": self.model, **self.diagram.to_dict()}
+        if self.plot_path is not None:
+            doc["plot"] = self.plot_path
+        return doc
+
+
+def campbell(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float = 0.0, speeds: int = 50,
+             modes: int = 8, plot: PathLike | None = None, model: str = "auto",
+             progress: Callable[[int, int], None] | None = None) -> CampbellResult:
+    """Campbell diagram with tracked modes and 1x critical speeds (``rotormj campbell``).
+
+    Parameters
+    ----------
+    case : Case, path, TOML text, dict or None
+        See :func:`rotormj.load_case`; None is the built-in reference pump.
+    to_rpm : float, default 6000.0
+        Highest spin speed, rpm.
+    from_rpm : float, default 0.0
+        Lowest spin speed, rpm.
+    speeds : int, default 50
+        Number of equally spaced speeds (>= 2).
+    modes : int, default 8
+        Branches to track.
+    plot : path, optional
+        Also write the diagram as a PNG there.
+    model : {"auto", "rotor", "improved", "full"}, default "auto"
+        See :func:`rotormj.modal`.
+    progress : callable(done, total), optional
+        Called after each speed.
+
+    Returns
+    -------
+    CampbellResult
+        ``to_dict()`` is ``rotormj campbell --json``.
+    """
+    from rotormj.analysis.campbell import campbell as run  # noqa: PLC0415
+    from rotormj.models import build_system  # noqa: PLC0415
+
+    lo, hi = speed_range(from_rpm, to_rpm)
+    speeds = check_int("speeds", speeds, 2)
+    modes = check_int("modes", modes, 1)
+    c = as_case(case)
+    sys_ = build_system(c, model)
+    r = run(sys_, np.linspace(lo, hi, speeds) * RPM, n_modes=modes, progress=progress)
+    res = CampbellResult(c.name, sys_.name, c.rated_speed_rpm, r)
+    if plot is not None:
+        res.plot(plot)
+        res = CampbellResult(c.name, sys_.name, c.rated_speed_rpm, r, str(plot))
+    return res

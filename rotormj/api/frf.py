@@ -1,0 +1,210 @@
+"""``rotormj frf`` and ``rotormj couple`` as functions: receptances between DOFs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from rotormj.api._common import (
+    RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
+)
+from rotormj.errors import RotormjError
+from rotormj.frf.core import FRF
+
+
+@dataclass(frozen=True)
+class FRFResult(CommandResult):
+    """Receptances between DOFs (``rotormj frf`` / ``rotormj couple``).
+
+    Attributes
+    ----------
+    case, model : str
+        Case name and the system (``"impedance coupling"`` for :func:`rotormj.couple`).
+    speed_rpm : float or "synchronous"
+        Spin speed, rpm, or ``"synchronous"`` (spin speed = excitation frequency).
+    frf : rotormj.frf.FRF
+        ``frf.h[nf, n_out, n_in]``, m/N (rad/N, m/(N m) for rotations), on ``frf.freq_hz``.
+    title : str
+        Plot title.
+    csv_path, plot_path : str or None
+        Files written by the call (``csv=``, ``plot=``), if any.
+    """
+
+    case: str
+    model: str
+    speed_rpm: float | str
+    frf: FRF
+    title: str = ""
+    csv_path: str | None = None
+    plot_path: str | None = None
+
+    @property
+    def freq_hz(self) -> np.ndarray:
+        """Frequencies, Hz, shape (nf,)."""
+        return self.frf.freq_hz
+
+    @property
+    def h_m_per_n(self) -> np.ndarray:
+        """Complex receptance, shape (nf, n_out, n_in), m/N (rad/N for rotation DOFs)."""
+        return self.frf.h
+
+    @property
+    def outputs(self) -> tuple:
+        return self.frf.outputs
+
+    @property
+    def inputs(self) -> tuple:
+        return self.frf.inputs
+
+    def values(self, output: str, input: str) -> np.ndarray:
+        """Complex receptance of one DOF pair, shape (nf,)."""
+        return self.frf.values(output, input)
+
+    def peaks(self, output: str, input: str) -> list[dict]:
+        """Resonance peaks of |h| of one pair: ``[{"frequency_hz", "magnitude_m_per_n"}]``."""
+        return peaks(self.frf.freq_hz, np.abs(self.values(output, input)), "frequency_hz", "magnitude_m_per_n")
+
+    def plot(self, path: PathLike) -> Path:
+        """Magnitude and phase of every pair as a PNG (the CLI's ``--plot``); returns the path."""
+        from rotormj.plots import plot_frfs  # noqa: PLC0415
+
+        r = self.frf
+        return plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], path, self.title)
+
+    def to_csv(self, path: PathLike) -> Path:
+        """Write the FRF as CSV (the CLI's ``--csv``, readable by ``--support-frf``)."""
+        from rotormj.frf.io import write_csv  # noqa: PLC0415
+
+        write_csv(self.frf, path)
+        return Path(path)
+
+    def _doc(self) -> dict:
+        f = self.frf
+        pairs = []
+        for i, o in enumerate(f.outputs):
+            for j, n in enumerate(f.inputs):
+                h = f.h[:, i, j]
+                pairs.append({"output": o, "input": n, "real": h.real.tolist(), "imag": h.imag.tolist(),
+                              "magnitude_m_per_n": np.abs(h).tolist(), "phase_deg": np.degrees(np.angle(h)).tolist(),
+                              "peaks": peaks(f.freq_hz, np.abs(h), "frequency_hz", "magnitude_m_per_n")})
+        doc = {"case": self.case, "model": self.model, "freq_hz": f.freq_hz.tolist(), "speed_rpm": self.speed_rpm,
+               "pairs": pairs}
+        if self.csv_path is not None:
+            doc["csv"] = self.csv_path
+        if self.plot_path is not None:
+            doc["plot"] = self.plot_path
+        return doc
+
+
+def _finish(res: FRFResult, csv, plot) -> FRFResult:
+    from dataclasses import replace  # noqa: PLC0415
+
+    if csv is not None:
+        res.to_csv(csv)
+        res = replace(res, csv_path=str(csv))
+    if plot is not None:
+        res.plot(plot)
+        res = replace(res, plot_path=str(plot))
+    return res
+
+
+def _grid(to_hz, lines, speed_rpm, synchronous):
+    to_hz = check_number("to_hz", to_hz, minimum=0.0, open_min=True)
+    lines = check_int("lines", lines, 2)
+    speed = check_number("speed_rpm", speed_rpm)
+    if not isinstance(synchronous, bool):
+        raise RotormjError(f"synchronous: expected True or False, got {synchronous!r}")
+    return freq_grid(to_hz, lines), speed
+
+
+def frf(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y",),
+        inputs: str | Sequence[str] = ("impeller.y",), to_hz: float = 300.0, lines: int = 1000,
+        speed_rpm: float = 0.0, synchronous: bool = False, plot: PathLike | None = None, csv: PathLike | None = None,
+        model: str = "auto") -> FRFResult:
+    """Receptance between DOFs of the assembled system (``rotormj frf``).
+
+    Parameters
+    ----------
+    case : Case, path, TOML text, dict or None
+        See :func:`rotormj.load_case`; None is the built-in reference pump.
+    outputs, inputs : str or sequence of str, default "impeller.y"
+        DOF labels ``<station>.<y|z|ry|rz>`` or ``x=<m>.<dir>`` (the CLI's ``--out`` / ``--in``).
+    to_hz : float, default 300.0
+        Highest frequency, Hz.
+    lines : int, default 1000
+        Frequency lines, equally spaced from ``to_hz / lines`` to ``to_hz`` (no 0 Hz line).
+    speed_rpm : float, default 0.0
+        Rotor spin speed, rpm (gyroscopic coupling).
+    synchronous : bool, default False
+        Spin speed equal to the excitation frequency (ignores ``speed_rpm``).
+    plot, csv : path, optional
+        Also write a Bode plot PNG / the FRF as CSV there.
+    model : {"auto", "rotor", "improved", "full"}, default "auto"
+        See :func:`rotormj.modal`.
+
+    Returns
+    -------
+    FRFResult
+        ``to_dict()`` is ``rotormj frf --json``.
+
+    Raises
+    ------
+    DOFError
+        An unknown DOF label (the message lists the known ones).
+    """
+    from rotormj.analysis.frf import receptance  # noqa: PLC0415
+    from rotormj.models import build_system  # noqa: PLC0415
+
+    outs, ins = check_labels("outputs", outputs), check_labels("inputs", inputs)
+    freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
+    c = as_case(case)
+    sys_ = build_system(c, model)
+    r = receptance(sys_, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous)
+    title = f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed:g} rpm'}"
+    return _finish(FRFResult(c.name, sys_.name, "synchronous" if synchronous else speed, r, title), csv, plot)
+
+
+def couple(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y",),
+           inputs: str | Sequence[str] = ("impeller.y",), to_hz: float = 300.0, lines: int = 1000,
+           speed_rpm: float = 0.0, synchronous: bool = False, support_frf: PathLike | FRF | None = None,
+           plot: PathLike | None = None, csv: PathLike | None = None) -> FRFResult:
+    """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
+
+    Parameters
+    ----------
+    case : Case, path, TOML text, dict or None
+        See :func:`rotormj.load_case`; None is the built-in reference pump.
+    outputs, inputs, to_hz, lines, speed_rpm, synchronous, plot, csv
+        As for :func:`rotormj.frf`; ``<bearing>.housing.<y|z>`` is the support's motion.
+    support_frf : path or FRF, optional
+        Support receptance at ``<bearing>.<y|z>`` (a CSV, UFF58 or npz file, or an
+        :class:`~rotormj.frf.FRF`) instead of the case's ``[support]``; interpolated onto the
+        frequency lines, which must lie inside its band.
+
+    Returns
+    -------
+    FRFResult
+        ``to_dict()`` is ``rotormj couple --json``.
+    """
+    from rotormj.coupling.paths import coupled_receptance  # noqa: PLC0415
+
+    outs, ins = check_labels("outputs", outputs), check_labels("inputs", inputs)
+    freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
+    c = as_case(case)
+    sup = None
+    if support_frf is not None:
+        from rotormj.supports.sources import port_labels  # noqa: PLC0415
+
+        data = support_frf
+        if not isinstance(data, FRF):
+            from rotormj.frf.io import read_frf  # noqa: PLC0415
+
+            data = read_frf(support_frf)
+        ports = port_labels(c)
+        sup = data.select(ports, ports).interpolate(freq)
+    r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous, support=sup)
+    return _finish(FRFResult(c.name, "impedance coupling", "synchronous" if synchronous else speed, r,
+                             f"{c.name}: coupled receptance"), csv, plot)
