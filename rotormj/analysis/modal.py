@@ -13,6 +13,12 @@ from rotormj.arrays import readonly as _ro
 # A mode whose orbit at its largest node is flatter than this (|forward - backward| radius
 # over their sum) is called planar.
 PLANAR_TOL = 1e-3
+# Roots damped more than this are overdamped, not vibration modes: their damped frequency is
+# under 10 % of their natural frequency (sqrt(1 - 0.995^2) = 0.0999), so they decay within a
+# tenth of a cycle.  Stiffness-proportional shaft damping (beta K) makes the mesh's high
+# element modes such roots; the gyroscopic coupling gives them small imaginary parts (a few
+# Hz) that would otherwise sort them before every real mode (issue 16).
+OVERDAMPED_ZETA = 0.995
 
 
 @dataclass(frozen=True)
@@ -50,7 +56,8 @@ class ModalResult:
 
 
 def state_matrix(system: LinearSystem, speed_rad_s: float) -> np.ndarray:
-    """First-order form x' = A x with x = [q; q']."""
+    """First-order form x' = A x with x = [q; q'] (bearing coefficients at ``speed_rad_s``)."""
+    system = system.at_speed(speed_rad_s)
     return _state(system.M, system.C, system.G, system.K, speed_rad_s)
 
 
@@ -105,12 +112,14 @@ def whirl_of(shapes: np.ndarray, system: LinearSystem, lam_imag: np.ndarray):
     return whirl, ratio
 
 
-def modal_basis(system: LinearSystem, n_basis: int) -> np.ndarray:
+def modal_basis(system: LinearSystem, n_basis: int, speed_rad_s: float = 0.0) -> np.ndarray:
     """The ``n_basis`` lowest real modes of (K_sym, M), mass-normalised, shape (n, n_basis).
 
     A Galerkin basis for the pseudo-modal reduction of the spinning system: gyroscopic and
     damping couplings between these modes are kept; modes above the basis are dropped.
+    Speed-dependent bearings are taken at ``speed_rad_s`` (rad/s).
     """
+    system = system.at_speed(speed_rad_s)
     ks = 0.5 * (system.K + system.K.T)
     nb = min(n_basis, system.n)
     _, phi = sl.eigh(ks, system.M, subset_by_index=(0, nb - 1), check_finite=False)
@@ -121,8 +130,10 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
                    min_frequency_hz: float = 1e-3, basis: np.ndarray | None = None) -> ModalResult:
     """Damped modes of ``system`` spinning at ``speed_rad_s`` (rad/s).
 
-    Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body and
-    overdamped roots (below ``min_frequency_hz``) are dropped.
+    Speed-dependent bearing coefficients are taken at ``speed_rad_s``.
+
+    Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body roots (below
+    ``min_frequency_hz``) and overdamped ones (damping ratio >= ``OVERDAMPED_ZETA``) are dropped.
 
     Parameters
     ----------
@@ -131,6 +142,7 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
         At rest without damping and with symmetric K the modes are the real ones of
         (K, M), so their whirl is planar.
     """
+    system = system.at_speed(speed_rad_s)
     n = system.n
     sym = np.allclose(system.K, system.K.T, rtol=0, atol=1e-12 * np.max(np.abs(system.K)))
     if speed_rad_s == 0 and not np.any(system.C) and sym and basis is None:
@@ -145,7 +157,7 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
             A = _state(*(basis.T @ X @ basis for X in (system.M, system.C, system.G, system.K)), speed_rad_s)
         lam, V = sl.eig(A, check_finite=False)
         nq = A.shape[0] // 2
-        keep = lam.imag > 2 * np.pi * min_frequency_hz
+        keep = (lam.imag > 2 * np.pi * min_frequency_hz) & (-lam.real < OVERDAMPED_ZETA * np.abs(lam))
         lam, V = lam[keep], V[:nq, keep]
         if basis is not None:
             V = basis @ V
