@@ -376,16 +376,32 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
 
     c = _load(case)
     path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
+    segments, why = _auto_segments(c, segments, as_json)
     write_mjcf(c, path, segments=segments, gravity=gravity)
     import mujoco
 
     m = mujoco.MjModel.from_xml_path(str(path))
     doc = {"case": c.name, "mjcf": str(path), "nbody": m.nbody, "njnt": m.njnt, "nq": m.nq, "ntendon": m.ntendon,
            "segments": sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg"))}
+    if why:
+        doc["segments_reason"] = why
     if as_json:
         _emit(doc)
     else:
         click.echo(f"wrote {path}: {doc['segments']} shaft segments, {m.nbody} bodies, {m.njnt} joints, {m.ntendon} tendons")
+
+
+def _auto_segments(c, segments, quiet: bool):
+    """(N, reason): the automatic segment count when neither --segments nor [simulation]
+    segments gives one, said on stderr (the search takes a few seconds)."""
+    if segments is not None or c.simulation.segments is not None:
+        return segments, None
+    from rotormj.mjcf.generator import segment_choice
+
+    n, why = segment_choice(c)
+    if not quiet:
+        click.echo(why, err=True)
+    return n, why
 
 
 def _slug(name: str) -> str:
@@ -433,6 +449,7 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
     else:
         profile = SpeedProfile.from_case(c)
     path = Path(out) if out else Path("logs") / f"{_slug(c.name)}-{time.strftime('%Y%m%d-%H%M%S')}.mcap"
+    segments, why = _auto_segments(c, segments, as_json)
     path.parent.mkdir(parents=True, exist_ok=True)
     status, err = "completed", None
     with _sim_progress(profile.duration_s, as_json) as cb:
@@ -446,6 +463,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         except SimulationError as e:
             status, res, err = "diverged", getattr(e, "result", None), str(e)
     doc = {"case": c.name, "log": str(path), "status": status}
+    if why:
+        doc["segments_reason"] = why
     if res is not None:
         doc.update({"duration_s": res.duration_s, "timestep_s": res.timestep_s, "segments": res.segments,
                     "record_rate_hz": res.record_rate_hz, "steps": res.steps, "wall_s": res.wall_s,

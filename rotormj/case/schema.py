@@ -289,6 +289,9 @@ class SimulationSpec:
     timestep_s: float | None = None
     record_rate_hz: float = 10000.0
     gravity: bool = False
+    # The MuJoCo model cannot carry [damping] (stationary shaft damping): simulate without it
+    # only when the user says so (rotormj.mjcf.generator.check_shaft_damping).
+    omit_shaft_damping: bool = False
 
 
 @dataclass(frozen=True)

@@ -86,7 +86,7 @@ def case_to_toml(case: Case) -> str:
                               "dwell_s": r.dwell_s})
     s = case.simulation
     out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
-                                   "gravity": s.gravity})
+                                   "gravity": s.gravity, "omit_shaft_damping": s.omit_shaft_damping or None})
     return "\n".join(out)
 
 

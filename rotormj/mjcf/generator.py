@@ -45,7 +45,9 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   ``<bearing>.<d>.len``, ``<bearing>.<d>.lenvel`` (tendon length and velocity);
   ``<bearing>.chain1.<d>.pos``, ``.vel`` (top mass of the chain).
 
-Damping only where it is stationary: bearing and support dashpots.  ``rotating_damping``
+Damping only where it is stationary: bearing and support dashpots.  The case's ``[damping]``
+(stationary Rayleigh damping of the shaft) is not carried: a case with it is refused unless
+``[simulation] omit_shaft_damping = true`` (:func:`check_shaft_damping`).  ``rotating_damping``
 (beta, s) adds joint damping ``beta * k`` on the spinning bending hinges: this is rotating
 (internal) damping and destabilises forward whirl above the first critical speed; it is off
 by default and offered only to study that effect.  Gravity is off by default.
@@ -185,14 +187,47 @@ def resolve_chains(case: Case, chains=None) -> dict:
     return dict(support_chains(case))
 
 
-def default_segments(case: Case, chains=None) -> int:
-    """The default segment count (see :data:`DEFAULT_SEGMENTS`)."""
+def segment_choice(case: Case, chains=None, tol: float = 5e-3) -> tuple[int, str]:
+    """The automatic segment count and why: (N, one-line reason for the user).
+
+    The smallest N (6..40) whose modes below 1.5x the top speed, at rest and at that speed,
+    are within ``tol`` of the FE model without shear; if none is, the best N found, said so.
+    """
     from rotormj.sim.linearize import choose_segments
 
-    try:
-        return choose_segments(case, chains)[0]
-    except RotormjError:
-        return DEFAULT_SEGMENTS
+    check_shaft_damping(case)
+    top = max(case.runup.stop_rpm, case.rated_speed_rpm)
+    n, worst = choose_segments(case, chains, tol=tol, best_effort=True)
+    what = f"modes below {1.5 * top / 60:.0f} Hz (1.5x the top speed {top:.0f} rpm), at rest and at speed,"
+    if worst <= tol:
+        return n, f"{n} segments (automatic): the fewest with every one of the {what} within {tol:.1%} of the FE model without shear (worst {worst:.2%})"
+    if not np.isfinite(worst):
+        return DEFAULT_SEGMENTS, (f"{DEFAULT_SEGMENTS} segments (fallback): no N from 6 to 40 reproduces the {what}; "
+                                  "set [simulation] segments")
+    return n, (f"{n} segments (automatic, best effort): no N from 6 to 40 has all {what} within {tol:.1%} of the FE "
+               f"model without shear; this one is the closest (worst {worst:.2%})")
+
+
+def default_segments(case: Case, chains=None) -> int:
+    """The default segment count (see :data:`DEFAULT_SEGMENTS` and :func:`segment_choice`)."""
+    return segment_choice(case, chains)[0]
+
+
+def check_shaft_damping(case: Case) -> None:
+    """Refuse a case with ``[damping]`` unless ``[simulation] omit_shaft_damping = true``.
+
+    The case's Rayleigh damping is stationary (it acts on the shaft's motion in the fixed
+    frame).  Joint damping on the spinning bending hinges would be rotating (internal) damping,
+    which destabilises forward whirl above the first critical speed (beta = 2e-4 s gave
+    Re lambda = +11.6 1/s at 200 Hz on the reference pump), and forces applied from Python
+    between steps are one step stale and drift unstable; so the model carries none.
+    """
+    d = case.damping
+    if (d.alpha_1_per_s or d.beta_s) and not case.simulation.omit_shaft_damping:
+        raise CaseError("damping", f"alpha_1_per_s = {d.alpha_1_per_s:g}, beta_s = {d.beta_s:g}: the MuJoCo model cannot "
+                        "carry stationary shaft damping (hinge damping on the spinning shaft would be rotating, "
+                        "destabilising damping); set [simulation] omit_shaft_damping = true to simulate without it "
+                        "(its FE reference then leaves it out too), or give the damping as bearing or support dashpots")
 
 
 def _arr(v):
@@ -230,6 +265,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     visual : bool
         Add non-colliding, massless geoms for viewing.
     """
+    check_shaft_damping(case)
     n = segments or case.simulation.segments
     if n is None:
         n = default_segments(case, chains)

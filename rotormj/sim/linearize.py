@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 import scipy.linalg as sl
 
-from rotormj.errors import RotormjError
+from rotormj.errors import CaseError, RotormjError
 from rotormj.arrays import readonly as _ro
 
 # RK4's stability limit on the imaginary axis is |lambda h| = 2 sqrt(2) = 2.83 and on the
@@ -209,9 +209,15 @@ def stable_timestep(model: mujoco.MjModel, speed_rad_s: float = 0.0, safety: flo
 
 
 def choose_segments(case, chains=None, top_speed_rpm: float | None = None, tol: float = 5e-3,
-                    n_min: int = 6, n_max: int = 80, elements_per_shaft: int = 80) -> tuple[int, float]:
+                    n_min: int = 6, n_max: int = 40, elements_per_shaft: int = 80,
+                    best_effort: bool = False) -> tuple[int, float]:
     """Smallest segment count for which every mode below 1.5x the top speed (at rest and at
-    the top speed) is within ``tol`` of the FE model without shear.  Returns (N, worst error)."""
+    the top speed) is within ``tol`` of the FE model without shear.  Returns (N, worst error).
+
+    The search is bounded by ``n_max`` (40: the serial chain's dense mass matrix makes each
+    step cost grow fast with N, and 40 is within 0.03 % on the reference pump).  If no N meets
+    ``tol``, raises, or with ``best_effort`` returns the N with the smallest worst error.
+    """
     from rotormj.analysis.modal import modal_analysis
     from rotormj.mjcf.generator import build_spec
     from rotormj.sim.reference import fe_system
@@ -223,9 +229,12 @@ def choose_segments(case, chains=None, top_speed_rpm: float | None = None, tol: 
     for w in (0.0, top * np.pi / 30):
         f = modal_analysis(fe, w).frequency_hz
         refs[w] = f[f < f_lim]
+    best = (n_min, np.inf)
     for n in range(n_min, n_max + 1):
         try:
             m = build_spec(case, n, chains=chains, unbalance=False, visual=False).compile()
+        except CaseError:
+            raise
         except Exception:
             continue
         worst = 0.0
@@ -237,4 +246,9 @@ def choose_segments(case, chains=None, top_speed_rpm: float | None = None, tol: 
             worst = max(worst, float(np.max(np.abs(f[:fr.size] / fr - 1))) if fr.size else 0.0)
         if worst <= tol:
             return n, worst
-    raise RotormjError(f"choose_segments: no N up to {n_max} meets {tol:.2%}")
+        if worst < best[1]:
+            best = (n, worst)
+    if best_effort:
+        return best
+    raise RotormjError(f"choose_segments: no N from {n_min} to {n_max} has every mode below {f_lim:.1f} Hz within "
+                       f"{tol:.2%} of the FE model without shear; best N = {best[0]} (worst {best[1]:.2%})")

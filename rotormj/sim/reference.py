@@ -3,7 +3,7 @@ hinge chain carries no shear) plus the same support chains, assembled."""
 
 from __future__ import annotations
 
-from rotormj.case.schema import Case
+from rotormj.case.schema import Case, ProportionalDamping
 from rotormj.mjcf.generator import resolve_chains
 from rotormj.rotor.assembly import rotor_system
 from rotormj.supports.chains import Chain
@@ -17,7 +17,13 @@ def as_chains(chains) -> dict:
 
 
 def fe_system(case: Case, chains=None, *, shear: bool = False, elements_per_shaft: int = 40) -> LinearSystem:
-    """Rotor FE (``shear=False`` by default) on the case's chains (or ``chains``), or grounded."""
+    """Rotor FE (``shear=False`` by default) on the case's chains (or ``chains``), or grounded.
+
+    Without the case's ``[damping]``: the MuJoCo model carries no shaft damping
+    (:func:`rotormj.mjcf.generator.check_shaft_damping`).
+    """
+    if case.damping != ProportionalDamping():
+        case = case.replace(damping=ProportionalDamping())
     ch = resolve_chains(case, chains)
     if not ch:
         return rotor_system(case, shear=shear, elements_per_shaft=elements_per_shaft)

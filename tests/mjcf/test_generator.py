@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 
 from rotormj.case.loader import load_reference_case as load_pedestal_case
+from rotormj.errors import CaseError
+from rotormj.sim.linearize import choose_segments
 from rotormj.case.loader import load_reference_rotor_case as load_reference_case  # grounded bearings
-from rotormj.mjcf.generator import (build_spec, flexibility_integral, segment_boundaries, segment_inertia, to_xml,
+from rotormj.mjcf.generator import (build_spec, segment_choice, flexibility_integral, segment_boundaries, segment_inertia, to_xml,
                                     write_mjcf)
 from rotormj.sim.cases import table4_case
 
@@ -130,3 +132,32 @@ def test_rotating_damping_is_opt_in(ref):
     bend = [m0.joint(f"seg1_{a}").dofadr[0] for a in ("ry", "rz")]
     assert np.all(m0.dof_damping == 0)
     assert np.all(m1.dof_damping[bend] == pytest.approx(1e-4 * m1.jnt_stiffness[m1.joint("seg1_ry").id]))
+
+
+def _with_shaft_damping(omit: bool):
+    from rotormj.case.loader import loads_case, reference_rotor_case_text
+
+    text = reference_rotor_case_text() + "\n[damping]\nbeta_s = 2e-5\n"
+    if omit:
+        text += "\n[simulation]\nomit_shaft_damping = true\n"
+    return loads_case(text)
+
+
+def test_stationary_shaft_damping_is_refused_not_dropped():
+    """Issue 16, item 3: [damping] used to vanish from the MJCF without a word; hinge damping
+    on the spinning shaft would be rotating (destabilising) damping, so the model refuses it
+    and names the opt-out."""
+    with pytest.raises(CaseError, match=r"damping: .*omit_shaft_damping = true"):
+        build_spec(_with_shaft_damping(omit=False), 8)
+    m = build_spec(_with_shaft_damping(omit=True), 8).compile()
+    assert np.all(m.dof_damping == 0)
+
+
+def test_segment_choice_with_omitted_shaft_damping_matches_the_undamped_case(ref):
+    """The search with beta_s (omitted) compares against the FE model the MJCF carries (no
+    shaft damping), so it picks the undamped case's N; before, the damped FE's overdamped
+    roots made every N fail and it fell back to 16 silently after minutes."""
+    n0, why0 = segment_choice(ref)
+    n1, why1 = segment_choice(_with_shaft_damping(omit=True))
+    assert n1 == n0 == choose_segments(ref)[0]
+    assert why1 == why0 and why1.startswith(f"{n0} segments (automatic)")
