@@ -283,12 +283,9 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
            "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
     if plot:
-        from rotormj.plots import plot_frfs
+        from rotormj.plots import plot_support_fit
 
-        curves = []
-        for lab, (f, h, hf) in fit.data.items():
-            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
-        plot_frfs(curves, plot, f"{c.name}: support FRF (eq. 12) vs equivalent chains")
+        plot_support_fit(fit, plot, f"{c.name}: support FRFs and equivalent chains (eq. 12)")
         doc["plot"] = str(plot)
     if write_to:
         from dataclasses import replace
@@ -305,9 +302,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
     for lab, ch in fit.chains.items():
         e = fit.fit_error_db.get(lab, {})
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
-                   f"fit error max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB")
+                   f"fit error vs the combined FRF max {e.get('max', float('nan')):.2f} dB, "
+                   f"rms {e.get('rms', float('nan')):.2f} dB")
     for m in fit.dropped_modes:
-        click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+        click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
 

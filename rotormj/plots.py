@@ -87,3 +87,47 @@ def plot_unbalance(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, t
     a1.legend(fontsize=8)
     a1.set_title(title)
     return _save(fig, path)
+
+
+def plot_support_fit(fit, path, title: str = "") -> Path:
+    """Every entry of the support's FRF matrix beside the chains (the paper's Figure 3, whole).
+
+    One panel per bearing direction: the driving point and transfer receptances, the combined
+    FRF the chain is fitted to (eq. 12) and the chain; dotted lines mark the support modes the
+    chain does not carry (``fit.dropped_modes``), so a mode with zero residue in the combined
+    FRF is visible where it is.  ``fit`` is a :class:`rotormj.supports.fitting.SupportFit`.
+    """
+    labels = list(fit.data)
+    bearings = list(dict.fromkeys(lab.rsplit(".", 1)[0] for lab in labels))
+    dirs = [d for d in ("y", "z") if any(lab.endswith("." + d) for lab in labels)]
+    fig, axes = plt.subplots(len(bearings), len(dirs), figsize=(6.5 * len(dirs), 3.2 * len(bearings)),
+                             squeeze=False, sharex=True)
+    for r, b in enumerate(bearings):
+        for c, d in enumerate(dirs):
+            ax, lab = axes[r, c], f"{b}.{d}"
+            if lab not in fit.data:
+                ax.set_visible(False)
+                continue
+            with np.errstate(divide="ignore"):
+                for (o, i), (f, h) in fit.entries.items():
+                    if o == lab:
+                        kind = "driving point" if i == lab else "transfer"
+                        ax.plot(f, 20 * np.log10(np.abs(h)), "-" if i == lab else ":", lw=1.0,
+                                color="C0" if i == lab else "C1", label=f"support {o} / {i} ({kind})")
+                f, h, hf = fit.data[lab]
+                ax.plot(f, 20 * np.log10(np.abs(h)), "-", lw=1.6, color="k", alpha=0.6, label="combined (eq. 12, fitted)")
+                ax.plot(f, 20 * np.log10(np.abs(hf)), "--", lw=1.4, color="C3", label="chain")
+            for m in fit.dropped_modes:
+                if m["dof"] == lab and np.isfinite(m["frequency_hz"]):
+                    ax.axvline(m["frequency_hz"], color="C3", ls=":", lw=0.9)
+                    ax.annotate(f"not carried\n{m['frequency_hz']:.1f} Hz", (m["frequency_hz"], 0.02),
+                                xycoords=("data", "axes fraction"), fontsize=7, color="C3", ha="left")
+            ax.set_title(lab, fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.set_ylabel("|H| (dB re 1 m/N)")
+            ax.legend(fontsize=6, loc="upper right")
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency (Hz)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, path)

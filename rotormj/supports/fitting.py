@@ -28,6 +28,8 @@ class SupportFit:
     fit_error_db: dict
     dropped_modes: list
     data: dict = field(default_factory=dict, repr=False)   # label -> (freq_hz, h_target, h_fit)
+    # every entry of the support's FRF matrix per direction: (out, in) -> (freq_hz, h)
+    entries: dict = field(default_factory=dict, repr=False)
 
 
 def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", n_dof: int | None = None,
@@ -62,8 +64,42 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
                          "rms": float(np.sqrt(np.mean(e**2))) if e.size else float("nan"),
                          "band_hz": ERROR_BAND_HZ, "full_band": dict(r.fit_error_db)}
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
+            if combine == "coupled" and len(bearings) > 1:
+                carried = [m["frequency_hz"] for m in r.dropped_modes] + list(r.poles.natural_freq_hz)
+                dropped += _modes_missing_from_combined(lab, f, frf.values(lab, lab), carried)
             data[lab] = (f, h, hf)
-    return SupportFit(chains, errs, dropped, data)
+    entries = {(o, i): (np.array(frf.freq_hz), frf.values(o, i)) for d in ("y", "z")
+               for o in (f"{b}.{d}" for b in bearings) for i in (f"{b}.{d}" for b in bearings)}
+    return SupportFit(chains, errs, dropped, data, entries)
+
+
+def _modes_missing_from_combined(lab: str, f: np.ndarray, h_driving: np.ndarray, carried) -> list[dict]:
+    """Modes of the driving-point FRF ``lab`` absent from the combined FRF's fit (issue 16).
+
+    A support mode in which the bearings move against each other with equal amplitude (the
+    anti-phase mode of a symmetric support) has zero residue in H_driving + H_transfer: the
+    chain fit never sees it, but the rotor (pitching) excites it.  Such a mode is found in the
+    driving point: an identified, significant in-band pole with no pole of the combined fit
+    (kept or dropped) within two half-power bandwidths (at least 0.5 %).
+    """
+    from rotormj.supports.polefit import fit_poles_residues
+
+    pr = fit_poles_residues(f, h_driving, None)
+    carried = np.asarray([c for c in carried if np.isfinite(c)], dtype=float)
+    out = []
+    for fj, zj, rj, pk, sg in zip(pr.natural_freq_hz, pr.damping_ratio, pr.residues_per_kg, pr.peak_fraction,
+                                  pr.significance):
+        if fj > f[-1] or fj < f[0] or sg < 5.0 or pk < 3 * pr.noise_level:
+            continue
+        tol = max(2 * zj, 5e-3) * fj
+        if carried.size and np.min(np.abs(carried - fj)) <= tol:
+            continue
+        out.append({"dof": lab, "frequency_hz": float(fj), "residue_per_kg": 0.0,
+                    "driving_point_residue_per_kg": float(rj),
+                    "reason": f"in the driving-point FRF {lab} (residue {rj:.3g} 1/kg) but not in H_driving + H_transfer "
+                              "(eq. 12): the bearings move against each other with equal amplitude, so no chain "
+                              "carries this mode"})
+    return out
 
 
 # Modes of a structural support model kept in its chains: those up to this multiple of the
@@ -109,6 +145,14 @@ def structure_chains(structure, bearings: list[str], combine: str = "coupled", b
             seen = np.abs(r) > UNSEEN * np.max(np.abs(r))
             band = seen & (fr <= band_hz)
             neg = band & (r < 0)
+            # seen at the bearing (driving point) but not in the combined FRF: zero residue
+            at_b = (pb**2 > UNSEEN * np.max(pb**2)) & ~seen & (fr <= band_hz)
+            for j in np.flatnonzero(at_b):
+                dropped.append({"dof": lab, "frequency_hz": float(fr[j]), "residue_per_kg": float(r[j]),
+                                "driving_point_residue_per_kg": float(pb[j] ** 2),
+                                "reason": f"in the driving-point FRF {lab} but not in the {combine} FRF (eq. 12): the "
+                                          "bearings move against each other with equal amplitude, so no chain carries "
+                                          "this mode"})
             for j in np.flatnonzero(neg):
                 m = {"dof": lab, "frequency_hz": float(fr[j]), "residue_per_kg": float(r[j]),
                      "reason": f"negative residue in the {combine} FRF (eq. 12): the bearings move against each "
@@ -146,7 +190,15 @@ def structure_chains(structure, bearings: list[str], combine: str = "coupled", b
             errs[lab] = {"max": float(np.max(np.abs(e[in300]))), "rms": float(np.sqrt(np.mean(e[in300] ** 2))),
                          "band_hz": 300.0}
             data[lab] = (freq, h_true, h_fit)
-    return SupportFit(chains, errs, dropped, data)
+    entries = {}
+    for d in ("y", "z"):
+        for o in bearings:
+            for i in bearings:
+                po_, pi_ = phi[structure.index([f"{o}.{d}"])[0]], phi[structure.index([f"{i}.{d}"])[0]]
+                entries[(f"{o}.{d}", f"{i}.{d}")] = (freq, np.sum((po_ * pi_)[None] / (
+                    w[None] ** 2 - (2 * np.pi * freq[:, None]) ** 2 + 2j * zeta[None] * w[None] * 2 * np.pi * freq[:, None]),
+                    axis=1))
+    return SupportFit(chains, errs, dropped, data, entries)
 
 
 def support_chains(case: Case, **kw) -> dict[str, Chain]:

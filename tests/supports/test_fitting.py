@@ -93,3 +93,60 @@ def test_fit_support_cli_json_and_write_case(tmp_path):
     # the written case is ready for every command: its receptance equals the fitted model's
     f = np.linspace(10, 300, 50)
     assert np.all(np.isfinite(chain_receptance(Chain(c.support.chains[0].mass_kg, c.support.chains[0].stiffness_n_per_m), f)))
+
+
+# A symmetric two-pedestal support (issue 16, item 4): per direction an in-phase mode
+# (phi_ib = phi_ob) and an anti-phase one (phi_ib = -phi_ob), 500 kg modal mass each.  The
+# anti-phase mode has zero residue in H_driving + H_transfer, so the combined FRF (and any
+# chain fitted to it) does not contain it, though every driving-point FRF does.
+SYM_MODES = [(120.0, "y", 1), (225.0, "y", -1), (150.0, "z", 1), (260.0, "z", -1)]
+
+
+def symmetric_support_case():
+    from rotormj.case.loader import loads_case, reference_rotor_case_text
+
+    a = float(1 / np.sqrt(500.0))
+    dofs = ["ib.y", "ob.y", "ib.z", "ob.z"]
+    shapes = []
+    for _, d, sign in SYM_MODES:
+        row = [0.0] * 4
+        row[dofs.index(f"ib.{d}")], row[dofs.index(f"ob.{d}")] = a, sign * a
+        shapes.append(row)
+    s = reference_rotor_case_text() + '\n[support]\nsource = "modal"\ndrop_unrealizable = true\n[support.modal]\n'
+    s += f"frequency_hz = {[m[0] for m in SYM_MODES]}\ndamping_ratio = 0.02\ndofs = {dofs}\nshapes = {shapes}\n"
+    return loads_case(s)
+
+
+def test_zero_residue_support_modes_are_reported():
+    """Every support mode at a bearing that its chain does not carry is in dropped_modes,
+    with its frequency, whatever its residue in the combined FRF; the carried ones are not."""
+    fit = fit_case_support(symmetric_support_case())
+    for b in ("ib", "ob"):
+        for f0, d, sign in SYM_MODES:
+            hits = [m for m in fit.dropped_modes if m["dof"] == f"{b}.{d}" and abs(m["frequency_hz"] - f0) < 0.005 * f0]
+            assert len(hits) == (1 if sign < 0 else 0), (b, d, f0, fit.dropped_modes)
+            if sign < 0:
+                assert "driving-point" in hits[0]["reason"]
+    # the in-phase modes are the chains' own
+    from rotormj.supports.chains import chain_natural_frequencies_hz
+
+    for lab, f0 in (("ib.y", 120.0), ("ob.z", 150.0)):
+        np.testing.assert_allclose(min(chain_natural_frequencies_hz(fit.chains[lab]), key=lambda x: abs(x - f0)), f0,
+                                   rtol=2e-3)
+
+
+def test_structure_path_reports_zero_residue_modes():
+    """The exact-modes path of a structural support: the anti-phase mode of a symmetric
+    structure (two equal masses on springs k, joined by kc; closed form sqrt((k + 2 kc) / m))
+    has zero combined residue and is reported at every bearing direction."""
+    m, kc = 200.0, 3e7
+    blocks, f_anti = [], {}
+    for d, k in (("y", 1e8), ("z", 2e8)):
+        blocks.append(np.array([[k + kc, -kc], [-kc, k + kc]]))
+        f_anti[d] = np.sqrt((k + 2 * kc) / m) / (2 * np.pi)
+    K = np.block([[blocks[0], np.zeros((2, 2))], [np.zeros((2, 2)), blocks[1]]])
+    st = StructureModel(m * np.eye(4), K, 1e-5 * K, ("ib.y", "ob.y", "ib.z", "ob.z"))
+    fit = structure_chains(st, ["ib", "ob"])
+    for lab in ("ib.y", "ob.y", "ib.z", "ob.z"):
+        hits = [d for d in fit.dropped_modes if d["dof"] == lab]
+        assert len(hits) == 1 and hits[0]["frequency_hz"] == pytest.approx(f_anti[lab[-1]], rel=1e-9), fit.dropped_modes
