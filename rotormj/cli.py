@@ -606,11 +606,20 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         from rotormj.record import recover
 
         rep = recover(broken, fixed)
-        extra["recovered"] = {"input": str(broken), "output": str(fixed), "samples": rep.samples,
-                              "last_t_s": rep.last_t_s if math.isfinite(rep.last_t_s) else None,
-                              "truncated": rep.truncated, "problem": rep.problem or None}
-        click.echo(f"recovered {rep.samples} samples up to t = {rep.last_t_s:.6g} s from {broken} into {fixed}"
-                   + (f" ({rep.problem})" if rep.problem else ""), err=True)
+        extra["recovered"] = {"input": str(broken), "output": str(fixed), **rep.to_dict()}
+        last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
+        click.echo(f"recovered {rep.samples} samples (last at t = {last}), {rep.chunks_kept} intact chunk(s), "
+                   f"from {broken} into {fixed}", err=True)
+        for b in rep.damaged:
+            click.echo(f"  dropped {b.describe()}", err=True)
+        if rep.gaps_s:
+            from rotormj.record.damage import format_gaps
+
+            click.echo(f"  samples lost (time ranges): {format_gaps(rep.gaps_s, limit=20)}", err=True)
+        elif rep.damaged:
+            click.echo("  no samples lost (the other state channel holds the dropped chunks' samples)", err=True)
+        if rep.truncated:
+            click.echo(f"  the file was cut off (no footer): samples after t = {last} were not written", err=True)
         log = log or fixed
     elif fixed:
         _err("-o is the output of --recover")
@@ -626,6 +635,16 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         _emit(doc)
         return
     s = doc["summary"]
+    if s.get("damaged_unread_chunks"):
+        n = len(s["damaged_unread_chunks"])
+        click.echo(f"warning: {n} damaged chunk(s) in channels the review does not read (first at byte "
+                   f"{s['damaged_unread_chunks'][0]['offset']}); the review is unaffected; "
+                   f"`rotormj review --recover {log} -o FIXED.mcap` repairs the file for other viewers", err=True)
+    if s.get("gaps_s"):
+        from rotormj.record.damage import format_gaps
+
+        click.echo(f"warning: samples missing in {format_gaps(s['gaps_s'])}; no order-tracking window spans a gap",
+                   err=True)
     click.echo(f"{s['file']}: {s['samples']} samples, {s['duration_s']:.3f} s at {s['record_rate_hz']:.0f} Hz, "
                f"{s['speed_min_rpm']:.0f}-{s['speed_max_rpm']:.0f} rpm, phase from {s['phase_reference']}")
     c = s["case"]

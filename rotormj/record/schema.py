@@ -402,7 +402,10 @@ def message_class_from_schema(schema_data: bytes, full_name: str):
     full_name : str
         Fully qualified message name, e.g. ``"rotormj.RotorState"``.
     """
-    fds = descriptor_pb2.FileDescriptorSet.FromString(schema_data)
+    try:
+        fds = descriptor_pb2.FileDescriptorSet.FromString(schema_data)
+    except Exception as exc:  # google.protobuf's DecodeError
+        raise RecordError(f"schema {full_name!r}: not a protobuf FileDescriptorSet ({type(exc).__name__})") from None
     pool = descriptor_pool.DescriptorPool()  # a private pool: schemas of two logs may differ
     try:
         for fdp in fds.file:
@@ -423,7 +426,10 @@ def layout_from_schema(schema_data: bytes, full_name: str, metadata: dict[str, s
     RecordError
         If the schema does not have the rotormj layout (``t_s`` = 1, then 2, 3, ... doubles).
     """
-    fds = descriptor_pb2.FileDescriptorSet.FromString(schema_data)
+    try:
+        fds = descriptor_pb2.FileDescriptorSet.FromString(schema_data)
+    except Exception as exc:  # google.protobuf's DecodeError (damaged schema record)
+        raise RecordError(f"schema {full_name!r}: not a protobuf FileDescriptorSet ({type(exc).__name__})") from None
     short = full_name.rsplit(".", 1)[-1]
     for fdp in fds.file:
         for msg in fdp.message_type:
@@ -441,8 +447,12 @@ def layout_from_schema(schema_data: bytes, full_name: str, metadata: dict[str, s
     proto_names = names[1:]
     fields = proto_names
     if "rotormj.fields" in metadata:
-        original = json.loads(metadata["rotormj.fields"])
-        if [proto_safe_name(n) for n in original] == proto_names:
+        try:
+            original = json.loads(metadata["rotormj.fields"])
+        except ValueError:
+            raise RecordError(f"schema {full_name!r}: channel metadata rotormj.fields is not JSON") from None
+        if isinstance(original, list) and all(isinstance(n, str) for n in original) and \
+                [proto_safe_name(n) for n in original] == proto_names:
             fields = original
     return StateLayout(tuple(fields))
 

@@ -23,6 +23,7 @@ import os
 import signal
 import struct
 import threading
+import time
 import zlib
 from collections import defaultdict
 from pathlib import Path
@@ -48,6 +49,7 @@ from mcap.records import (
 )
 from mcap.well_known import MessageEncoding, SchemaEncoding
 
+from .damage import METADATA_CRC_KEY, metadata_crc
 from .schema import (
     BATCH_SCHEMA,
     EVENT_JSON_SCHEMA,
@@ -249,6 +251,7 @@ class _McapFile:
         return channel_id
 
     def add_metadata(self, name: str, data: Mapping[str, str]):
+        data = {**data, METADATA_CRC_KEY: metadata_crc(name, data)}  # MCAP metadata has no CRC
         with _critical():
             offset, length = self._write_record(Metadata(name=name, metadata=dict(data)))
             self._metadata_indexes.append(MetadataIndex(offset=offset, length=length, name=name))
@@ -506,6 +509,11 @@ class Recorder:
         3 but twice as fast, which keeps recording within ~10 % of the simulation time.
     fsync : bool
         ``os.fsync`` at each time-triggered flush and at `finish`.
+    flush_wall_s : float or None
+        Also close, write and fsync the open chunk when this much wall-clock time has passed
+        since the last flush, s, so that a slow simulation loses at most that much wall time of
+        work to a SIGKILL.  The first block written is always flushed at once (a run killed
+        early still leaves samples on disk).  ``None``: no wall-clock flushes.
 
     Examples
     --------
@@ -529,6 +537,7 @@ class Recorder:
         flush_interval_s: float | None = 1.0,
         compression_level: int = 1,
         fsync: bool = True,
+        flush_wall_s: float | None = 2.0,
     ):
         if not (batched or per_sample):
             raise RecordError("Recorder: batched and per_sample cannot both be off")
@@ -538,6 +547,10 @@ class Recorder:
             raise RecordError(f"chunk_size: {chunk_size} must be >= 1")
         if flush_interval_s is not None and not flush_interval_s > 0:
             raise RecordError(f"flush_interval_s: {flush_interval_s} must be > 0 or None")
+        if flush_wall_s is not None and not flush_wall_s > 0:
+            raise RecordError(f"flush_wall_s: {flush_wall_s} must be > 0 or None")
+        self._flush_wall = flush_wall_s
+        self._wall_flushed = time.monotonic()
         self.layout = StateLayout(tuple(fields))
         self.path = Path(path)
         self.topic = topic
@@ -683,7 +696,13 @@ class Recorder:
                 self._write_piece(t[lo:hi], ns[lo:hi], v[lo:hi])
                 if self._file.chunk_bytes >= self._file._chunk_size:
                     self._file.close_chunk()
+        first = self._t_last == -np.inf
         self._t_last = float(t[-1])
+        now = time.monotonic()
+        if first or (self._flush_wall is not None and now - self._wall_flushed >= self._flush_wall):
+            # the first samples reach the disk at once; then at least every flush_wall_s
+            self._file.close_chunk(sync=True)
+            self._wall_flushed = now
 
     def _write_piece(self, t, ns, v):
         # Both channels get the piece, or neither (a SIGTERM waits until both are done).

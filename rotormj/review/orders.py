@@ -131,10 +131,19 @@ def track_orders(angle_rad, signals: np.ndarray, t_s=None, speed_rpm=None, *, or
 
     G_u, R, N = win(per_g), win(per_r), win(per_n)
     T, S = win(per_t) / N, win(per_s) / N
+    # A window must not span a gap in the samples (data lost to a damaged chunk): its phasor
+    # would mix the response on both sides.  A gap just before a window's first sample is fine.
+    gap = np.zeros(n)
+    if t_s is not None and n > 2:
+        dt = np.diff(t)
+        step = np.median(dt[dt > 0]) if np.any(dt > 0) else 0.0
+        gap[1:] = dt > 1.5 * step
+    w0 = np.arange(0, full - revs_per_window + 1, step_revs)
+    spans_gap = (win(np.add.reduceat(gap, starts)) - gap[starts[w0]]) > 0
     G = np.empty((G_u.shape[0], p, p))
     G[:, iu[0], iu[1]] = G_u
     G[:, iu[1], iu[0]] = G_u
-    ok = N >= SAMPLES_PER_PERIOD * max(orders) * revs_per_window + p
+    ok = (N >= SAMPLES_PER_PERIOD * max(orders) * revs_per_window + p) & ~spans_gap
     coef = np.full(R.shape, np.nan)
     if ok.any():
         coef[ok] = np.linalg.solve(G[ok], R[ok])

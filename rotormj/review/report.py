@@ -137,7 +137,7 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
         if progress is not None:
             progress(done, stages)
 
-    log = read_log(path)
+    log = read_log(path, verify_all=True)
     sig = run_signals(log, stations)
     case, problem = log_case(log)
     rated = rated_speed_rpm(log, case)

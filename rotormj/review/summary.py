@@ -82,6 +82,12 @@ def summarize(path, log: LogData, sig: RunSignals, case, case_problem: str) -> d
         "t_start_s": float(t[0]) if t.size else None,
         "t_end_s": float(t[-1]) if t.size else None,
         "duration_s": float(t[-1] - t[0]) if t.size else 0.0,
+        # Samples missing inside the record (e.g. a damaged chunk dropped by --recover): no
+        # order-tracking window spans one.
+        "gaps_s": [list(g) for g in log.gaps_s],
+        "skipped_chunks": [b.to_dict() for b in log.skipped],
+        # damaged chunks of channels the review does not read (its numbers do not depend on them)
+        "damaged_unread_chunks": [b.to_dict() for b in log.damaged_unread],
         "record_rate_hz": sig.record_rate_hz,
         "speed_min_rpm": float(np.nanmin(sp)),
         "speed_max_rpm": float(np.nanmax(sp)),

@@ -40,6 +40,7 @@ from rotormj.arrays import readonly as _ro
 # Lateral displacement of a shaft station (m) beyond which the state is taken as diverged.
 DIVERGED_LIMIT = 0.05
 BLOCK_SAMPLES = 2000  # samples per recorder block / progress report
+FIRST_BLOCK_SAMPLES = 100
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
 
 
@@ -247,8 +248,10 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     steps = 0
     wall0 = time.perf_counter()
     try:
-        for b0 in range(0, n_samples, BLOCK_SAMPLES):
-            b1 = min(n_samples, b0 + BLOCK_SAMPLES)
+        # A short first block: the recorder flushes it at once, so a run killed during its
+        # first seconds still leaves samples to recover.
+        bounds = [0, *range(min(FIRST_BLOCK_SAMPLES, n_samples), n_samples, BLOCK_SAMPLES), n_samples]
+        for b0, b1 in zip(bounds[:-1], bounds[1:]):
             nb = 0
             step = mujoco.mj_step
             warn = d.warning

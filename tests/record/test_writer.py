@@ -190,11 +190,12 @@ def test_message_indexes_point_at_their_messages(tmp_path):
 
 
 def test_chunks_close_at_flush_interval_boundaries(tmp_path):
-    """With a huge chunk size, chunks end exactly where t crosses k * flush_interval_s."""
+    """With a huge chunk size, chunks end exactly where t crosses k * flush_interval_s, and
+    after the first block (flushed at once so that a run killed early leaves samples)."""
     path = tmp_path / "fl.mcap"
     t = np.arange(25_000) / 10_000.0  # 2.5 s
     v = np.zeros((len(t), 2))
-    with Recorder(path, ["a", "b"], chunk_size=1 << 30, flush_interval_s=1.0) as rec:
+    with Recorder(path, ["a", "b"], chunk_size=1 << 30, flush_interval_s=1.0, flush_wall_s=None) as rec:
         for lo in range(0, len(t), 3_333):
             rec.write_block(t[lo : lo + 3_333], v[lo : lo + 3_333])
             # Everything before the last boundary is on disk already: a copy recovers it.
@@ -202,7 +203,7 @@ def test_chunks_close_at_flush_interval_boundaries(tmp_path):
             shutil.copy(path, snap)
             report = recover(snap, tmp_path / "snap_fixed.mcap")
             t_last = t[min(lo + 3_333, len(t)) - 1]
-            assert report.samples == int(np.sum(t < np.floor(t_last)))
+            assert report.samples == max(3_333, int(np.sum(t < np.floor(t_last))))
     with open(path, "rb") as f:
         chunks = make_reader(f).get_summary().chunk_indexes
     # per-sample channel 1 and batched channel 2 have chunks of their own, closed together
@@ -212,10 +213,10 @@ def test_chunks_close_at_flush_interval_boundaries(tmp_path):
             for c in chunks
             if channel_id in c.message_index_offsets
         ]
-        assert [(np.floor(a), np.floor(b)) for a, b in ranges] == [(0, 0), (1, 1), (2, 2)]
-        assert [a for a, _ in ranges] == [0.0, 1.0, 2.0]
+        assert [(np.floor(a), np.floor(b)) for a, b in ranges] == [(0, 0), (0, 0), (1, 1), (2, 2)]
+        assert [a for a, _ in ranges] == [0.0, 0.3333, 1.0, 2.0]
         if channel_id == 1:
-            assert ranges == [(0.0, 0.9999), (1.0, 1.9999), (2.0, 2.4999)]
+            assert ranges == [(0.0, 0.3332), (0.3333, 0.9999), (1.0, 1.9999), (2.0, 2.4999)]
 
 
 def test_recover_of_a_complete_file_keeps_everything(tmp_path):
