@@ -283,12 +283,9 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
            "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
     if plot:
-        from rotormj.plots import plot_frfs
+        from rotormj.plots import plot_support_fit
 
-        curves = []
-        for lab, (f, h, hf) in fit.data.items():
-            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
-        plot_frfs(curves, plot, f"{c.name}: support FRF (eq. 12) vs equivalent chains")
+        plot_support_fit(fit, plot, f"{c.name}: support FRFs and equivalent chains (eq. 12)")
         doc["plot"] = str(plot)
     if write_to:
         from dataclasses import replace
@@ -305,9 +302,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
     for lab, ch in fit.chains.items():
         e = fit.fit_error_db.get(lab, {})
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
-                   f"fit error max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB")
+                   f"fit error vs the combined FRF max {e.get('max', float('nan')):.2f} dB, "
+                   f"rms {e.get('rms', float('nan')):.2f} dB")
     for m in fit.dropped_modes:
-        click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+        click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
 
@@ -376,16 +374,32 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
 
     c = _load(case)
     path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
+    segments, why = _auto_segments(c, segments, as_json)
     write_mjcf(c, path, segments=segments, gravity=gravity)
     import mujoco
 
     m = mujoco.MjModel.from_xml_path(str(path))
     doc = {"case": c.name, "mjcf": str(path), "nbody": m.nbody, "njnt": m.njnt, "nq": m.nq, "ntendon": m.ntendon,
            "segments": sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg"))}
+    if why:
+        doc["segments_reason"] = why
     if as_json:
         _emit(doc)
     else:
         click.echo(f"wrote {path}: {doc['segments']} shaft segments, {m.nbody} bodies, {m.njnt} joints, {m.ntendon} tendons")
+
+
+def _auto_segments(c, segments, quiet: bool):
+    """(N, reason): the automatic segment count when neither --segments nor [simulation]
+    segments gives one, said on stderr (the search takes a few seconds)."""
+    if segments is not None or c.simulation.segments is not None:
+        return segments, None
+    from rotormj.mjcf.generator import segment_choice
+
+    n, why = segment_choice(c)
+    if not quiet:
+        click.echo(why, err=True)
+    return n, why
 
 
 def _slug(name: str) -> str:
@@ -433,6 +447,7 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
     else:
         profile = SpeedProfile.from_case(c)
     path = Path(out) if out else Path("logs") / f"{_slug(c.name)}-{time.strftime('%Y%m%d-%H%M%S')}.mcap"
+    segments, why = _auto_segments(c, segments, as_json)
     path.parent.mkdir(parents=True, exist_ok=True)
     status, err = "completed", None
     with _sim_progress(profile.duration_s, as_json) as cb:
@@ -446,6 +461,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         except SimulationError as e:
             status, res, err = "diverged", getattr(e, "result", None), str(e)
     doc = {"case": c.name, "log": str(path), "status": status}
+    if why:
+        doc["segments_reason"] = why
     if res is not None:
         doc.update({"duration_s": res.duration_s, "timestep_s": res.timestep_s, "segments": res.segments,
                     "record_rate_hz": res.record_rate_hz, "steps": res.steps, "wall_s": res.wall_s,
@@ -517,11 +534,20 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         from rotormj.record import recover
 
         rep = recover(broken, fixed)
-        extra["recovered"] = {"input": str(broken), "output": str(fixed), "samples": rep.samples,
-                              "last_t_s": rep.last_t_s if math.isfinite(rep.last_t_s) else None,
-                              "truncated": rep.truncated, "problem": rep.problem or None}
-        click.echo(f"recovered {rep.samples} samples up to t = {rep.last_t_s:.6g} s from {broken} into {fixed}"
-                   + (f" ({rep.problem})" if rep.problem else ""), err=True)
+        extra["recovered"] = {"input": str(broken), "output": str(fixed), **rep.to_dict()}
+        last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
+        click.echo(f"recovered {rep.samples} samples (last at t = {last}), {rep.chunks_kept} intact chunk(s), "
+                   f"from {broken} into {fixed}", err=True)
+        for b in rep.damaged:
+            click.echo(f"  dropped {b.describe()}", err=True)
+        if rep.gaps_s:
+            from rotormj.record.damage import format_gaps
+
+            click.echo(f"  samples lost (time ranges): {format_gaps(rep.gaps_s, limit=20)}", err=True)
+        elif rep.damaged:
+            click.echo("  no samples lost (the other state channel holds the dropped chunks' samples)", err=True)
+        if rep.truncated:
+            click.echo(f"  the file was cut off (no footer): samples after t = {last} were not written", err=True)
         log = log or fixed
     elif fixed:
         _err("-o is the output of --recover")
@@ -537,6 +563,16 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         _emit(doc)
         return
     s = doc["summary"]
+    if s.get("damaged_unread_chunks"):
+        n = len(s["damaged_unread_chunks"])
+        click.echo(f"warning: {n} damaged chunk(s) in channels the review does not read (first at byte "
+                   f"{s['damaged_unread_chunks'][0]['offset']}); the review is unaffected; "
+                   f"`rotormj review --recover {log} -o FIXED.mcap` repairs the file for other viewers", err=True)
+    if s.get("gaps_s"):
+        from rotormj.record.damage import format_gaps
+
+        click.echo(f"warning: samples missing in {format_gaps(s['gaps_s'])}; no order-tracking window spans a gap",
+                   err=True)
     click.echo(f"{s['file']}: {s['samples']} samples, {s['duration_s']:.3f} s at {s['record_rate_hz']:.0f} Hz, "
                f"{s['speed_min_rpm']:.0f}-{s['speed_max_rpm']:.0f} rpm, phase from {s['phase_reference']}")
     c = s["case"]
