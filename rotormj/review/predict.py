@@ -90,7 +90,8 @@ def predict_synchronous(case: Case, track: OrderTrack, stations: Sequence[str] |
     if ok.size == 0:
         raise ReviewError("--predict: no tracked window with a positive speed")
     idx = ok[np.unique(np.round(np.linspace(0, ok.size - 1, min(max_speeds, ok.size))).astype(int))]
-    speeds = track.speed_rpm[idx] * RPM
+    # the models want increasing, distinct speeds: a coast-down or a dwell is neither
+    speeds, back = np.unique(track.speed_rpm[idx] * RPM, return_inverse=True)
     if case.support is not None:
         from rotormj.coupling.paths import coupled_unbalance_response
 
@@ -106,6 +107,6 @@ def predict_synchronous(case: Case, track: OrderTrack, stations: Sequence[str] |
     pred, meas = {}, {}
     for s in st:
         y, z = r.at(s)
-        pred[(s, "y")], pred[(s, "z")] = y, z
+        pred[(s, "y")], pred[(s, "z")] = y[back], z[back]
         meas[(s, "y")], meas[(s, "z")] = track.get(s, "y")[idx], track.get(s, "z")[idx]
     return Prediction(method, model, idx, track.speed_rpm[idx], pred, meas)
