@@ -136,9 +136,9 @@ def _str(table: dict, key: str, path: str, *, default=None, required=False) -> s
 
 def _name(table: dict, path: str, default: str) -> str:
     n = _str(table, "name", path, default=default)
-    bad = set(n) & set(" \t\n=,;")
-    if bad or n.startswith("x="):
-        raise CaseError(f"{path}.name", f"{n!r}: names are used in DOF labels like '{n}.y'; avoid spaces, '=', ',' and ';'")
+    bad = set(n) & set(" \t\n=,;.")
+    if bad or not n:
+        raise CaseError(f"{path}.name", f"{n!r}: names are used in DOF labels like '{n}.y'; avoid spaces, '=', ',', ';' and '.'")
     return n
 
 
@@ -161,6 +161,23 @@ def _array(table: dict, key: str, path: str, *, n=None, positive=False, nonneg=F
     if n is not None and len(v) != n:
         raise CaseError(full, f"expected {n} values (one per mass), got {len(v)}")
     return np.array(v, dtype=float)
+
+
+def _coefficient(t: dict, key: str, path: str, speeds_rpm, *, positive=False, nonneg=False):
+    """A bearing coefficient: a number, or with ``speeds_rpm`` a number (constant) or a list of
+    one value per table speed.  Returns a float, or an array of shape (ns,) with a table."""
+    full = f"{path}.{key}"
+    v = t.get(key, 0.0)
+    if speeds_rpm is None:
+        if isinstance(v, list):
+            raise CaseError(full, "a list of values needs speeds_rpm (the table speeds) in the same [[bearing]]")
+        return _num(t, key, path, default=0.0, positive=positive, nonneg=nonneg)
+    ns = speeds_rpm.size
+    if not isinstance(v, list):
+        return np.full(ns, _num(t, key, path, default=0.0, positive=positive, nonneg=nonneg))
+    if len(v) != ns:
+        raise CaseError(full, f"expected {ns} values to match speeds_rpm, got {len(v)}")
+    return _array(t, key, path, positive=positive, nonneg=nonneg)
 
 
 def _list_of_tables(data: dict, key: str) -> list:
@@ -260,12 +277,33 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
         p = f"bearing[{i}]"
         kk = [f"k_{a}_n_per_m" for a in ("yy", "yz", "zy", "zz")]
         cc = [f"c_{a}_n_s_per_m" for a in ("yy", "yz", "zy", "zz")]
-        _check_keys(t, p, ("name", "position_m", *kk, *cc), required=("position_m", "k_yy_n_per_m", "k_zz_n_per_m"))
-        k = np.array([[_num(t, "k_yy_n_per_m", p, positive=True), _num(t, "k_yz_n_per_m", p, default=0.0)],
-                      [_num(t, "k_zy_n_per_m", p, default=0.0), _num(t, "k_zz_n_per_m", p, positive=True)]])
-        cm = np.array([[_num(t, "c_yy_n_s_per_m", p, default=0.0, nonneg=True), _num(t, "c_yz_n_s_per_m", p, default=0.0)],
-                       [_num(t, "c_zy_n_s_per_m", p, default=0.0), _num(t, "c_zz_n_s_per_m", p, default=0.0, nonneg=True)]])
-        b = Bearing(_name(t, p, f"bearing{i}"), _num(t, "position_m", p, required=True), k, cm)
+        _check_keys(t, p, ("name", "position_m", "speeds_rpm", "outside_table", *kk, *cc),
+                    required=("position_m", "k_yy_n_per_m", "k_zz_n_per_m"))
+        speeds_rpm = _array(t, "speeds_rpm", p, nonneg=True, required=False)
+        if speeds_rpm is not None and np.any(np.diff(speeds_rpm) <= 0):
+            j = int(np.flatnonzero(np.diff(speeds_rpm) <= 0)[0])
+            raise CaseError(f"{p}.speeds_rpm", f"speeds must be strictly increasing, got {speeds_rpm[j]:g} then "
+                            f"{speeds_rpm[j + 1]:g} rpm at positions {j} and {j + 1}")
+        outside = _str(t, "outside_table", p, default="error")
+        if outside not in ("error", "hold"):
+            raise CaseError(f"{p}.outside_table", f"expected \"error\" or \"hold\", got {outside!r}")
+        if speeds_rpm is None and "outside_table" in t:
+            raise CaseError(f"{p}.outside_table", "only applies to a coefficient table: give speeds_rpm too")
+
+        def coef(key, positive=False, nonneg=False):
+            return _coefficient(t, key, p, speeds_rpm, positive=positive, nonneg=nonneg)
+
+        k = np.stack([[coef("k_yy_n_per_m", positive=True), coef("k_yz_n_per_m")],
+                      [coef("k_zy_n_per_m"), coef("k_zz_n_per_m", positive=True)]])
+        cm = np.stack([[coef("c_yy_n_s_per_m", nonneg=True), coef("c_yz_n_s_per_m")],
+                       [coef("c_zy_n_s_per_m"), coef("c_zz_n_s_per_m", nonneg=True)]])
+        speeds = None
+        if speeds_rpm is not None:
+            # (2, 2, ns) -> (ns, 2, 2)
+            k, cm = np.moveaxis(k, -1, 0), np.moveaxis(cm, -1, 0)
+            speeds = speeds_rpm * (np.pi / 30)
+        b = Bearing(_name(t, p, f"bearing{i}"), _num(t, "position_m", p, required=True), k, cm,
+                    speeds_rad_s=speeds, outside_table=outside, speeds_rpm=speeds_rpm)
         on_shaft(b.position_m, p)
         claim(b.name, p)
         for j, other in enumerate(bearings):
@@ -310,13 +348,17 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
                           _num(t, "dwell_s", "runup", default=0.0, nonneg=True))
     sim = SimulationSpec()
     if "simulation" in data:
-        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity"))
-        grav = t.get("gravity", False)
-        if not isinstance(grav, bool):
-            raise CaseError("simulation.gravity", f"expected true or false, got {grav!r}")
+        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity",
+                                                           "omit_shaft_damping"))
+        flags = {}
+        for key in ("gravity", "omit_shaft_damping"):
+            flags[key] = t.get(key, False)
+            if not isinstance(flags[key], bool):
+                raise CaseError(f"simulation.{key}", f"expected true or false, got {flags[key]!r}")
         sim = SimulationSpec(_int(t, "segments", "simulation", minimum=2),
                              _num(t, "timestep_s", "simulation", positive=True),
-                             _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True), grav)
+                             _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
+                             flags["gravity"], flags["omit_shaft_damping"])
 
     return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,
