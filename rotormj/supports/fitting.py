@@ -67,12 +67,13 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
                          "rms": float(np.sqrt(np.mean(e**2))) if e.size else float("nan"),
                          "band_hz": ERROR_BAND_HZ, "full_band": dict(r.fit_error_db)}
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
-            if combine == "coupled" and len(bearings) > 1:
+            if combine == "coupled" and len(bs) > 1:
                 carried = [m["frequency_hz"] for m in r.dropped_modes] + list(r.poles.natural_freq_hz)
                 dropped += _modes_missing_from_combined(lab, f, frf.values(lab, lab), carried)
             data[lab] = (f, h, hf)
+    per_dir = {d: (bearings if ports is None else [lab.rpartition(".")[0] for lab in ports[d]]) for d in ("y", "z")}
     entries = {(o, i): (np.array(frf.freq_hz), frf.values(o, i)) for d in ("y", "z")
-               for o in (f"{b}.{d}" for b in bearings) for i in (f"{b}.{d}" for b in bearings)}
+               for o in (f"{b}.{d}" for b in per_dir[d]) for i in (f"{b}.{d}" for b in per_dir[d])}
     return SupportFit(chains, errs, dropped, data, entries)
 
 
