@@ -29,11 +29,19 @@ _API = {
     "campbell": "rotormj.api.campbell", "CampbellResult": "rotormj.api.campbell",
     "frf": "rotormj.api.frf", "couple": "rotormj.api.frf", "FRFResult": "rotormj.api.frf",
     "unbalance": "rotormj.api.unbalance", "UnbalanceResult": "rotormj.api.unbalance",
+    "fit_support": "rotormj.api.fit_support", "SupportFitResult": "rotormj.api.fit_support",
+    "compare": "rotormj.api.compare", "CompareResult": "rotormj.api.compare",
+    "mjcf": "rotormj.api.mjcf", "MJCFResult": "rotormj.api.mjcf",
+    "run_up": "rotormj.api.run_up", "speed_profile": "rotormj.api.run_up", "RunUpResult": "rotormj.api.run_up",
+    "review": "rotormj.api.review", "ReviewResult": "rotormj.api.review",
+    "sweep": "rotormj.api.sweep", "SweepResult": "rotormj.api.sweep",
+    "demo": "rotormj.api.demo", "DemoResult": "rotormj.api.demo",
     "CommandResult": "rotormj.api._common",
     "Case": "rotormj.case.schema",
-    "FRF": "rotormj.frf.core",
+    "FRF": "rotormj.frf.core", "read_frf": "rotormj.frf.io",
     "SpeedProfile": "rotormj.sim.profile",
     "read_log": "rotormj.record.reader", "LogData": "rotormj.record.reader",
+    "load_study": "rotormj.sweep.study", "Study": "rotormj.sweep.study",
     "RotormjError": "rotormj.errors", "CaseError": "rotormj.errors", "FRFError": "rotormj.errors",
     "DOFError": "rotormj.errors", "FitError": "rotormj.errors", "SimulationError": "rotormj.errors",
 }
@@ -74,11 +82,20 @@ if TYPE_CHECKING:  # static checkers (py.typed) see the real names
     from rotormj.api._common import CommandResult
     from rotormj.api.campbell import CampbellResult, campbell
     from rotormj.api.case import load_case, with_values
+    from rotormj.api.compare import CompareResult, compare
+    from rotormj.api.demo import DemoResult, demo
+    from rotormj.api.fit_support import SupportFitResult, fit_support
     from rotormj.api.frf import FRFResult, couple, frf
+    from rotormj.api.mjcf import MJCFResult, mjcf
     from rotormj.api.modal import ModalResult, modal
+    from rotormj.api.review import ReviewResult, review
+    from rotormj.api.run_up import RunUpResult, run_up, speed_profile
+    from rotormj.api.sweep import SweepResult, sweep
     from rotormj.api.unbalance import UnbalanceResult, unbalance
     from rotormj.case.schema import Case
     from rotormj.errors import CaseError, DOFError, FitError, FRFError, RotormjError, SimulationError
     from rotormj.frf.core import FRF
+    from rotormj.frf.io import read_frf
     from rotormj.record.reader import LogData, read_log
     from rotormj.sim.profile import SpeedProfile
+    from rotormj.sweep.study import Study, load_study

@@ -23,7 +23,6 @@ from rotormj.errors import RotormjError
 MULTI_VALUE_OPTIONS = ("--speed-rpm", "--orbit-rpm")
 RPM = math.pi / 30.0
 
-
 def _expand_multi(argv: list[str]) -> list[str]:
     out, i = [], 0
     while i < len(argv):
@@ -46,29 +45,24 @@ def _expand_multi(argv: list[str]) -> list[str]:
         i += 1
     return out
 
-
 def _err(msg: str):
     click.echo(f"error: {msg}", err=True)
     sys.exit(2)
 
-
 def _load(case_path):
-    from rotormj.case.loader import load_case
+    from rotormj.api.case import load_case
 
     return load_case(case_path)
-
 
 def _emit(doc: dict):
     from rotormj.api._common import dumps
 
     click.echo(dumps(doc))
 
-
 def _stderr_console():
     from rich.console import Console
 
     return Console(stderr=True)
-
 
 def _progress(description: str, quiet: bool):
     """A rich progress bar on stderr, yielding a callback(done, total)."""
@@ -100,7 +94,6 @@ model_option = click.option("--model", default="auto", show_default=True,
                             help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
                                  "auto: improved if the case has a [support], else rotor.")
 
-
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
@@ -122,7 +115,6 @@ class _Group(click.Group):
         except RotormjError as e:
             _err(str(e))
 
-
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="rotormj")
 def cli():
@@ -130,7 +122,6 @@ def cli():
 
     Every command defaults to the built-in reference pump case.
     """
-
 
 # --------------------------------------------------------------------------- modal
 @cli.command()
@@ -165,7 +156,6 @@ def modal(case, speed_rpm, modes, model, as_json):
         t.add_row(*row)
     Console().print(t)
 
-
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
@@ -189,7 +179,6 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
     if plot:
         click.echo(f"plot: {plot}")
 
-
 # --------------------------------------------------------------------------- frf
 @cli.command()
 @case_argument
@@ -205,7 +194,6 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
-
 def _report_frf(res, as_json):
     """The shared tail of ``frf`` and ``couple``: JSON or text."""
     doc = res.to_dict()
@@ -215,7 +203,6 @@ def _report_frf(res, as_json):
     for p in doc["pairs"]:
         pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} m/N)" for q in p["peaks"]) or "none"
         click.echo(f"{p['output']} / {p['input']}: static {p['magnitude_m_per_n'][0]:.4g} m/N; peaks: {pk}")
-
 
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
@@ -242,7 +229,6 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
             txt = ", ".join(f"{p['speed_rpm']:.0f} rpm: {p['amplitude_m'] * 1e6:.2f} um" for p in pk) or "no peak in range"
             click.echo(f"{s}.{d}: {txt}")
 
-
 # --------------------------------------------------------------------------- fit-support
 @cli.command("fit-support")
 @case_argument
@@ -260,57 +246,21 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 @json_option
 def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
-    from rotormj.supports.fitting import fit_case_support, fit_support_chains
+    from rotormj.api.fit_support import fit_support as run
 
-    c = _load(case)
-    if frf_file:
-        from rotormj.frf.io import read_frf
-
-        from rotormj.frf.core import FRF
-
-        data = read_frf(frf_file)
-        keep = data.freq_hz > 0  # a 0 Hz line carries no modal information
-        data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
-        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", n_dof, bool(drop_unrealizable))
-    else:
-        if c.support is None:
-            _err("fit-support: the case has no [support]; give --frf FILE")
-        if c.support.source == "chains":
-            _err('fit-support: the case\'s support is already chains (source = "chains")')
-        fit = fit_case_support(c, n_dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable)
-    doc = {"case": c.name,
-           "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
-                            "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
-           "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
-    if plot:
-        from rotormj.plots import plot_frfs
-
-        curves = []
-        for lab, (f, h, hf) in fit.data.items():
-            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
-        plot_frfs(curves, plot, f"{c.name}: support FRF (eq. 12) vs equivalent chains")
-        doc["plot"] = str(plot)
-    if write_to:
-        from dataclasses import replace
-
-        from rotormj.case.schema import ChainSpec, SupportSpec
-        from rotormj.case.writer import write_case
-
-        specs = tuple(ChainSpec(lab, ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m) for lab, ch in fit.chains.items())
-        write_case(replace(c, support=SupportSpec("chains", chains=specs)), write_to)
-        doc["case_file"] = str(write_to)
+    res = run(case, frf=frf_file, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable, plot=plot,
+              write_case=write_to)
     if as_json:
-        _emit(doc)
+        _emit(res.to_dict())
         return
-    for lab, ch in fit.chains.items():
-        e = fit.fit_error_db.get(lab, {})
+    for lab, ch in res.chains.items():
+        e = res.fit_error_db.get(lab, {})
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
                    f"fit error max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB")
-    for m in fit.dropped_modes:
+    for m in res.dropped_modes:
         click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
-
 
 # --------------------------------------------------------------------------- couple / compare
 @cli.command()
@@ -328,7 +278,6 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
     _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
 
-
 @cli.command()
 @case_argument
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
@@ -338,30 +287,25 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
     """Full system, impedance coupling and the improved model side by side."""
-    from rotormj.coupling.compare import compare_paths
+    from rotormj.api.compare import compare as run
 
-    c = _load(case)
-    if c.support is None:
-        _err("compare: the case has no [support]; nothing to compare")
     with _progress("compare", as_json) as cb:
-        res = compare_paths(c, to_hz=to_hz, to_rpm=to_rpm, lines=lines, plot_dir=plot_dir, progress=cb)
+        r = run(case, plot_dir=plot_dir, to_hz=to_hz, to_rpm=to_rpm, lines=lines, progress=cb)
     if as_json:
-        _emit(res)
+        _emit(r.to_dict())
         return
     from rich.console import Console
     from rich.table import Table
 
-    t = Table(title=f"{c.name}: paths against {res['reference']}")
+    t = Table(title=f"{r.case}: paths against {r.reference}")
     for col in ("DOF", "path", "resonances (Hz)", "max |err| dB", "RMS err dB", "max rel err"):
         t.add_column(col)
-    for dof, d in res["frf"].items():
-        for name, p in d["paths"].items():
-            t.add_row(dof, name, ", ".join(f"{q['frequency_hz']:.1f}" for q in p["peaks"]),
-                      f"{p['max_abs_error_db']:.3g}", f"{p['rms_error_db']:.3g}", f"{p['max_rel_error']:.2g}")
+    for e in r.errors():
+        t.add_row(e["dof"], e["path"], ", ".join(f"{f:.1f}" for f in e["resonances_hz"]),
+                  f"{e['max_abs_error_db']:.3g}", f"{e['rms_error_db']:.3g}", f"{e['max_rel_error']:.2g}")
     Console().print(t)
-    for k, v in res.get("plots", {}).items():
+    for k, v in r.plots.items():
         click.echo(f"{k}: {v}")
-
 
 # --------------------------------------------------------------------------- mjcf / run-up
 @cli.command("mjcf")
@@ -372,27 +316,13 @@ def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
 @json_option
 def mjcf_cmd(case, segments, out, gravity, as_json):
     """Write the MuJoCo model (flexible-joint shaft on the support chains) as MJCF."""
-    from rotormj.mjcf.generator import write_mjcf
+    from rotormj.api.mjcf import mjcf as run
 
-    c = _load(case)
-    path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
-    write_mjcf(c, path, segments=segments, gravity=gravity)
-    import mujoco
-
-    m = mujoco.MjModel.from_xml_path(str(path))
-    doc = {"case": c.name, "mjcf": str(path), "nbody": m.nbody, "njnt": m.njnt, "nq": m.nq, "ntendon": m.ntendon,
-           "segments": sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg"))}
+    r = run(case, segments=segments, output=out, gravity=gravity)
     if as_json:
-        _emit(doc)
+        _emit(r.to_dict())
     else:
-        click.echo(f"wrote {path}: {doc['segments']} shaft segments, {m.nbody} bodies, {m.njnt} joints, {m.ntendon} tendons")
-
-
-def _slug(name: str) -> str:
-    import re
-
-    return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_").lower() or "case"
-
+        click.echo(f"wrote {r.path}: {r.segments} shaft segments, {r.nbody} bodies, {r.njnt} joints, {r.ntendon} tendons")
 
 @cli.command("run-up")
 @case_argument
@@ -412,59 +342,35 @@ def _slug(name: str) -> str:
 def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_down, segments, timestep_s,
            record_rate_hz, out, as_json):
     """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log."""
-    import time
-
+    from rotormj.api.run_up import RunUpResult, default_log_path, run_up as run, speed_profile
     from rotormj.errors import SimulationError
     from rotormj.record import graceful_signals
-    from rotormj.sim.profile import SpeedProfile
-    from rotormj.sim.runup import run_profile
 
     c = _load(case)
-    r = c.runup
-    if coast_down:
-        profile = SpeedProfile.coast_down(to_rpm if to_rpm is not None else r.stop_rpm, rate_rpm_per_s or r.rate_rpm_per_s,
-                                          from_rpm if from_rpm is not None else r.start_rpm)
-    elif dwell_rpm is not None:
-        profile = SpeedProfile.dwell(dwell_rpm, duration_s)
-    elif from_rpm is not None or to_rpm is not None or rate_rpm_per_s is not None:
-        profile = SpeedProfile.ramp(from_rpm if from_rpm is not None else r.start_rpm,
-                                    to_rpm if to_rpm is not None else r.stop_rpm,
-                                    rate_rpm_per_s or r.rate_rpm_per_s, r.dwell_s)
-    else:
-        profile = SpeedProfile.from_case(c)
-    path = Path(out) if out else Path("logs") / f"{_slug(c.name)}-{time.strftime('%Y%m%d-%H%M%S')}.mcap"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    status, err = "completed", None
+    profile = speed_profile(c, from_rpm=from_rpm, to_rpm=to_rpm, rate_rpm_per_s=rate_rpm_per_s, dwell_rpm=dwell_rpm,
+                            duration_s=duration_s, coast_down=coast_down)
+    path = Path(out) if out else default_log_path(c.name)
     with _sim_progress(profile.duration_s, as_json) as cb:
         try:
             with graceful_signals():
-                res = run_profile(c, profile, out=path, segments=segments, timestep_s=timestep_s,
-                                  record_rate_hz=record_rate_hz, keep_arrays=False, progress=cb)
-            status = res.status
+                res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
+                          output=path, keep_arrays=False, progress=cb)
         except KeyboardInterrupt:
-            status, res = "interrupted", None
+            res = RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
-            status, res, err = "diverged", getattr(e, "result", None), str(e)
-    doc = {"case": c.name, "log": str(path), "status": status}
-    if res is not None:
-        doc.update({"duration_s": res.duration_s, "timestep_s": res.timestep_s, "segments": res.segments,
-                    "record_rate_hz": res.record_rate_hz, "steps": res.steps, "wall_s": res.wall_s,
-                    "realtime_factor": res.realtime_factor, "us_per_step": res.us_per_step,
-                    "max_speed_error_rpm": res.max_speed_error_rpm})
-    if err:
-        doc["error"] = err
+            res = e.result
     if as_json:
-        _emit(doc)
+        _emit(res.to_dict())
     else:
-        click.echo(f"{status}: {path}" + (f" ({res.duration_s:.2f} s simulated, realtime factor {res.realtime_factor:.2f}, "
-                                          f"speed tracking error {res.max_speed_error_rpm:.3g} rpm)" if res else ""))
-        if err:
-            click.echo(f"error: {err}", err=True)
-    if status == "diverged":
+        r = res.run
+        click.echo(f"{res.status}: {res.log}" + (f" ({r.duration_s:.2f} s simulated, realtime factor {r.realtime_factor:.2f}, "
+                                                 f"speed tracking error {r.max_speed_error_rpm:.3g} rpm)" if r else ""))
+        if res.error:
+            click.echo(f"error: {res.error}", err=True)
+    if res.status == "diverged":
         sys.exit(1)
-    if status == "interrupted":
+    if res.status == "interrupted":
         sys.exit(130)
-
 
 def _sim_progress(duration_s: float, quiet: bool):
     from contextlib import contextmanager
@@ -487,7 +393,6 @@ def _sim_progress(duration_s: float, quiet: bool):
 
     return cm()
 
-
 # --------------------------------------------------------------------------- review
 @cli.command()
 @click.argument("log", required=False, type=click.Path(dir_okay=False))
@@ -508,31 +413,18 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
 
     The MCAP channels a log needs are in docs/mcap-channels.md.
     """
-    from rotormj.review import extract_case, review_log
+    from rotormj.api.review import review as run
 
-    extra = {}
-    if broken:
-        if not fixed:
-            _err("--recover BROKEN.mcap needs -o FIXED.mcap")
-        from rotormj.record import recover
-
-        rep = recover(broken, fixed)
-        extra["recovered"] = {"input": str(broken), "output": str(fixed), "samples": rep.samples,
-                              "last_t_s": rep.last_t_s if math.isfinite(rep.last_t_s) else None,
-                              "truncated": rep.truncated, "problem": rep.problem or None}
-        click.echo(f"recovered {rep.samples} samples up to t = {rep.last_t_s:.6g} s from {broken} into {fixed}"
-                   + (f" ({rep.problem})" if rep.problem else ""), err=True)
-        log = log or fixed
-    elif fixed:
-        _err("-o is the output of --recover")
-    if not log:
-        _err("give a LOG file (or --recover BROKEN.mcap -o FIXED.mcap)")
-    if extract_to:
-        extra["extracted"] = extract_case(log, extract_to)
-        click.echo(f"case written to {extract_to}", err=True)
     with _progress("review", quiet or as_json) as cb:
-        r = review_log(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, progress=cb)
-    doc = {**r.to_dict(), **extra}
+        res = run(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, extract_case=extract_to,
+                  recover=broken, output=fixed, progress=cb)
+    rec = res.recovered
+    if rec is not None:
+        click.echo(f"recovered {rec['samples']} samples up to t = {rec['last_t_s'] if rec['last_t_s'] is not None else float('nan'):.6g} s "
+                   f"from {rec['input']} into {rec['output']}" + (f" ({rec['problem']})" if rec["problem"] else ""), err=True)
+    if res.extracted is not None:
+        click.echo(f"case written to {extract_to}", err=True)
+    doc = res.to_dict()
     if as_json:
         _emit(doc)
         return
@@ -562,7 +454,6 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     for name, path in doc["plots"].items():
         click.echo(f"plot {name}: {path}")
 
-
 # --------------------------------------------------------------------------- sweep
 @cli.command()
 @click.argument("study", type=click.Path(dir_okay=False, exists=True))
@@ -571,34 +462,34 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), help="Output directory (default: logs/<study file stem>).")
 @click.option("--retry-failed", is_flag=True, help="Compute the points that failed last time again.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
-def sweep(study, workers, scheduler, out_dir, retry_failed, quiet):
+@json_option
+def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
     """Run a parameter study (docs/sweeps.md): one row per point in OUT/results.csv."""
-    from rotormj.sweep import load_study, run_study
-
-    if workers and scheduler:
-        _err("give --workers or --scheduler, not both")
-    st = load_study(study)
-    out = Path(out_dir) if out_dir else Path("logs") / Path(study).stem
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from rotormj.api.sweep import sweep as run
 
     try:
         with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
-                      TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet) as p:
-            task = p.add_task(f"sweep {st.name}", total=None)
-            r = run_study(st, out, workers=workers, scheduler=scheduler, retry_failed=retry_failed,
-                          progress=lambda done, total, eta_s: p.update(task, completed=done, total=total))
+                      TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet or as_json) as p:
+            task = p.add_task(f"sweep {Path(study).stem}", total=None)
+            res = run(study, workers=workers, scheduler=scheduler, out=out_dir, retry_failed=retry_failed,
+                      progress=lambda done, total, eta_s: p.update(task, completed=done, total=total))
     except KeyboardInterrupt as e:
         r = e.args[0] if e.args else None
         if r is not None:
             click.echo(f"interrupted: {r.computed + r.skipped} of {r.total} points kept in {r.table_path}; "
                        "run the same command again to resume", err=True)
         sys.exit(130)
+    if as_json:
+        _emit(res.to_dict())
+        return
+    r = res.run
     click.echo(f"{r.total} points: {r.computed} computed, {r.skipped} already done, {r.failed} failed "
                f"({r.wall_s:.1f} s)")
     click.echo(f"table: {r.table_path}" + (f" (and {r.parquet_path.name})" if r.parquet_path else ""))
     for pth in r.plots:
         click.echo(f"plot: {pth}")
-
 
 # --------------------------------------------------------------------------- demo
 @cli.command()
@@ -612,7 +503,7 @@ def demo(case, out_dir, quick, as_json):
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
-    from rotormj.demo import run_demo
+    from rotormj.api.demo import demo as run
 
     err = _stderr_console()
     with Progress(TextColumn("{task.description:32s}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
@@ -624,21 +515,20 @@ def demo(case, out_dir, quick, as_json):
                 tasks[name] = p.add_task(name, total=total)
             p.update(tasks[name], completed=done, total=total)
 
-        res = run_demo(case, Path(out_dir), quick=quick, console=None if as_json else err, stage_progress=cb)
+        res = run(case, out=out_dir, quick=quick, progress=cb, messages=None if as_json else err.print)
     if as_json:
         _emit(res.to_dict())
         return
     t = Table(title="rotormj demo: checks between stages")
     for col in ("check", "value", "bound", "ok"):
         t.add_column(col)
-    for c in res.checks:
+    for c in res.result.checks:
         t.add_row(c.name, f"{c.value:.3g} {c.unit}", f"{c.bound:g} {c.unit}", "[green]yes[/green]" if c.ok else "[red]NO[/red]")
     Console().print(t)
     crit = res.stages["campbell"]["critical_speeds"]
     click.echo("critical speeds (improved model): " + ", ".join(
         f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit))
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
-
 
 def main(argv: list[str] | None = None):
     argv = list(sys.argv[1:] if argv is None else argv)

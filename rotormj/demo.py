@@ -83,10 +83,12 @@ def _slug(name: str) -> str:
 
 
 def demo_case(case_path):
-    """The case of the demo: the given one, or the built-in pump on its default support."""
+    """The case of the demo: the given one (a Case or a case file), or the built-in pump on its
+    default support."""
     from rotormj.case.loader import load_case
+    from rotormj.case.schema import Case
 
-    return load_case(case_path)
+    return case_path if isinstance(case_path, Case) else load_case(case_path)
 
 
 def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_dir: Path = Path("mjcf"),

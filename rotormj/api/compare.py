@@ -1,0 +1,90 @@
+"""``rotormj compare`` as a function: full system, impedance coupling and improved model."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Callable, Mapping
+
+from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_int, check_number
+from rotormj.errors import RotormjError
+
+
+@dataclass(frozen=True)
+class CompareResult(CommandResult):
+    """The paths compared at the first disk (``rotormj compare``).
+
+    Attributes
+    ----------
+    case : str
+        Case name.
+    document : Mapping
+        The comparison, JSON-ready: ``reference`` (``"full"`` or ``"coupled"``), ``frf`` (per
+        DOF: each path's resonances ``peaks``, ``max_abs_error_db``, ``rms_error_db``,
+        ``max_rel_error`` against the reference), ``unbalance``, ``support_fit``, ``plots``.
+    """
+
+    case: str
+    document: Mapping
+
+    def __post_init__(self):
+        object.__setattr__(self, "document", MappingProxyType(dict(self.document)))
+
+    @property
+    def reference(self) -> str:
+        """The path the others are compared against: ``"full"`` or ``"coupled"``."""
+        return self.document["reference"]
+
+    def errors(self) -> list[dict]:
+        """One row per DOF and path: dof, path, resonances_hz, max_abs_error_db, rms_error_db, max_rel_error."""
+        rows = []
+        for dof, d in self.document["frf"].items():
+            for name, p in d["paths"].items():
+                rows.append({"dof": dof, "path": name, "resonances_hz": [q["frequency_hz"] for q in p["peaks"]],
+                             "max_abs_error_db": p["max_abs_error_db"], "rms_error_db": p["rms_error_db"],
+                             "max_rel_error": p["max_rel_error"]})
+        return rows
+
+    @property
+    def plots(self) -> dict:
+        """Figure name -> PNG path (with ``plot_dir``)."""
+        return dict(self.document.get("plots", {}))
+
+    def _doc(self) -> dict:
+        return dict(self.document)
+
+
+def compare(case: CaseLike = None, *, plot_dir: PathLike | None = None, to_hz: float = 300.0, to_rpm: float = 6000.0,
+            lines: int = 1200, progress: Callable[[int, int], None] | None = None) -> CompareResult:
+    """Full system, impedance coupling and the improved model side by side (``rotormj compare``).
+
+    Parameters
+    ----------
+    case : Case, path, TOML text, dict or None
+        See :func:`rotormj.load_case`; it needs a ``[support]``.
+    plot_dir : path, optional
+        Write the paper's Figures 3, 5, 6, 7 there.
+    to_hz : float, default 300.0
+        Highest FRF frequency, Hz.
+    to_rpm : float, default 6000.0
+        Highest unbalance-response speed, rpm.
+    lines : int, default 1200
+        Frequency lines (>= 10).
+    progress : callable(done, total), optional
+        Called after each stage.
+
+    Returns
+    -------
+    CompareResult
+        ``to_dict()`` is ``rotormj compare --json``.
+    """
+    from rotormj.coupling.compare import compare_paths  # noqa: PLC0415
+
+    to_hz = check_number("to_hz", to_hz, minimum=0.0, open_min=True)
+    to_rpm = check_number("to_rpm", to_rpm, minimum=0.0, open_min=True)
+    lines = check_int("lines", lines, 10)
+    c = as_case(case)
+    if c.support is None:
+        raise RotormjError("compare: the case has no [support]; nothing to compare")
+    res = compare_paths(c, to_hz=to_hz, to_rpm=to_rpm, lines=lines, plot_dir=plot_dir, progress=progress)
+    return CompareResult(c.name, res)

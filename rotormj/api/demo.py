@@ -1,0 +1,84 @@
+"""``rotormj demo`` as a function: the whole method on a case, into plots and a report."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any, Callable
+
+from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case
+
+#: Keys of the demo document that are wall-clock measurements (differ run to run).
+TIMING_KEYS = ("timings_s",)
+
+
+@dataclass(frozen=True)
+class DemoResult(CommandResult):
+    """The demo's stages and the checks between them (``rotormj demo``).
+
+    Attributes
+    ----------
+    result : rotormj.demo.DemoResult
+        ``out_dir``, ``stages`` (JSON-ready, per stage), ``checks`` (name, value, bound, unit,
+        ok), ``plots`` (name -> PNG relative to ``out_dir``), ``timings_s``.
+    """
+
+    result: Any
+
+    @property
+    def out_dir(self) -> Path:
+        """Where the PNGs, ``summary.json`` and ``report.md`` are."""
+        return Path(self.result.out_dir)
+
+    @property
+    def report(self) -> Path:
+        return self.out_dir / "report.md"
+
+    @property
+    def checks(self) -> list[dict]:
+        """Each check between stages: name, value, bound, unit, ok, detail."""
+        return [c.as_dict() for c in self.result.checks]
+
+    @property
+    def ok(self) -> bool:
+        """Every check holds."""
+        return all(c.ok for c in self.result.checks)
+
+    @property
+    def stages(self) -> dict:
+        return self.result.stages
+
+    def _doc(self) -> dict:
+        return self.result.to_dict()
+
+
+def demo(case: CaseLike = None, *, out: PathLike = "logs/demo", quick: bool = False,
+         progress: Callable[[str, int, int], None] | None = None,
+         messages: Callable[..., None] | None = None) -> DemoResult:
+    """The whole method on a case (default: the reference pump on its pedestal support)
+    (``rotormj demo``).
+
+    Parameters
+    ----------
+    case : Case, path, TOML text, dict or None
+        See :func:`rotormj.load_case`; None is the built-in reference pump.
+    out : path, default "logs/demo"
+        Output directory (PNGs, ``summary.json``, ``report.md``); the MJCF goes to ``mjcf/``.
+    quick : bool, default False
+        Coarser model and faster ramp (under a minute).
+    progress : callable(stage_name, done, total), optional
+        Called as stages advance.
+    messages : callable(text), optional
+        Called with each stage's one-line message (rich markup); the library never prints.
+
+    Returns
+    -------
+    DemoResult
+        ``to_dict()`` is ``rotormj demo --json`` (``timings_s`` are wall-clock times).
+    """
+    from rotormj.demo import run_demo  # noqa: PLC0415
+
+    console = SimpleNamespace(print=messages) if messages is not None else None
+    c = as_case(case)
+    return DemoResult(run_demo(c, Path(out), quick=bool(quick), console=console, stage_progress=progress))

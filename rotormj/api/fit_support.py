@@ -1,0 +1,157 @@
+"""``rotormj fit-support`` as a function: equivalent spring-mass chains of the support."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_choice, check_optional_int
+from rotormj.case.schema import Case
+from rotormj.errors import RotormjError
+from rotormj.frf.core import FRF
+
+
+@dataclass(frozen=True)
+class SupportFitResult(CommandResult):
+    """Chains per bearing and direction (eqs. 12, 25-28; ``rotormj fit-support``).
+
+    Attributes
+    ----------
+    case : str
+        Case name.
+    fit : rotormj.supports.fitting.SupportFit
+        ``fit.chains[label]`` (``"ib.y"``) has ``mass_kg``, ``stiffness_n_per_m``,
+        ``damping_n_s_per_m`` (arrays, ground side last); ``fit.data[label]`` the
+        (freq_hz, support FRF, chain FRF) compared.
+    base_case : Case
+        The case the chains were fitted for.
+    plot_path, case_file : str or None
+        Files written by the call (``plot=``, ``write_case=``), if any.
+    """
+
+    case: str
+    fit: object
+    base_case: Case
+    plot_path: str | None = None
+    case_file: str | None = None
+
+    @property
+    def chains(self) -> dict:
+        """Label (``"ib.y"``) -> chain (``mass_kg``, ``stiffness_n_per_m``, ``damping_n_s_per_m``)."""
+        return dict(self.fit.chains)
+
+    @property
+    def fit_error_db(self) -> dict:
+        """Label -> ``{"max": dB, "rms": dB, ...}`` of the chain FRF against the support's."""
+        return dict(self.fit.fit_error_db)
+
+    @property
+    def dropped_modes(self) -> list:
+        """Modes no chain can represent (dropped with ``drop_unrealizable``): dof, frequency_hz, reason."""
+        return list(self.fit.dropped_modes)
+
+    def case_with_chains(self) -> Case:
+        """The case with ``[support] source = "chains"`` holding the fitted chains."""
+        from rotormj.case.schema import ChainSpec, SupportSpec  # noqa: PLC0415
+        from rotormj.case.writer import case_to_toml  # noqa: PLC0415
+
+        specs = tuple(ChainSpec(lab, ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
+                      for lab, ch in self.fit.chains.items())
+        c = replace(self.base_case, support=SupportSpec("chains", chains=specs))
+        return c.replace(source_text=case_to_toml(c))
+
+    def write_case(self, path: PathLike) -> Path:
+        """Write :meth:`case_with_chains` as TOML (the CLI's ``--write-case``)."""
+        from rotormj.case.writer import write_case  # noqa: PLC0415
+
+        return write_case(self.case_with_chains(), path)
+
+    def plot(self, path: PathLike) -> Path:
+        """Support vs chain FRFs (the paper's Figure 3) as a PNG; returns the path."""
+        from rotormj.plots import plot_frfs  # noqa: PLC0415
+
+        curves = []
+        for lab, (f, h, hf) in self.fit.data.items():
+            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
+        return plot_frfs(curves, path, f"{self.case}: support FRF (eq. 12) vs equivalent chains")
+
+    def _doc(self) -> dict:
+        fit = self.fit
+        doc = {"case": self.case,
+               "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
+                                "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
+               "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
+        if self.plot_path is not None:
+            doc["plot"] = self.plot_path
+        if self.case_file is not None:
+            doc["case_file"] = self.case_file
+        return doc
+
+
+def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
+                combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
+                write_case: PathLike | None = None) -> SupportFitResult:
+    """Equivalent spring-mass chains of the support, per bearing and direction
+    (eqs. 12, 25-28; ``rotormj fit-support``).
+
+    Parameters
+    ----------
+    case : Case, path, TOML text, dict or None
+        See :func:`rotormj.load_case`; None is the built-in reference pump.
+    frf : path or FRF, optional
+        Support FRF (CSV, UFF58 or npz file, or an :class:`~rotormj.frf.FRF`) at
+        ``<bearing>.<y|z>``; default: the case's ``[support]``.  A 0 Hz line is dropped.
+    dof : int, optional
+        Chain size (default: one DOF per identified mode, plus one for the out-of-band residual).
+    combine : {"coupled", "driving"}, optional
+        Eq. 12: coupled = H_driving + H_transfer (m = 1), driving = H_driving (m = 0);
+        default from the case (``coupled`` with ``frf``).
+    drop_unrealizable : bool, optional
+        Drop (and report) modes no chain can represent instead of failing; default from the
+        case's ``[support] drop_unrealizable`` (False with ``frf``).
+    plot : path, optional
+        Also write the support vs chain FRFs (Figure 3) as a PNG there.
+    write_case : path, optional
+        Also write the case with ``[support] source = "chains"`` holding the fitted chains.
+
+    Returns
+    -------
+    SupportFitResult
+        ``to_dict()`` is ``rotormj fit-support --json``.
+
+    Raises
+    ------
+    FitError
+        Data no chain can represent (names the mode and its frequency).
+    RotormjError
+        No ``[support]`` and no ``frf``, or a support that is already chains.
+    """
+    from rotormj.supports.fitting import fit_case_support, fit_support_chains  # noqa: PLC0415
+
+    dof = check_optional_int("dof", dof, 1)
+    if combine is not None:
+        check_choice("combine", combine, ("coupled", "driving"))
+    c = as_case(case)
+    if frf is not None:
+        data = frf
+        if not isinstance(data, FRF):
+            from rotormj.frf.io import read_frf  # noqa: PLC0415
+
+            data = read_frf(frf)
+        keep = data.freq_hz > 0  # a 0 Hz line carries no modal information
+        data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
+        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable))
+    else:
+        if c.support is None:
+            raise RotormjError("fit-support: the case has no [support]; give --frf FILE")
+        if c.support.source == "chains":
+            raise RotormjError('fit-support: the case\'s support is already chains (source = "chains")')
+        fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable)
+    res = SupportFitResult(c.name, fit, c)
+    if plot is not None:
+        res.plot(plot)
+        res = replace(res, plot_path=str(plot))
+    if write_case is not None:
+        res.write_case(write_case)
+        res = replace(res, case_file=str(write_case))
+    return res

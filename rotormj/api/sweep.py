@@ -1,0 +1,123 @@
+"""``rotormj sweep`` as a function: a parameter study, one row per point."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from rotormj.api._common import CommandResult, PathLike, check_optional_int, slug
+from rotormj.errors import RotormjError
+
+
+@dataclass(frozen=True)
+class SweepResult(CommandResult):
+    """What a study run did (``rotormj sweep``): the table, its files, counts.
+
+    Attributes
+    ----------
+    study : str
+        Study name.
+    run : rotormj.sweep.SweepRun
+        ``out_dir``, ``table_path`` (CSV), ``parquet_path``, ``plots``, counts, ``rows``.
+    """
+
+    study: str
+    run: Any
+
+    @property
+    def rows(self) -> list[dict]:
+        """One dict per point: point, key, status, error, the parameters, wall_s, the results."""
+        return [dict(r) for r in self.run.rows]
+
+    @property
+    def table_path(self) -> Path:
+        return self.run.table_path
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The table by column: numeric columns as float arrays (missing values NaN), others as object arrays."""
+        names: dict[str, None] = {}
+        for r in self.run.rows:
+            names.update(dict.fromkeys(r))
+        out = {}
+        for n in names:
+            vals = [r.get(n) for r in self.run.rows]
+            if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in vals):
+                out[n] = np.array([np.nan if v is None else float(v) for v in vals])
+            else:
+                out[n] = np.array(vals, dtype=object)
+        return out
+
+    def to_pandas(self):
+        """The table as a ``pandas.DataFrame`` (needs pandas)."""
+        try:
+            import pandas as pd  # noqa: PLC0415
+        except ImportError:
+            raise RotormjError("to_pandas needs pandas (pip install pandas); columns() gives numpy arrays") from None
+        return pd.DataFrame(self.rows)
+
+    def _doc(self) -> dict:
+        r = self.run
+        return {"study": self.study, "out_dir": str(r.out_dir), "table": str(r.table_path),
+                "parquet": str(r.parquet_path) if r.parquet_path else None, "plots": [str(p) for p in r.plots],
+                "total": r.total, "computed": r.computed, "skipped": r.skipped, "failed": r.failed,
+                "interrupted": r.interrupted, "wall_s": r.wall_s, "rows": [_finite(row) for row in r.rows]}
+
+
+def _finite(row: dict) -> dict:
+    # JSON has no NaN: a missing or non-finite number is null (the CSV writes it as nan / empty)
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in row.items()}
+
+
+def sweep(study, *, workers: int | None = None, scheduler: str | None = None, out: PathLike | None = None,
+          retry_failed: bool = False, progress: Callable[[int, int, float | None], None] | None = None) -> SweepResult:
+    """Run a parameter study (docs/sweeps.md): one row per point in ``OUT/results.csv``
+    (``rotormj sweep``).
+
+    Parameters
+    ----------
+    study : path, str or rotormj.sweep.Study
+        A study file, study TOML text (a str with a newline), or a loaded study.
+    workers : int, optional
+        Local worker processes (default: the usable cores; 1 runs in this process).
+    scheduler : str, optional
+        ``tcp://HOST:8786``: run on this Dask distributed scheduler instead.
+    out : path, optional
+        Output directory (default ``logs/<study file stem>``, or ``logs/<study name>``).
+        Points already computed there are kept (a study resumes).
+    retry_failed : bool, default False
+        Compute the points that failed last time again.
+    progress : callable(done, total, eta_s), optional
+        Called after every point (eta None until known).
+
+    Returns
+    -------
+    SweepResult
+        ``to_dict()`` is ``rotormj sweep --json`` (``wall_s`` is a wall-clock time).
+
+    Raises
+    ------
+    StudyError
+        A malformed study (the message starts with the study-file key).
+    KeyboardInterrupt
+        With the :class:`~rotormj.sweep.SweepRun` of the points kept as its argument.
+    """
+    from rotormj.sweep import Study, load_study, loads_study, run_study  # noqa: PLC0415
+
+    workers = check_optional_int("workers", workers, 1)
+    if workers and scheduler:
+        raise RotormjError("give --workers or --scheduler, not both")
+    if isinstance(study, Study):
+        st = study
+    elif isinstance(study, str) and "\n" in study:
+        st = loads_study(study)
+    else:
+        st = load_study(study)
+    if out is None:
+        stem = Path(st.source_path).stem if st.source_path and not st.source_path.startswith("<") else slug(st.name)
+        out = Path("logs") / stem
+    r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress)
+    return SweepResult(st.name, r)
