@@ -256,9 +256,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
     for lab, ch in res.chains.items():
         e = res.fit_error_db.get(lab, {})
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
-                   f"fit error max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB")
+                   f"fit error vs the combined FRF max {e.get('max', float('nan')):.2f} dB, "
+                   f"rms {e.get('rms', float('nan')):.2f} dB")
     for m in res.dropped_modes:
-        click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+        click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
 
@@ -318,7 +319,7 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
     """Write the MuJoCo model (flexible-joint shaft on the support chains) as MJCF."""
     from rotormj.api.mjcf import mjcf as run
 
-    r = run(case, segments=segments, output=out, gravity=gravity)
+    r = run(case, segments=segments, output=out, gravity=gravity, messages=None if as_json else _note)
     if as_json:
         _emit(r.to_dict())
     else:
@@ -354,7 +355,7 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         try:
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
-                          output=path, keep_arrays=False, progress=cb)
+                          output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
         except KeyboardInterrupt:
             res = RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
@@ -371,6 +372,11 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         sys.exit(1)
     if res.status == "interrupted":
         sys.exit(130)
+
+def _note(text: str):
+    """A message of the library (e.g. the automatic segment count and why) on stderr."""
+    click.echo(text, err=True)
+
 
 def _sim_progress(duration_s: float, quiet: bool):
     from contextlib import contextmanager
@@ -418,10 +424,21 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     with _progress("review", quiet or as_json) as cb:
         res = run(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, extract_case=extract_to,
                   recover=broken, output=fixed, progress=cb)
-    rec = res.recovered
-    if rec is not None:
-        click.echo(f"recovered {rec['samples']} samples up to t = {rec['last_t_s'] if rec['last_t_s'] is not None else float('nan'):.6g} s "
-                   f"from {rec['input']} into {rec['output']}" + (f" ({rec['problem']})" if rec["problem"] else ""), err=True)
+    rep = res.recovery
+    if rep is not None:
+        last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
+        click.echo(f"recovered {rep.samples} samples (last at t = {last}), {rep.chunks_kept} intact chunk(s), "
+                   f"from {broken} into {fixed}", err=True)
+        for b in rep.damaged:
+            click.echo(f"  dropped {b.describe()}", err=True)
+        if rep.gaps_s:
+            from rotormj.record.damage import format_gaps
+
+            click.echo(f"  samples lost (time ranges): {format_gaps(rep.gaps_s, limit=20)}", err=True)
+        elif rep.damaged:
+            click.echo("  no samples lost (the other state channel holds the dropped chunks' samples)", err=True)
+        if rep.truncated:
+            click.echo(f"  the file was cut off (no footer): samples after t = {last} were not written", err=True)
     if res.extracted is not None:
         click.echo(f"case written to {extract_to}", err=True)
     doc = res.to_dict()
@@ -429,6 +446,16 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         _emit(doc)
         return
     s = doc["summary"]
+    if s.get("damaged_unread_chunks"):
+        n = len(s["damaged_unread_chunks"])
+        click.echo(f"warning: {n} damaged chunk(s) in channels the review does not read (first at byte "
+                   f"{s['damaged_unread_chunks'][0]['offset']}); the review is unaffected; "
+                   f"`rotormj review --recover {res.review.path} -o FIXED.mcap` repairs the file for other viewers", err=True)
+    if s.get("gaps_s"):
+        from rotormj.record.damage import format_gaps
+
+        click.echo(f"warning: samples missing in {format_gaps(s['gaps_s'])}; no order-tracking window spans a gap",
+                   err=True)
     click.echo(f"{s['file']}: {s['samples']} samples, {s['duration_s']:.3f} s at {s['record_rate_hz']:.0f} Hz, "
                f"{s['speed_min_rpm']:.0f}-{s['speed_max_rpm']:.0f} rpm, phase from {s['phase_reference']}")
     c = s["case"]

@@ -67,13 +67,11 @@ class SupportFitResult(CommandResult):
         return write_case(self.case_with_chains(), path)
 
     def plot(self, path: PathLike) -> Path:
-        """Support vs chain FRFs (the paper's Figure 3) as a PNG; returns the path."""
-        from rotormj.plots import plot_frfs  # noqa: PLC0415
+        """Every support FRF entry beside the combined FRF and the chain, modes not carried marked
+        (the paper's Figure 3, whole) as a PNG; returns the path."""
+        from rotormj.plots import plot_support_fit  # noqa: PLC0415
 
-        curves = []
-        for lab, (f, h, hf) in self.fit.data.items():
-            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
-        return plot_frfs(curves, path, f"{self.case}: support FRF (eq. 12) vs equivalent chains")
+        return plot_support_fit(self.fit, path, f"{self.case}: support FRFs and equivalent chains (eq. 12)")
 
     def _doc(self) -> dict:
         fit = self.fit

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any, Callable, Mapping, Sequence
@@ -22,15 +21,24 @@ class ReviewResult(CommandResult):
     review : rotormj.review.Review
         Summary, order track (``review.track.get("impeller", "y", 1)``: complex 1x phasors, m),
         critical speeds (API 684), orbits, spectrogram, prediction, plots.
-    recovered : Mapping or None
-        With ``recover=``: input, output, samples, last_t_s, truncated, problem.
+    recovery : rotormj.record.RecoveryReport or None
+        With ``recover=``: what the repair kept and lost (samples, chunks_kept, damaged, gaps_s).
     extracted : Mapping or None
         With ``extract_case=``: what :func:`rotormj.review.extract_case` wrote.
     """
 
     review: Any
-    recovered: Mapping | None = None
+    recovery: Any = None
+    recover_paths: tuple | None = None
     extracted: Mapping | None = None
+
+    @property
+    def recovered(self) -> dict | None:
+        """With ``recover=``: the document's ``recovered`` entry (input, output and the report)."""
+        if self.recovery is None:
+            return None
+        src, dst = self.recover_paths
+        return {"input": str(src), "output": str(dst), **self.recovery.to_dict()}
 
     @property
     def summary(self) -> Mapping:
@@ -108,16 +116,13 @@ def review(log: PathLike | None = None, *, plot_dir: PathLike | None = None, orb
 
     rpms = [orbit_rpm] if np.ndim(orbit_rpm) == 0 else list(orbit_rpm)
     rpms = tuple(check_number("orbit_rpm", r, minimum=0.0, open_min=True) for r in rpms)
-    recovered = None
+    rep = None
     if recover is not None:
         if output is None:
             raise RotormjError("--recover BROKEN.mcap needs -o FIXED.mcap")
         from rotormj.record import recover as _recover  # noqa: PLC0415
 
         rep = _recover(recover, output)
-        recovered = {"input": str(recover), "output": str(output), "samples": rep.samples,
-                     "last_t_s": rep.last_t_s if math.isfinite(rep.last_t_s) else None,
-                     "truncated": rep.truncated, "problem": rep.problem or None}
         log = log or output
     elif output is not None:
         raise RotormjError("-o is the output of --recover")
@@ -125,5 +130,5 @@ def review(log: PathLike | None = None, *, plot_dir: PathLike | None = None, orb
         raise RotormjError("give a LOG file (or --recover BROKEN.mcap -o FIXED.mcap)")
     extracted = _extract(log, extract_case) if extract_case is not None else None
     r = review_log(log, plot_dir=plot_dir, orbit_rpm=rpms, predict=predict, progress=progress, **options)
-    return ReviewResult(r, MappingProxyType(recovered) if recovered else None,
+    return ReviewResult(r, rep, (str(recover), str(output)) if rep is not None else None,
                         MappingProxyType(dict(extracted)) if extracted is not None else None)

@@ -36,6 +36,8 @@ class RunUpResult(CommandResult):
         The commanded speed profile.
     error : str or None
         Why a diverged run stopped.
+    segments_reason : str or None
+        Why this segment count, when it was chosen automatically.
     """
 
     case: str
@@ -44,6 +46,7 @@ class RunUpResult(CommandResult):
     run: object
     profile: object
     error: str | None = None
+    segments_reason: str | None = None
 
     @property
     def duration_s(self) -> float:
@@ -80,6 +83,8 @@ class RunUpResult(CommandResult):
 
     def _doc(self) -> dict:
         doc = {"case": self.case, "log": self.log, "status": self.status}
+        if self.segments_reason:
+            doc["segments_reason"] = self.segments_reason
         r = self.run
         if r is not None:
             doc.update({"duration_s": r.duration_s, "timestep_s": r.timestep_s, "segments": r.segments,
@@ -129,7 +134,8 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
            rate_rpm_per_s: float | None = None, dwell_rpm: float | None = None, duration_s: float = 2.0,
            coast_down: bool = False, profile=None, segments: int | None = None, timestep_s: float | None = None,
            record_rate_hz: float | None = None, output: PathLike | None | bool = None, keep_arrays: bool = True,
-           progress: Callable[[float, float, float], None] | None = None) -> RunUpResult:
+           progress: Callable[[float, float, float], None] | None = None,
+           messages: Callable[[str], None] | None = None) -> RunUpResult:
     """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log (``rotormj run-up``).
 
     Parameters
@@ -162,6 +168,8 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
         Keep the samples in memory (``result.signal("impeller.y")``); the CLI uses False.
     progress : callable(sim_time_s, speed_rpm, fraction), optional
         Called after every block of samples.
+    messages : callable(str), optional
+        Called with the reason for an automatic segment count, before the run.
 
     Returns
     -------
@@ -181,6 +189,8 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
     segments = check_optional_int("segments", segments, 2)
     timestep_s = check_optional_number("timestep_s", timestep_s, minimum=0.0, open_min=True)
     record_rate_hz = check_optional_number("record_rate_hz", record_rate_hz, minimum=0.0, open_min=True)
+    from rotormj.api.mjcf import auto_segments  # noqa: PLC0415
+
     c = as_case(case)
     if profile is None:
         profile = speed_profile(c, from_rpm=from_rpm, to_rpm=to_rpm, rate_rpm_per_s=rate_rpm_per_s,
@@ -192,12 +202,13 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
         path = Path(output) if output is not None else default_log_path(c.name)
         path.parent.mkdir(parents=True, exist_ok=True)
     log = str(path) if path is not None else None
+    segments, why = auto_segments(c, segments, messages)
     try:
         res = run_profile(c, profile, out=path, segments=segments, timestep_s=timestep_s,
                           record_rate_hz=record_rate_hz, keep_arrays=keep_arrays, progress=progress)
     except SimulationError as e:
         run = getattr(e, "result", None)
         err = SimulationError(str(e))
-        err.result = RunUpResult(c.name, log, "diverged", run, profile, str(e))
+        err.result = RunUpResult(c.name, log, "diverged", run, profile, str(e), why)
         raise err from e
-    return RunUpResult(c.name, log, res.status, res, profile)
+    return RunUpResult(c.name, log, res.status, res, profile, None, why)
