@@ -8,7 +8,12 @@ from typing import Callable
 
 import numpy as np
 
+from typing import TYPE_CHECKING
+
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, speed_range
+
+if TYPE_CHECKING:
+    from rotormj.analysis.campbell import CampbellResult as CampbellDiagram
 
 
 @dataclass(frozen=True)
@@ -30,7 +35,7 @@ class CampbellResult(CommandResult):
     case: str
     model: str
     rated_speed_rpm: float
-    diagram: object
+    diagram: CampbellDiagram
     plot_path: str | None = None
 
     @property

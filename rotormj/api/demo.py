@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Callable
 
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case
+if TYPE_CHECKING:
+    from rotormj.demo import DemoResult as _DemoRun
 
 #: Keys of the demo document that are wall-clock measurements (differ run to run).
 TIMING_KEYS = ("timings_s",)
@@ -24,7 +26,7 @@ class DemoResult(CommandResult):
         ok), ``plots`` (name -> PNG relative to ``out_dir``), ``timings_s``.
     """
 
-    result: Any
+    result: _DemoRun
 
     @property
     def out_dir(self) -> Path:

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_choice, check_optional_int
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
+
+if TYPE_CHECKING:
+    from rotormj.supports.fitting import SupportFit
 
 
 @dataclass(frozen=True)
@@ -30,7 +34,7 @@ class SupportFitResult(CommandResult):
     """
 
     case: str
-    fit: object
+    fit: SupportFit
     base_case: Case
     plot_path: str | None = None
     case_file: str | None = None

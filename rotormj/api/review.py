@@ -4,12 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 import numpy as np
 
 from rotormj.api._common import CommandResult, PathLike, check_number
 from rotormj.errors import RotormjError
+
+if TYPE_CHECKING:
+    from rotormj.record.recover import RecoveryReport
+    from rotormj.review.report import Review
 
 
 @dataclass(frozen=True)
@@ -27,8 +31,8 @@ class ReviewResult(CommandResult):
         With ``extract_case=``: what :func:`rotormj.review.extract_case` wrote.
     """
 
-    review: Any
-    recovery: Any = None
+    review: Review
+    recovery: RecoveryReport | None = None
     recover_paths: tuple | None = None
     extracted: Mapping | None = None
 

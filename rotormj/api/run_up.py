@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -13,6 +13,10 @@ from rotormj.api._common import (
     CaseLike, CommandResult, PathLike, as_case, check_number, check_optional_int, check_optional_number, slug,
 )
 from rotormj.errors import RotormjError, SimulationError
+from rotormj.sim.profile import SpeedProfile
+
+if TYPE_CHECKING:
+    from rotormj.sim.runup import RunResult  # imports mujoco: only for the type checker
 
 #: Keys of :meth:`RunUpResult.to_dict` that are wall-clock measurements (differ run to run).
 TIMING_KEYS = ("wall_s", "realtime_factor", "us_per_step")
@@ -43,8 +47,8 @@ class RunUpResult(CommandResult):
     case: str
     log: str | None
     status: str
-    run: object
-    profile: object
+    run: RunResult | None
+    profile: SpeedProfile
     error: str | None = None
     segments_reason: str | None = None
 
@@ -98,7 +102,7 @@ class RunUpResult(CommandResult):
 
 def speed_profile(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: float | None = None,
                   rate_rpm_per_s: float | None = None, dwell_rpm: float | None = None, duration_s: float = 2.0,
-                  coast_down: bool = False):
+                  coast_down: bool = False) -> SpeedProfile:
     """The speed profile :func:`run_up` runs for these options (the CLI's choice).
 
     ``coast_down``: from ``to_rpm`` (default ``[runup] stop_rpm``) down to ``from_rpm``
@@ -106,8 +110,6 @@ def speed_profile(case: CaseLike = None, *, from_rpm: float | None = None, to_rp
     ``from_rpm``, ``to_rpm``, ``rate_rpm_per_s``: a ramp with the case's values for the others
     and its ``dwell_s``; none: the case's ``[runup]``.
     """
-    from rotormj.sim.profile import SpeedProfile  # noqa: PLC0415
-
     from_rpm = check_optional_number("from_rpm", from_rpm, minimum=0.0)
     to_rpm = check_optional_number("to_rpm", to_rpm, minimum=0.0)
     rate = check_optional_number("rate_rpm_per_s", rate_rpm_per_s, minimum=0.0, open_min=True)
@@ -132,8 +134,9 @@ def default_log_path(case_name: str) -> Path:
 
 def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: float | None = None,
            rate_rpm_per_s: float | None = None, dwell_rpm: float | None = None, duration_s: float = 2.0,
-           coast_down: bool = False, profile=None, segments: int | None = None, timestep_s: float | None = None,
-           record_rate_hz: float | None = None, output: PathLike | None | bool = None, keep_arrays: bool = True,
+           coast_down: bool = False, profile: SpeedProfile | None = None, segments: int | None = None,
+           timestep_s: float | None = None, record_rate_hz: float | None = None, output: PathLike | None | bool = None,
+           keep_arrays: bool = True,
            progress: Callable[[float, float, float], None] | None = None,
            messages: Callable[[str], None] | None = None) -> RunUpResult:
     """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log (``rotormj run-up``).
@@ -183,7 +186,6 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
         The run diverged; ``error.result`` is the :class:`RunUpResult` (status ``"diverged"``,
         the log written up to then).  KeyboardInterrupt propagates after the log is closed.
     """
-    from rotormj.sim.profile import SpeedProfile  # noqa: PLC0415
     from rotormj.sim.runup import run_profile  # noqa: PLC0415
 
     segments = check_optional_int("segments", segments, 2)

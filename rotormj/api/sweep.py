@@ -5,12 +5,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from rotormj.api._common import CommandResult, PathLike, check_optional_int, slug
 from rotormj.errors import RotormjError
+
+if TYPE_CHECKING:
+    from rotormj.sweep.run import SweepRun
+    from rotormj.sweep.study import Study
 
 
 @dataclass(frozen=True)
@@ -26,7 +30,7 @@ class SweepResult(CommandResult):
     """
 
     study: str
-    run: Any
+    run: SweepRun
 
     @property
     def rows(self) -> list[dict]:
@@ -72,7 +76,7 @@ def _finite(row: dict) -> dict:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in row.items()}
 
 
-def sweep(study, *, workers: int | None = None, scheduler: str | None = None, out: PathLike | None = None,
+def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str | None = None, out: PathLike | None = None,
           retry_failed: bool = False, progress: Callable[[int, int, float | None], None] | None = None) -> SweepResult:
     """Run a parameter study (docs/sweeps.md): one row per point in ``OUT/results.csv``
     (``rotormj sweep``).

@@ -8,7 +8,12 @@ from typing import Sequence
 
 import numpy as np
 
+from typing import TYPE_CHECKING
+
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, peaks, speed_range
+
+if TYPE_CHECKING:
+    from rotormj.analysis.unbalance import UnbalanceResponse
 
 
 @dataclass(frozen=True)
@@ -30,7 +35,7 @@ class UnbalanceResult(CommandResult):
     case: str
     model: str
     rated_speed_rpm: float
-    response: object
+    response: UnbalanceResponse
     plot_path: str | None = None
 
     @property
