@@ -16,6 +16,10 @@ from rotormj.analysis.modal import modal_analysis
 from rotormj.system import LinearSystem
 from rotormj.arrays import readonly as _ro
 
+# Damping ratios within this of zero are neutral (an undamped rotor's eigenvalues carry
+# round-off of ~1e-12 in their real parts): neither stable nor unstable.
+NEUTRAL_ZETA = 1e-8
+
 
 @dataclass(frozen=True)
 class StabilityResult:
@@ -30,7 +34,8 @@ class StabilityResult:
         Its damped natural frequency.
     onset_speed_rad_s : float or None
         First speed where the least-damped mode's damping ratio crosses zero (refined); None if
-        the whole range is stable (or unstable from its start: see ``unstable_at_start``).
+        the whole range is stable or neutral (|zeta| < NEUTRAL_ZETA, an undamped rotor), or
+        unstable from its start (see ``unstable_at_start``).
     onset_frequency_hz : float or None
         Whirl frequency of the mode going unstable there.
     onset_whirl : str or None
@@ -74,10 +79,10 @@ def stability(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 12,
     for k, w in enumerate(speeds):
         z[k], f[k], _ = least_damped(system, w, n_modes)
     onset = fo = whirl = None
-    start = bool(z[0] < 0)
+    start = bool(z[0] < -NEUTRAL_ZETA)
     for k in range(speeds.size - 1):
-        if z[k] >= 0 > z[k + 1]:
-            if z[k] == 0:
+        if z[k] >= -NEUTRAL_ZETA and z[k + 1] < -NEUTRAL_ZETA:
+            if z[k] <= 0:
                 onset = float(speeds[k])
             else:
                 onset = float(brentq(lambda w: least_damped(system, w, n_modes)[0], speeds[k], speeds[k + 1], xtol=xtol_rad_s))

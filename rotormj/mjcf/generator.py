@@ -33,8 +33,11 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   named after them; ``<bearing>.lever.<d>`` on the chain's top mass (or the world).
 - Bearing ``<bearing>.<d>`` (d = y, z): spatial tendon from the shaft site to a site on the
   chain's top mass set off by ``lever_m`` along -d (a zero-length tendon has no direction),
-  ``springlength = lever_m``, stiffness ``k_dd``, damping ``c_dd``.  Cross-coupled bearing
-  coefficients cannot be represented and are refused.
+  ``springlength = lever_m``, stiffness ``k_dd``, damping ``c_dd``.  A bearing with cross-coupled
+  or speed-dependent coefficients has zero-stiffness tendons, motor actuators
+  ``<bearing>.force.<d>`` on them and its coefficient table as custom numeric
+  ``rotormj.bearing.<bearing>``; its force is set in every integrator stage by a control
+  callback (:mod:`rotormj.mjcf.bearings`, :mod:`rotormj.sim.bearing_forces`).
 - Support chain ``<bearing>.<d>``: nested slider bodies ``<bearing>.chain{N}.<d>`` (child of
   the world, slide ``k_N`` to ground) .. ``<bearing>.chain1.<d>`` (innermost, at the bearing,
   slide ``k_1`` relative to m2); joint stiffness ``k_i`` and damping ``c_i``.  The joint
@@ -62,6 +65,7 @@ import numpy as np
 
 from rotormj.case.schema import Case
 from rotormj.errors import CaseError, RotormjError
+from rotormj.mjcf.bearings import add_general_bearing, needs_callback
 
 # Default segment count (when neither the caller nor [simulation] segments gives one): the
 # smallest N for which every mode below 1.5x the case's top speed (max of [runup] stop_rpm and
@@ -353,9 +357,8 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
 
     # support chains and bearings
     for b in case.bearings:
-        if b.cross_coupled or b.speed_dependent:
-            raise CaseError(f"bearing {b.name}", "cross-coupled or speed-dependent coefficients (k_yz, k_zy, c_yz, c_zy, "
-                            "speeds_rpm) are not supported by the MuJoCo model yet")
+        general = needs_callback(b)
+        tendons = []
         for j, d in enumerate(DIRS):
             off = [0.0, 0.0, 0.0]
             off[1 + j] = -lever_m
@@ -388,10 +391,14 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
                                     contype=0, conaffinity=0, rgba=[0.8, 0.5, 0.2, 1])
             else:
                 spec.worldbody.add_site(name=lever_site, pos=[b.position_m + off[0], off[1], off[2]], size=[0.01, 0, 0])
-            t = spec.add_tendon(name=f"{b.name}.{d}", stiffness=_arr(b.k_n_per_m[j, j]), damping=_arr(b.c_n_s_per_m[j, j]),
-                                springlength=[lever_m, lever_m])
+            # a general bearing's tendon only measures and transmits: its force is the actuator's
+            kt, ct = (0.0, 0.0) if general else (b.k_n_per_m[j, j], b.c_n_s_per_m[j, j])
+            t = spec.add_tendon(name=f"{b.name}.{d}", stiffness=_arr(kt), damping=_arr(ct), springlength=[lever_m, lever_m])
             t.wrap_site(b.name)
             t.wrap_site(lever_site)
+            tendons.append(t)
+        if general:
+            add_general_bearing(spec, b, tendons)
 
     # spin servo
     jp = sum(segment_inertia(case, xb[i], xb[i + 1])[3] for i in range(n)) + sum(d.polar_inertia_kg_m2 for d in case.disks)

@@ -37,3 +37,59 @@ def table4_text(chain_beta_s: float = 0.0, extra: str = "", bearing_c_n_s_per_m:
 def table4_case(chain_beta_s: float = 0.0, extra: str = "", bearing_c_n_s_per_m: float = 0.0) -> Case:
     """The reference pump on the Table 4 chains (see :func:`table4_text`)."""
     return loads_case(table4_text(chain_beta_s, extra, bearing_c_n_s_per_m), source_path="<reference pump + Table 4 chains>")
+
+
+# Illustrative fluid-film-like coefficient tables for the reference pump's bearings (C: chosen
+# for this project, not published): direct stiffness and damping growing with speed from the
+# ball-bearing values, and cross-coupled stiffness k_yz = -k_zy growing with speed (the
+# destabilising, circulatory part), with a little cross damping.  Stable up to 9000 rpm with
+# the 3e5 N s/m direct damping (damping ratio of the first forward mode > 0 throughout).
+CROSS_SPEEDS_RPM = [0.0, 1500.0, 3000.0, 4500.0, 6000.0, 9000.0]
+CROSS_TABLES = {
+    "ib": {"k_yy_n_per_m": [2.76e8, 2.85e8, 3.0e8, 3.2e8, 3.45e8, 4.0e8],
+           "k_zz_n_per_m": [2.76e8, 2.8e8, 2.9e8, 3.05e8, 3.25e8, 3.7e8],
+           "k_yz_n_per_m": [0.0, 1.0e7, 2.2e7, 3.5e7, 5.0e7, 8.0e7],
+           "k_zy_n_per_m": [0.0, -1.0e7, -2.2e7, -3.5e7, -5.0e7, -8.0e7],
+           "c_yy_n_s_per_m": [8e5, 7.8e5, 7.5e5, 7.2e5, 6.9e5, 6.4e5],
+           "c_zz_n_s_per_m": [8e5, 7.9e5, 7.6e5, 7.3e5, 7.0e5, 6.6e5],
+           "c_yz_n_s_per_m": [0.0, 2e3, 4e3, 6e3, 8e3, 1.2e4], "c_zy_n_s_per_m": [0.0, 2e3, 4e3, 6e3, 8e3, 1.2e4]},
+    "ob": {"k_yy_n_per_m": [5.03e8, 5.1e8, 5.3e8, 5.6e8, 6.0e8, 6.8e8],
+           "k_zz_n_per_m": [5.03e8, 5.05e8, 5.2e8, 5.4e8, 5.7e8, 6.4e8],
+           "k_yz_n_per_m": [0.0, 1.5e7, 3.0e7, 4.6e7, 6.5e7, 1.0e8],
+           "k_zy_n_per_m": [0.0, -1.4e7, -2.8e7, -4.4e7, -6.2e7, -9.5e7],
+           "c_yy_n_s_per_m": [8e5, 7.8e5, 7.5e5, 7.2e5, 6.9e5, 6.4e5], "c_zz_n_s_per_m": 8e5},
+}
+
+
+def with_bearing_tables(text: str, tables: dict, speeds_rpm, outside_table: str = "error") -> str:
+    """Case text with the ``[[bearing]]`` tables named in ``tables`` given coefficient tables over
+    ``speeds_rpm`` (each value a list, or a number for a constant); other keys of those bearings
+    (name, position) are kept."""
+    import tomllib
+
+    doc = tomllib.loads(text)
+    blocks = text.split("[[bearing]]")
+    out = [blocks[0]]
+    for blk, b in zip(blocks[1:], doc["bearing"]):
+        # the bearing block ends where the next table starts
+        end = len(blk)
+        for marker in ("\n[[", "\n["):
+            j = blk.find(marker)
+            if j >= 0:
+                end = min(end, j)
+        rest = blk[end:]
+        if b["name"] in tables:
+            lines = [f'\nname = "{b["name"]}"', f"position_m = {b['position_m']!r}",
+                     f"speeds_rpm = {[float(v) for v in speeds_rpm]!r}", f'outside_table = "{outside_table}"']
+            for key, v in tables[b["name"]].items():
+                lines.append(f"{key} = {[float(a) for a in v]!r}" if isinstance(v, (list, tuple)) else f"{key} = {float(v)!r}")
+            blk = "\n".join(lines) + "\n" + rest
+        out.append(blk)
+    return "[[bearing]]".join(out)
+
+
+def table4_cross_coupled_case(chain_beta_s: float = 3e-4) -> Case:
+    """The reference pump on the Table 4 chains with the cross-coupled, speed-dependent bearing
+    tables :data:`CROSS_TABLES` (the benchmark's and the orbit tests' general-bearing case)."""
+    return loads_case(with_bearing_tables(table4_text(chain_beta_s), CROSS_TABLES, CROSS_SPEEDS_RPM),
+                      source_path="<reference pump + Table 4 chains, cross-coupled bearing tables>")

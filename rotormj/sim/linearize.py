@@ -9,7 +9,9 @@ depend on the spin angle: it is evaluated at ``phi = 0``, where ``delta = alpha`
 (``J = [[0, -1], [1, 0]]``).  The spin is held at constant speed (the servo's job): the
 accelerations come from ``M_oo qacc_o = qfrc_smooth_o`` without the spin DOF.  The state matrix
 is built by central finite differences of those accelerations (``mj_forward``), which MuJoCo's
-``mjd_transitionFD`` cannot do for RK4.
+``mjd_transitionFD`` cannot do for RK4.  General bearings (cross-coupled, speed-dependent)
+act through their stage callback (:mod:`rotormj.sim.bearing_forces`), installed around the
+differences, with their coefficients at the linearisation speed.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import scipy.linalg as sl
 
 from rotormj.errors import RotormjError
 from rotormj.arrays import readonly as _ro
+from rotormj.sim.bearing_forces import bearing_forces
 
 # RK4's stability limit on the imaginary axis is |lambda h| = 2 sqrt(2) = 2.83 and on the
 # negative real axis 2.785; we use the smaller.
@@ -120,8 +123,10 @@ def linearize(model: mujoco.MjModel, speed_rad_s: float = 0.0, eps: float = 1e-6
         d.qvel[spin_dof] = W
         d.ctrl[:] = 0
         mujoco.mj_forward(model, d)
-        # the servo holds the speed: drop the actuator torque and solve without the spin DOF
-        f = (d.qfrc_smooth - d.qfrc_actuator)[dofs]
+        # the servo holds the speed: solve without the spin DOF.  Its torque acts on the spin
+        # DOF alone (joint transmission), so qfrc_smooth on the other DOFs is free of it but
+        # keeps the general bearings' actuator forces (set by their callback in mj_forward).
+        f = d.qfrc_smooth[dofs]
         mujoco.mj_fullM(model, d, Mfull)
         add = np.linalg.solve(Mfull[np.ix_(dofs, dofs)], f)
         Qdd = add.copy()
@@ -134,13 +139,16 @@ def linearize(model: mujoco.MjModel, speed_rad_s: float = 0.0, eps: float = 1e-6
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n)
     z = np.zeros(n)
-    for k in range(2 * n):
-        e = np.zeros(2 * n)
-        e[k] = eps
-        fp = accel(z + e[:n], z + e[n:])
-        fm = accel(z - e[:n], z - e[n:])
-        A[n:, k] = (fp - fm) / (2 * eps)
-    accel(z, z)
+    with bearing_forces(model, d) as bf:
+        if bf is not None:
+            bf.check_speed(W)
+        for k in range(2 * n):
+            e = np.zeros(2 * n)
+            e[k] = eps
+            fp = accel(z + e[:n], z + e[n:])
+            fm = accel(z - e[:n], z - e[n:])
+            A[n:, k] = (fp - fm) / (2 * eps)
+        accel(z, z)
     mujoco.mj_fullM(model, d, Mfull)
     return Linearization(W, tuple(names), _ro(A), _ro(Mfull[np.ix_(dofs, dofs)]), _ro(dofs))
 

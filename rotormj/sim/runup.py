@@ -32,7 +32,9 @@ import numpy as np
 import rotormj
 from rotormj.case.schema import Case
 from rotormj.errors import SimulationError
+from rotormj.mjcf.bearings import general_bearings
 from rotormj.mjcf.generator import LEVER_M, build_spec, resolve_chains
+from rotormj.sim.bearing_forces import bearing_forces
 from rotormj.sim.linearize import DEFAULT_SAFETY, stable_timestep
 from rotormj.sim.profile import RPM, SpeedProfile
 from rotormj.arrays import readonly as _ro
@@ -40,6 +42,7 @@ from rotormj.arrays import readonly as _ro
 # Lateral displacement of a shaft station (m) beyond which the state is taken as diverged.
 DIVERGED_LIMIT = 0.05
 BLOCK_SAMPLES = 2000  # samples per recorder block / progress report
+RECENT_S = 0.5  # the growth rate of a diverging run is fitted over its last RECENT_S seconds
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
 
 
@@ -108,7 +111,17 @@ class _Signals:
             self.fields += [f"{st}.y", f"{st}.z", f"{st}.vy", f"{st}.vz"]
             cols += [("s", p + 1, 1.0, 0.0), ("s", p + 2, 1.0, 0.0), ("s", v + 1, 1.0, 0.0), ("s", v + 2, 1.0, 0.0)]
         self.forces = []
+        self.general_forces = []
+        general = {g.name: g for g in general_bearings(model)}
         for b in case.bearings:
+            if b.name in general:
+                # k(Omega), c(Omega) 2x2 at the recorded speed, both tendons (cross-coupling)
+                g = general[b.name]
+                self.fields += [f"{b.name}.force_y", f"{b.name}.force_z"]
+                self.general_forces.append((len(self.fields) - 2, [sens[f"{b.name}.{d}.len"] for d in ("y", "z")],
+                                            [sens[f"{b.name}.{d}.lenvel"] for d in ("y", "z")], np.array(g.lever_m), g))
+                cols += [None, None]
+                continue
             for j, d in enumerate(("y", "z")):
                 self.fields.append(f"{b.name}.force_{d}")
                 self.forces.append((len(self.fields) - 1, sens[f"{b.name}.{d}.len"], sens[f"{b.name}.{d}.lenvel"],
@@ -133,6 +146,10 @@ class _Signals:
         v[:, 2] = target_rpm
         for col, il, iv, k, c, l0 in self.forces:
             v[:, col] = k * (sd[:, il] - l0) + c * sd[:, iv]
+        for col, il, iv, l0, g in self.general_forces:
+            k, c = g.coefficients_at(v[:, 1])
+            x, xd = sd[:, il] - l0, sd[:, iv]
+            v[:, col:col + 2] = np.einsum("nij,nj->ni", k, x) + np.einsum("nij,nj->ni", c, xd)
         return v
 
 
@@ -149,7 +166,8 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
                 timestep_s: float | None = None, record_rate_hz: float | None = None,
                 progress: Callable[[float, float, float], None] | None = None, *, chains=None,
                 gravity: bool | None = None, rotating_damping: float = 0.0, safety: float = DEFAULT_SAFETY,
-                model: mujoco.MjModel | None = None, keep_arrays: bool = True, stop_flag=None) -> RunResult:
+                model: mujoco.MjModel | None = None, keep_arrays: bool = True, stop_flag=None,
+                initial_qpos: dict | None = None) -> RunResult:
     """Simulate ``profile`` (default: the case's [runup]) and record it.
 
     Parameters
@@ -175,11 +193,20 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     stop_flag : object with truthiness, optional
         E.g. the flag of :func:`rotormj.record.graceful_signals` (``raise_interrupt=False``):
         when it turns true the run stops cleanly with status ``"interrupted"``.
+    initial_qpos : dict joint name -> value, optional
+        Initial offsets of joints (m or rad) from the model's reference pose, e.g.
+        ``{"root_y": 1e-5}`` for a free response (:mod:`rotormj.sim.stability`).
+
+    General bearings (cross-coupled or speed-dependent coefficients) act through their stage
+    callback (:mod:`rotormj.sim.bearing_forces`), installed for the run; the profile's speeds
+    must lie inside their coefficient tables unless these hold their end values.
 
     Raises
     ------
     SimulationError
-        On divergence, with ``.result`` holding the samples recorded until then.
+        On divergence, with ``.result`` holding the samples recorded until then.  The message
+        gives the growth rate of the lateral vibration before the stop and the FE model's onset
+        of instability (a self-excited rotor, e.g. on cross-coupled bearings, grows like this).
     """
     profile = profile or SpeedProfile.from_case(case)
     chains = resolve_chains(case, chains)
@@ -188,6 +215,9 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         spec = build_spec(case, segments, gravity, chains, rotating_damping)
         model = spec.compile()
     n_seg = sum(1 for i in range(model.nbody) if model.body(i).name.startswith("seg"))
+    for g in general_bearings(model):  # refuse before running, naming the bearing and the speed
+        for rpm in (float(np.min(profile.rpm)), float(np.max(profile.rpm))):
+            g.check_speed(rpm * RPM)
     rate = float(record_rate_hz or case.simulation.record_rate_hz)
     if not rate > 0:
         raise SimulationError(f"record_rate_hz: must be > 0, got {rate:g}")
@@ -208,6 +238,13 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     Mfull = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, d, Mfull)
     j_spin = Mfull[sv, sv]
+    if initial_qpos:
+        for jn, val in initial_qpos.items():
+            try:
+                jid = model.joint(jn).id
+            except KeyError:
+                raise SimulationError(f"initial_qpos: no joint {jn!r} in the model") from None
+            d.qpos[model.jnt_qposadr[jid]] += float(val)
     w0 = float(profile.speed_rad_s(0.0))
     d.qvel[sv] = w0
     d.ctrl[aid] = w0
@@ -245,6 +282,11 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     rev_last = math.floor(d.qpos[sq] / (2 * np.pi))
     ang_prev, t_prev = float(d.qpos[sq]), 0.0
     steps = 0
+    # the largest orbit radius over the stations, last RECENT_S seconds (growth-rate diagnosis)
+    st_pairs = [(sig.idx[sig.fields.index(f"{st}.y")], sig.idx[sig.fields.index(f"{st}.z")]) for st in case.named_positions()]
+    recent_t, recent_r = [], []
+    forces = bearing_forces(model, d)
+    forces.__enter__()
     wall0 = time.perf_counter()
     try:
         for b0 in range(0, n_samples, BLOCK_SAMPLES):
@@ -271,10 +313,27 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
                 if big.any():
                     status = "diverged"
                     nb = int(np.argmax(big))
+            if nb and st_pairs:
+                rr = np.max([np.hypot(sd_buf[:nb, a], sd_buf[:nb, b]) for a, b in st_pairs], axis=0)
+                recent_t.append(t_end[b0:b0 + nb])
+                recent_r.append(rr)
+                while len(recent_t) > 1 and recent_t[-1][-1] - recent_t[1][0] > RECENT_S:
+                    recent_t.pop(0)
+                    recent_r.pop(0)
             if status == "diverged":
-                err_msg = (f"simulation diverged at t = {t_end[min(b0 + nb, n_samples - 1)]:.6g} s "
-                           f"({profile.speed_rpm(t_end[min(b0 + nb, n_samples - 1)]):.0f} rpm) with RK4 step {h:.3g} s "
-                           f"and {n_seg} segments; use a smaller timestep_s")
+                t_stop = t_end[min(b0 + nb, n_samples - 1)]
+                rpm_stop = float(profile.speed_rpm(t_stop))
+                err_msg = (f"simulation diverged at t = {t_stop:.6g} s ({rpm_stop:.0f} rpm): the lateral motion passed "
+                           f"{DIVERGED_LIMIT:g} m or MuJoCo flagged a bad state (RK4 step {h:.3g} s, {n_seg} segments)")
+                if recent_t:
+                    from rotormj.sim.stability import diagnose_growth
+
+                    tr, rr = np.concatenate(recent_t), np.concatenate(recent_r)
+                    keep = rr > 0
+                    err_msg += "; " + diagnose_growth(case, chains, tr[keep], rr[keep], rpm_stop,
+                                                      float(np.min(profile.rpm)), float(np.max(profile.rpm)))
+                else:
+                    err_msg += "; use a smaller timestep_s"
             tb = t_end[b0:b0 + nb]
             vb = sig.convert(sd_buf[:nb], target_rpm[b0:b0 + nb])
             if nb:
@@ -302,10 +361,12 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
             if status != "completed":
                 break
     except BaseException as e:
+        forces.__exit__(None, None, None)
         if rec is not None:
             rec.__exit__(type(e), e, e.__traceback__)
         raise
     wall = time.perf_counter() - wall0
+    forces.__exit__(None, None, None)
     if rec is not None:
         if err_msg:
             rec.write_error(float(d.time), err_msg)
