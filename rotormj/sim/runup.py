@@ -43,6 +43,7 @@ from rotormj.arrays import readonly as _ro
 DIVERGED_LIMIT = 0.05
 BLOCK_SAMPLES = 2000  # samples per recorder block / progress report
 RECENT_S = 0.5  # the growth rate of a diverging run is fitted over its last RECENT_S seconds
+FIRST_BLOCK_SAMPLES = 100
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
 
 
@@ -289,8 +290,10 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     forces.__enter__()
     wall0 = time.perf_counter()
     try:
-        for b0 in range(0, n_samples, BLOCK_SAMPLES):
-            b1 = min(n_samples, b0 + BLOCK_SAMPLES)
+        # A short first block: the recorder flushes it at once, so a run killed during its
+        # first seconds still leaves samples to recover.
+        bounds = [0, *range(min(FIRST_BLOCK_SAMPLES, n_samples), n_samples, BLOCK_SAMPLES), n_samples]
+        for b0, b1 in zip(bounds[:-1], bounds[1:]):
             nb = 0
             step = mujoco.mj_step
             warn = d.warning
