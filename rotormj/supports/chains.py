@@ -374,6 +374,42 @@ class FitResult:
     frf_modal: FRF | None = None
 
 
+#: Jacobian of the damper fit: "analytic" (one tridiagonal solve per step) or "2-point"
+#: (finite differences, N + 1 dense solves per step; the earlier path, kept for the benchmark).
+DAMPER_JACOBIAN = "analytic"
+
+
+def _chain_displacements(m, k, c, w) -> np.ndarray:
+    """Displacements ``x (nf, N)`` of the chain for a unit force on ``m_1``, all lines at once.
+
+    ``(K + j w C - w^2 M) x = e_1`` is tridiagonal: the Thomas algorithm, vectorised over the
+    lines, O(nf N) (a dense solve per line is O(nf N^3)). Chains are diagonally dominant
+    enough in practice; a zero pivot (an undamped line exactly on a resonance) gives inf.
+    """
+    n = m.size
+    jw = 1j * w[:, None]
+    kk = k[None] + jw * c[None]                         # complex spring i (m_i to m_(i+1) / ground)
+    diag = kk.copy()
+    diag[:, 1:] += kk[:, :-1]
+    diag = diag - (w[:, None] ** 2) * m[None]
+    off = -kk[:, :-1]                                   # Z[i, i+1] = Z[i+1, i]
+    nf = w.size
+    cp = np.zeros((nf, max(n - 1, 0)), complex)
+    dp = np.zeros((nf, n), complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        beta = diag[:, 0]
+        dp[:, 0] = 1.0 / beta
+        for i in range(1, n):
+            cp[:, i - 1] = off[:, i - 1] / beta
+            beta = diag[:, i] - off[:, i - 1] * cp[:, i - 1]
+            dp[:, i] = -off[:, i - 1] * dp[:, i - 1] / beta
+        x = np.empty((nf, n), complex)
+        x[:, -1] = dp[:, -1]
+        for i in range(n - 2, -1, -1):
+            x[:, i] = dp[:, i] - cp[:, i] * x[:, i + 1]
+    return x
+
+
 def _fit_dampers(chain: Chain, wn: np.ndarray, zeta: np.ndarray, freq_hz: np.ndarray,
                  target: np.ndarray) -> np.ndarray:
     """Dampers ``c_i >= 0`` whose chain FRF matches ``target`` (the identified modal model).
@@ -398,13 +434,31 @@ def _fit_dampers(chain: Chain, wn: np.ndarray, zeta: np.ndarray, freq_hz: np.nda
     wtf = 1.0 / np.abs(target)
     scale = np.maximum(np.max(c0), 1e-300)
 
+    w = 2 * np.pi * np.asarray(freq_hz, dtype=float)
+    m, k = np.asarray(chain.mass_kg), np.asarray(chain.stiffness_n_per_m)
+    memo: dict = {}
+
+    def state(q):
+        key = q.tobytes()
+        if key not in memo:
+            memo.clear()
+            memo[key] = _chain_displacements(m, k, np.maximum(q, 0) * scale, w)
+        return memo[key]
+
     def fun(q):
-        h = chain_receptance(chain.with_damping(np.maximum(q, 0) * scale), freq_hz)
-        e = (h - target) * wtf
+        e = (state(q)[:, 0] - target) * wtf
         return np.concatenate([e.real, e.imag])
 
-    sol = scipy.optimize.least_squares(fun, c0 / scale, bounds=(0, np.inf), method="trf",
-                                       x_scale=1.0, max_nfev=50 * chain.n_dof)
+    def jac(q):
+        # H = e1' Z^-1 e1 with Z symmetric: dH/dc_i = -j w (x_i - x_(i+1))^2, x = Z^-1 e1
+        x = state(q)
+        dx = x - np.concatenate([x[:, 1:], np.zeros((x.shape[0], 1))], axis=1)
+        J = (-1j * w[:, None] * dx**2 * scale) * wtf[:, None]
+        J = J * (q > 0)[None] if np.any(q < 0) else J
+        return np.concatenate([J.real, J.imag])
+
+    sol = scipy.optimize.least_squares(fun, c0 / scale, jac=jac if DAMPER_JACOBIAN == "analytic" else "2-point",
+                                       bounds=(0, np.inf), method="trf", x_scale=1.0, max_nfev=50 * chain.n_dof)
     c = sol.x * scale
     return c if np.sum(fun(sol.x) ** 2) <= np.sum(fun(c0 / scale) ** 2) else c0
 

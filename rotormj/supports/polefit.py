@@ -36,6 +36,16 @@ NOISE_FLOOR = 1e-9
 EXACT_FIT = 1e-4
 #: Largest damping ratio a fitted mode may take.
 ZETA_MAX = 0.5
+#: Nonlinear fit: "varpro" (poles only, residues projected out) or "full" (every parameter).
+FIT_METHOD = "varpro"
+#: Vector-fit orders of the stabilisation start: "triples" (two runs of three orders) or "all".
+STABILISATION = "triples"
+#: Lines the stabilisation vector fits use at most (every k-th line of longer data).
+VF_MAX_LINES = 1000
+#: Relative pole movement at which a vector-fit relocation has converged.
+VF_TOL = 1e-7
+#: Tolerances of the nonlinear fit (scipy least_squares ftol/xtol/gtol).
+LSQ_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -138,6 +148,76 @@ class _Problem:
         return x, A @ x - self.b, A
 
     def fit(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
+        """Nonlinear fit from the given poles: :meth:`fit_varpro` (default) or :meth:`fit_full`
+        (the earlier path, kept for the benchmark), per :data:`FIT_METHOD`."""
+        if FIT_METHOD == "full":
+            return self.fit_full(wn0, zeta0, wlo, whi, zeta_lo, max_iter)
+        return self.fit_varpro(wn0, zeta0, wlo, whi, zeta_lo, max_iter)
+
+    def _projected(self, wn, zeta):
+        """Linear solution at fixed poles and an orthonormal basis of the weighted columns.
+
+        Returns ``(x, r, U)``: residues and residual terms, residual ``A x - b`` and ``U``
+        (2 nf, rank) spanning ``A``'s columns (column-scaled SVD; directions below 1e-13 of
+        the largest singular value are dropped, as ``lstsq`` with ``rcond=None`` would).
+        """
+        B = self.basis(wn, zeta) * self.wt[:, None]
+        A = np.concatenate([B.real, B.imag], axis=0)
+        s = np.linalg.norm(A, axis=0)
+        s[s == 0] = 1.0
+        U, S, Vt = np.linalg.svd(A / s, full_matrices=False)
+        keep = S > S[0] * max(A.shape) * np.finfo(float).eps if S.size else S > 0
+        U, S, Vt = U[:, keep], S[keep], Vt[keep]
+        c = U.T @ self.b
+        x = (Vt.T @ (c / S)) / s
+        return x, A @ x - self.b, U
+
+    def fit_varpro(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
+        """Variable projection (Golub & Pereyra 1973): only the poles are iterated.
+
+        For given poles the residues and residual terms are the weighted linear least-squares
+        solution; ``least_squares`` (trust region, bounds on log w and zeta) minimises the
+        projected residual with Kaufman's (1975) Jacobian ``P_perp dA/dtheta x``. Two
+        unknowns per mode instead of three, and the linear part always optimal, so far fewer
+        iterations than :meth:`fit_full` (see ``benchmarks/bench_support_fit.py``).
+        """
+        n = wn0.size
+        zeta0 = np.clip(zeta0, 1e-6, ZETA_MAX)
+        zl = np.zeros(n) if zeta_lo is None else np.asarray(zeta_lo, dtype=float)
+        lo = np.concatenate([np.full(n, np.log(wlo)), zl])
+        hi = np.concatenate([np.full(n, np.log(whi)), np.full(n, ZETA_MAX)])
+        p0 = np.clip(np.concatenate([np.log(wn0), zeta0]), lo + 1e-12, hi - 1e-12)
+        memo: dict = {}
+
+        def solve(p):
+            k = p.tobytes()
+            if k not in memo:
+                memo.clear()
+                wn, z = np.exp(p[:n]), p[n:]
+                memo[k] = (wn, z) + self._projected(wn, z)
+            return memo[k]
+
+        def fun(p):
+            return solve(p)[3]
+
+        def jac(p):
+            wn, z, x, _, U = solve(p)
+            w = self.w[:, None]
+            D = wn[None] ** 2 - w**2 + 2j * z[None] * wn[None] * w
+            r = x[:n][None]
+            d_wn = -r * (2 * wn[None] + 2j * z[None] * w) / D**2 * wn[None]   # d/d(log w)
+            d_z = -r * (2j * wn[None] * w) / D**2
+            Jc = np.concatenate([d_wn, d_z], axis=1) * self.wt[:, None]
+            J = np.concatenate([Jc.real, Jc.imag], axis=0)
+            return J - U @ (U.T @ J)
+
+        sol = scipy.optimize.least_squares(fun, p0, jac=jac, bounds=(lo, hi), method="trf",
+                                           x_scale="jac", xtol=LSQ_TOL, ftol=LSQ_TOL, gtol=LSQ_TOL,
+                                           max_nfev=max_iter * (n + 1))
+        wn, z, x, r, _ = solve(sol.x)
+        return wn, z, x, float(r @ r)
+
+    def fit_full(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
         """Nonlinear fit of all parameters from the given poles, analytic Jacobian.
 
         Start: the linear (variable-projection) solution at the given poles. Unknowns are
@@ -171,7 +251,7 @@ class _Problem:
             return J
 
         sol = scipy.optimize.least_squares(fun, p0, jac=jac, bounds=(lo, hi), method="trf",
-                                           x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12,
+                                           x_scale="jac", xtol=LSQ_TOL, ftol=LSQ_TOL, gtol=LSQ_TOL,
                                            max_nfev=max_iter * (n + 1))
         wn, z, x = unpack(sol.x)
         r = fun(sol.x)
@@ -327,14 +407,32 @@ def _vector_fit(w, h, wt, npairs, residual_mass, n_iter=12):
         if not np.all(np.isfinite(z)):
             break
         z = np.where(z.real > 0, -np.conj(z), z)
-        poles = z[z.imag > 1e-12]
+        new = z[z.imag > 1e-12]
+        # Converged: the poles seed the nonlinear fit and the stability test (0.2 % in
+        # frequency), so 1e-7 relative movement is far below anything that matters.
+        done = new.size == poles.size and np.all(np.abs(np.sort_complex(new) - np.sort_complex(poles))
+                                                  <= VF_TOL * np.abs(np.sort_complex(poles)))
+        poles = new
+        if done:
+            break
     wn = np.abs(poles) * ws
     zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
     o = np.argsort(wn)
     return wn[o], zeta[o]
 
 
-def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05):
+def _order_triples(n_start: int, n_max: int) -> list[int]:
+    """Vector-fit orders to run: every order up to ``n_max`` (:data:`STABILISATION` "all", the
+    earlier path), or three consecutive orders at the top and three from the peak count
+    ("triples"): a physical pole is stable from the order that resolves it on, so these
+    find it without the orders in between."""
+    if STABILISATION == "all" or n_max <= 6:
+        return list(range(1, n_max + 1))
+    lo = max(1, min(n_start, n_max - 5))
+    return sorted({lo, lo + 1, lo + 2, n_max - 2, n_max - 1, n_max})
+
+
+def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05, n_start: int = 1):
     """Poles that persist over three successive vector-fit orders (a stabilisation diagram).
 
     A pole of order ``n`` is stable when orders ``n - 1`` and ``n - 2`` have one within
@@ -345,14 +443,20 @@ def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05):
     """
     history = []
     found: list[tuple[float, float]] = []
+    if w.size > VF_MAX_LINES:
+        # The poles only seed the full-data fit: every k-th line is plenty for the rational
+        # fit (its cost grows with lines x order^2), the nonlinear fit then uses all lines.
+        k = -(-w.size // VF_MAX_LINES)
+        w, h, wt = w[::k], h[::k], wt[::k]
 
     def near(a, za, b, zb):
         return abs(a - b) <= df_tol * a and abs(za - zb) <= max(dz_tol * za, 0.002)
 
-    for n in range(1, n_max + 1):
+    orders = _order_triples(n_start, n_max)
+    for k, n in enumerate(orders):
         wn, z = _vector_fit(w, h, wt, n, residual_mass)
         history.append((wn, z))
-        if len(history) < 3:
+        if len(history) < 3 or orders[k - 2] != n - 2:
             continue
         for a, za in zip(wn, z):
             if not (0 < za < ZETA_MAX):
@@ -490,7 +594,7 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
         # too and the lower BIC wins.
         whi_vf = 2.0 * w[-1]
         n_max = int(min(max_modes, 2 * max(wn.size, 1) + 8))
-        wv, zv = _stable_poles(w, hh, prob.wt, residual_mass, n_max)
+        wv, zv = _stable_poles(w, hh, prob.wt, residual_mass, n_max, n_start=max(wn.size, 1))
         ok = (wv > wlo) & (wv < whi_vf)
         if np.any(ok):
             vf_result, vf_sse = prune(*fit(wv[ok], zv[ok], max_iter=20, whi_=whi_vf), whi_=whi_vf)
