@@ -108,6 +108,23 @@ def _frf_options(f):
     return f
 
 
+def refit_option(f):
+    """``--refit``: fit the support again instead of using the stored fit (rotormj.supports.cache)."""
+    import functools
+
+    @functools.wraps(f)
+    def wrapper(*args, refit=False, **kw):
+        if refit:
+            from rotormj.supports.cache import set_refit
+
+            set_refit(True)
+        return f(*args, **kw)
+
+    return click.option("--refit", is_flag=True,
+                        help="Fit the support's chains again (ignore and replace the stored fit of this case's "
+                             "support data).")(wrapper)
+
+
 def _data_options(f):
     """How measured support files are read: node map and unmeasured pairs (rotormj.frf.assemble)."""
     for opt in reversed((
@@ -144,6 +161,7 @@ def cli():
 # --------------------------------------------------------------------------- modal
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--speed-rpm", multiple=True, type=float, help="Spin speeds, rpm (several after one flag: --speed-rpm 0 1800 3600).")
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
 @model_option
@@ -177,6 +195,7 @@ def modal(case, speed_rpm, modes, model, as_json):
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
@@ -200,6 +219,7 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
 # --------------------------------------------------------------------------- frf
 @cli.command()
 @case_argument
+@refit_option
 @_frf_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
@@ -225,6 +245,7 @@ def _report_frf(res, as_json):
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
@@ -250,6 +271,7 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 # --------------------------------------------------------------------------- fit-support
 @cli.command("fit-support")
 @case_argument
+@refit_option
 @click.option("--frf", "frf_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
               help="Support FRF file(s) (CSV, UFF58, npz; repeat for one file per driving point): one chain per "
                    "y/z driving point they hold; default: the case's [support].")
@@ -307,6 +329,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
 @click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
@@ -337,6 +360,7 @@ def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
 # --------------------------------------------------------------------------- mjcf / run-up
 @cli.command("mjcf")
 @case_argument
+@refit_option
 @click.option("--segments", type=click.IntRange(2), help="Shaft segments (default: automatic).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="MJCF file (default mjcf/<case>.xml).")
 @click.option("--gravity/--no-gravity", default=None, help="Override [simulation] gravity.")
@@ -353,6 +377,7 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
 
 @cli.command("run-up")
 @case_argument
+@refit_option
 @click.option("--from-rpm", type=click.FloatRange(min=0))
 @click.option("--to-rpm", type=click.FloatRange(min=0))
 @click.option("--rate-rpm-per-s", type=click.FloatRange(min=0, min_open=True))

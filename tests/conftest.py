@@ -7,6 +7,12 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
+import tempfile
+
+# Stored support fits (rotormj.supports.cache) go to a fresh directory per test session, never
+# to the user's cache or beside the repository's files.
+os.environ["ROTORMJ_CACHE_DIR"] = tempfile.mkdtemp(prefix="rotormj-test-cache-")
+
 import numpy as np
 import pytest
 

@@ -268,10 +268,32 @@ def support_chains(case: Case, **kw) -> dict[str, Chain]:
 
 
 def fit_case_support(case: Case, n_dof: int | None = None, combine: str | None = None,
-                     drop_unrealizable: bool | None = None) -> SupportFit:
+                     drop_unrealizable: bool | None = None, *, use_cache: bool = True) -> SupportFit:
     """Chains of the case's support: exact from its modes when it has a structural model,
     else fitted to its FRF over :data:`FIT_BAND_HZ`.  ``drop_unrealizable`` defaults to the
-    case's ``[support] drop_unrealizable``."""
+    case's ``[support] drop_unrealizable``.
+
+    Fits are cached (:mod:`rotormj.supports.cache`), keyed by the support files' content and
+    the fit options: a stored fit comes back without its plot data (``SupportFit.data`` and
+    ``entries`` empty); ``use_cache=False`` fits (and stores) afresh.
+    """
+    from rotormj.supports import cache
+
+    spec = case.support
+    if spec is None:
+        raise CaseError("support", "the case has no [support]")
+    opts = {"n_dof": n_dof if n_dof is not None else spec.n_dof, "combine": combine or spec.combine,
+            "drop_unrealizable": spec.drop_unrealizable if drop_unrealizable is None else bool(drop_unrealizable)}
+    if use_cache:
+        hit = cache.load(case, **opts)
+        if hit is not None:
+            return hit
+    fit = _fit_case_support(case, n_dof, combine, drop_unrealizable)
+    cache.store(case, fit, **opts)
+    return fit
+
+
+def _fit_case_support(case: Case, n_dof, combine, drop_unrealizable) -> SupportFit:
     spec = case.support
     if drop_unrealizable is None:
         drop_unrealizable = spec.drop_unrealizable
