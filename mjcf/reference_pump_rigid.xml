@@ -10,64 +10,94 @@
     <site name="ib.lever.z" size="0.01 0 0" pos="0.25 0 -1"/>
     <site name="ob.lever.y" size="0.01 0 0" pos="1.45 -1 0"/>
     <site name="ob.lever.z" size="0.01 0 0" pos="1.45 0 -1"/>
-    <body name="seg0" pos="0.07625 0 0">
-      <inertial pos="0.0014916019052394064 0 0" mass="6.156253183002107" diaginertia="0.005057823438746163 0.014836425598367 0.014836425598367"/>
+    <body name="seg0" pos="0.0475 0 0">
+      <inertial pos="0 0 0" mass="3.7533235750967977" diaginertia="0.003002658860077438 0.004324141535476103 0.004324141535476103"/>
       <joint name="root_y" type="slide" axis="0 1 0"/>
       <joint name="root_z" type="slide"/>
       <joint name="root_ry" axis="0 1 0"/>
       <joint name="root_rz"/>
       <joint name="spin" axis="1 0 0"/>
-      <geom name="seg0.geom" size="0.04 0.07625" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-      <body name="seg1" pos="0.07625 0 0">
-        <inertial pos="0.10213685665674185 0 0" mass="10.88494702925893" diaginertia="0.012397166422075931 0.04048279214171879 0.04048279214171879"/>
-        <joint name="seg1_ry" stiffness="2997660.861117382" axis="0 1 0"/>
-        <joint name="seg1_rz" stiffness="2997660.861117382"/>
-        <geom name="seg1.geom" size="0.0475 0.09750000000000002" pos="0.09750000000000002 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-        <site name="ib" size="0.005 0 0" pos="0.0975 0 0"/>
-        <body name="seg2" pos="0.19500000000000003 0 0">
-          <inertial pos="0.2184696696988786 0 0" mass="29.683397558077935" diaginertia="0.045148322539577526 0.42073893436469434 0.42073893436469434"/>
-          <joint name="seg2_ry" stiffness="3071639.8455420923" axis="0 1 0"/>
-          <joint name="seg2_rz" stiffness="3071639.8455420923"/>
-          <geom name="seg2.geom" size="0.05862 0.20249999999999996" pos="0.20249999999999996 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-          <body name="seg3" pos="0.4049999999999999 0 0">
-            <inertial pos="0.09750000000000003 0 0" mass="16.54621481294163" diaginertia="0.02842891538252825 0.06664527587977295 0.06664527587977295"/>
-            <joint name="seg3_ry" stiffness="5935442.632223551" axis="0 1 0"/>
-            <joint name="seg3_rz" stiffness="5935442.632223551"/>
-            <geom name="seg3.geom" size="0.05862 0.09750000000000003" pos="0.09750000000000003 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-            <site name="impeller" size="0.005 0 0" pos="0.09750000000000003 0 0"/>
-            <site name="impeller_unbalance" size="0.005 0 0" pos="0.09750000000000003 0 0"/>
-            <body name="seg4" pos="0.19500000000000006 0 0">
-              <inertial pos="0.10125000000000006 0 0" mass="17.18260769036245" diaginertia="0.02952233520493316 0.07347735981937695 0.07347735981937695"/>
-              <joint name="seg4_ry" stiffness="8959158.69014875" axis="0 1 0"/>
-              <joint name="seg4_rz" stiffness="8959158.69014875"/>
-              <geom name="seg4.geom" size="0.05862 0.10124999999999995" pos="0.10124999999999995 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-              <body name="seg5" pos="0.2024999999999999 0 0">
-                <inertial pos="0.10125000000000006 0 0" mass="12.500789867715495" diaginertia="0.015625987334644372 0.05053053654340628 0.05053053654340628"/>
-                <joint name="seg5_ry" stiffness="6086746.0638796715" axis="0 1 0"/>
-                <joint name="seg5_rz" stiffness="6086746.0638796715"/>
-                <geom name="seg5.geom" size="0.05 0.10125000000000006" pos="0.10125000000000006 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-                <body name="seg6" pos="0.20250000000000012 0 0">
-                  <inertial pos="0.090493041038618 0 0" mass="10.52034065811722" diaginertia="0.011698717342357598 0.03823085703611202 0.03823085703611202"/>
-                  <joint name="seg6_ry" stiffness="4584434.437759411" axis="0 1 0"/>
-                  <joint name="seg6_rz" stiffness="4584434.437759411"/>
-                  <geom name="seg6.geom" size="0.0475 0.09749999999999992" pos="0.09749999999999992 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-                  <site name="ob" size="0.005 0 0" pos="0.09749999999999992 0 0"/>
-                  <body name="seg7" pos="0.19499999999999984 0 0">
-                    <inertial pos="0.006250000000000089 0 0" mass="0.557519795026208" diaginertia="0.0005035100648830441 0.0002590144047725927 0.0002590144047725927"/>
-                    <joint name="seg7_ry" stiffness="5291431.278673856" axis="0 1 0"/>
-                    <joint name="seg7_rz" stiffness="5291431.278673856"/>
-                    <geom name="seg7.geom" size="0.0425 0.006250000000000089" pos="0.006250000000000089 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+      <geom name="seg0.geom" size="0.04 0.0475" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+      <body name="seg1" pos="0.0475 0 0">
+        <inertial pos="0.05025974025974028 0 0" mass="4.278048088062633" diaginertia="0.003953722039828014 0.0051420501912248775 0.0051420501912248775"/>
+        <joint name="seg1_ry" axis="0 1 0"/>
+        <joint name="seg1_rz"/>
+        <geom name="seg1.geom" size="0.045 0.0475" pos="0.0475 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+        <body name="seg2" pos="0.095 0 0">
+          <inertial pos="0.06236514522821579 0 0" mass="6.694867462487626" diaginertia="0.007604907602649164 0.011807178117115777 0.011807178117115777"/>
+          <joint name="seg2_ry" axis="0 1 0"/>
+          <joint name="seg2_rz"/>
+          <geom name="seg2.geom" size="0.0475 0.06" pos="0.06 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+          <site name="ib" size="0.005 0 0" pos="0.06 0 0"/>
+          <body name="seg3" pos="0.12 0 0">
+            <inertial pos="0.06 0 0" mass="7.407875477164733" diaginertia="0.00925984434645592 0.013519372745825639 0.013519372745825639"/>
+            <joint name="seg3_ry" axis="0 1 0"/>
+            <joint name="seg3_rz"/>
+            <geom name="seg3.geom" size="0.05 0.06" pos="0.06 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+            <body name="seg4" pos="0.12 0 0">
+              <inertial pos="0.06 0 0" mass="7.40787547716473" diaginertia="0.009259844346455914 0.013519372745825625 0.013519372745825625"/>
+              <joint name="seg4_ry" axis="0 1 0"/>
+              <joint name="seg4_rz"/>
+              <geom name="seg4.geom" size="0.05 0.05999999999999997" pos="0.05999999999999997 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+              <body name="seg5" pos="0.11999999999999994 0 0">
+                <inertial pos="0.06000000000000005 0 0" mass="10.182286038733299" diaginertia="0.017494717158478904 0.02096610182571939 0.02096610182571939"/>
+                <joint name="seg5_ry" axis="0 1 0"/>
+                <joint name="seg5_rz"/>
+                <geom name="seg5.geom" size="0.05862 0.06" pos="0.06 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+                <body name="seg6" pos="0.12 0 0">
+                  <inertial pos="0.06000000000000005 0 0" mass="10.182286038733308" diaginertia="0.017494717158478917 0.020966101825719424 0.020966101825719424"/>
+                  <joint name="seg6_ry" axis="0 1 0"/>
+                  <joint name="seg6_rz"/>
+                  <geom name="seg6.geom" size="0.05862 0.06" pos="0.06 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+                  <body name="seg7" pos="0.12 0 0">
+                    <inertial pos="0.05999999999999994 0 0" mass="10.182286038733317" diaginertia="0.01749471715847893 0.020966101825719466 0.020966101825719466"/>
+                    <joint name="seg7_ry" axis="0 1 0"/>
+                    <joint name="seg7_rz"/>
+                    <geom name="seg7.geom" size="0.05862 0.06000000000000005" pos="0.06000000000000005 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+                    <site name="impeller" size="0.005 0 0" pos="0.06000000000000005 0 0"/>
+                    <site name="impeller_unbalance" size="0.005 0 0" pos="0.06000000000000005 0 0"/>
+                    <body name="seg8" pos="0.1200000000000001 0 0">
+                      <inertial pos="0.07999999999999996 0 0" mass="13.576381384977747" diaginertia="0.023326289544638563 0.040626091726938485 0.040626091726938485"/>
+                      <joint name="seg8_ry" axis="0 1 0"/>
+                      <joint name="seg8_rz"/>
+                      <geom name="seg8.geom" size="0.05862 0.08000000000000002" pos="0.08000000000000002 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+                      <body name="seg9" pos="0.16000000000000003 0 0">
+                        <inertial pos="0.07369099468686269 0 0" mass="11.726774343932018" diaginertia="0.017836374336623207 0.033468538542733 0.033468538542733"/>
+                        <joint name="seg9_ry" axis="0 1 0"/>
+                        <joint name="seg9_rz"/>
+                        <geom name="seg9.geom" size="0.05862 0.07999999999999996" pos="0.07999999999999996 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+                        <body name="seg10" pos="0.15999999999999992 0 0">
+                          <inertial pos="0.08000000000000007 0 0" mass="9.877167302886306" diaginertia="0.012346459128607885 0.027244519810461373 0.027244519810461373"/>
+                          <joint name="seg10_ry" axis="0 1 0"/>
+                          <joint name="seg10_rz"/>
+                          <geom name="seg10.geom" size="0.05 0.07999999999999996" pos="0.07999999999999996 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+                          <body name="seg11" pos="0.15999999999999992 0 0">
+                            <inertial pos="0.05645995747696664 0 0" mass="6.5328201864246545" diaginertia="0.007294485789441028 0.011267249773634323 0.011267249773634323"/>
+                            <joint name="seg11_ry" axis="0 1 0"/>
+                            <joint name="seg11_rz"/>
+                            <geom name="seg11.geom" size="0.0475 0.06000000000000005" pos="0.06000000000000005 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+                            <site name="ob" size="0.005 0 0" pos="0.06000000000000005 0 0"/>
+                            <body name="seg12" pos="0.1200000000000001 0 0">
+                              <inertial pos="0.025000000000000133 0 0" mass="2.230079180104802" diaginertia="0.0020140402595321496 0.001471619958954576 0.001471619958954576"/>
+                              <joint name="seg12_ry" axis="0 1 0"/>
+                              <joint name="seg12_rz"/>
+                              <geom name="seg12.geom" size="0.0425 0.025000000000000022" pos="0.025000000000000022 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+                            </body>
+                          </body>
+                        </body>
+                      </body>
+                    </body>
+                    <body name="impeller.disk" pos="0.06000000000000005 0 0">
+                      <inertial pos="0 0 0" mass="53.8461" diaginertia="0.9679906474953618 0.7499953237476809 0.7499953237476809"/>
+                      <geom name="impeller.geom" size="0.18952141659173713 0.02" quat="0.7071067811865476 0 0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.2 0.4 0.8 1"/>
+                    </body>
+                    <body name="impeller_unbalance.mass" pos="0.06000000000000005 0.013172541743970317 0">
+                      <inertial pos="0 0 0" mass="0.053899999999999997" diaginertia="5.39e-10 5.39e-10 5.39e-10"/>
+                      <site name="impeller_unbalance.mass"/>
+                    </body>
                   </body>
                 </body>
               </body>
-            </body>
-            <body name="impeller.disk" pos="0.09750000000000003 0 0">
-              <inertial pos="0 0 0" mass="53.8461" diaginertia="0.9679906474953618 0.7499953237476809 0.7499953237476809"/>
-              <geom name="impeller.geom" size="0.18952141659173713 0.02" quat="0.7071067811865476 0 0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.2 0.4 0.8 1"/>
-            </body>
-            <body name="impeller_unbalance.mass" pos="0.09750000000000003 0.013172541743970317 0">
-              <inertial pos="0 0 0" mass="0.053899999999999997" diaginertia="5.39e-10 5.39e-10 5.39e-10"/>
-              <site name="impeller_unbalance.mass"/>
             </body>
           </body>
         </body>
@@ -76,6 +106,210 @@
   </worldbody>
 
   <tendon>
+    <fixed name="bend1.ry" stiffness="1798434.5884008848" springlength="0">
+      <joint joint="seg1_ry" coef="1"/>
+      <joint joint="seg2_ry" coef="0.46851140151768866"/>
+      <joint joint="seg3_ry" coef="0.06050478793130056"/>
+      <joint joint="seg4_ry" coef="0.0232208678616296"/>
+      <joint joint="seg5_ry" coef="-0.004430141269036446"/>
+      <joint joint="seg6_ry" coef="0.00074253650176372"/>
+      <joint joint="seg7_ry" coef="-6.660169087922932e-05"/>
+      <joint joint="seg8_ry" coef="5.801307152465619e-06"/>
+      <joint joint="seg9_ry" coef="-8.18404679405842e-07"/>
+      <joint joint="seg10_ry" coef="1.2002008925183165e-07"/>
+      <joint joint="seg11_ry" coef="-3.5444071003611096e-08"/>
+      <joint joint="seg12_ry" coef="7.695025489338693e-09"/>
+    </fixed>
+    <fixed name="bend2.ry" stiffness="4833712.632247942" springlength="0">
+      <joint joint="seg2_ry" coef="1"/>
+      <joint joint="seg3_ry" coef="-0.033054982158032806"/>
+      <joint joint="seg4_ry" coef="0.02785669014020779"/>
+      <joint joint="seg5_ry" coef="0.011735130428129356"/>
+      <joint joint="seg6_ry" coef="-0.001966926598198391"/>
+      <joint joint="seg7_ry" coef="0.00017642316164145775"/>
+      <joint joint="seg8_ry" coef="-1.5367251731597925e-05"/>
+      <joint joint="seg9_ry" coef="2.1678960269156005e-06"/>
+      <joint joint="seg10_ry" coef="-3.179247152252344e-07"/>
+      <joint joint="seg11_ry" coef="9.388883353187536e-08"/>
+      <joint joint="seg12_ry" coef="-2.0383577471065654e-08"/>
+    </fixed>
+    <fixed name="bend3.ry" stiffness="7101213.596500877" springlength="0">
+      <joint joint="seg3_ry" coef="1"/>
+      <joint joint="seg4_ry" coef="-0.010306219238310783"/>
+      <joint joint="seg5_ry" coef="0.027930938836329328"/>
+      <joint joint="seg6_ry" coef="0.008206419328489355"/>
+      <joint joint="seg7_ry" coef="-0.000736073448299381"/>
+      <joint joint="seg8_ry" coef="6.411531154820797e-05"/>
+      <joint joint="seg9_ry" coef="-9.044904814308193e-06"/>
+      <joint joint="seg10_ry" coef="1.326446818309629e-06"/>
+      <joint joint="seg11_ry" coef="-3.9172338150850866e-07"/>
+      <joint joint="seg12_ry" coef="8.504444664866001e-08"/>
+    </fixed>
+    <fixed name="bend4.ry" stiffness="7684826.573081934" springlength="0">
+      <joint joint="seg4_ry" coef="1"/>
+      <joint joint="seg5_ry" coef="-0.012583719344031451"/>
+      <joint joint="seg6_ry" coef="0.041056466343192946"/>
+      <joint joint="seg7_ry" coef="0.00419252547861203"/>
+      <joint joint="seg8_ry" coef="-0.0003651878462075429"/>
+      <joint joint="seg9_ry" coef="5.151794834227497e-05"/>
+      <joint joint="seg10_ry" coef="-7.55517278151447e-06"/>
+      <joint joint="seg11_ry" coef="2.2311771486077453e-06"/>
+      <joint joint="seg12_ry" coef="-4.843959664796244e-07"/>
+    </fixed>
+    <fixed name="bend5.ry" stiffness="9770944.016321622" springlength="0">
+      <joint joint="seg5_ry" coef="1"/>
+      <joint joint="seg6_ry" coef="-0.0024475306467024497"/>
+      <joint joint="seg7_ry" coef="0.05093377931846306"/>
+      <joint joint="seg8_ry" coef="0.0024419606374075126"/>
+      <joint joint="seg9_ry" coef="-0.00034449339779049474"/>
+      <joint joint="seg10_ry" coef="5.052039582605884e-05"/>
+      <joint joint="seg11_ry" coef="-1.4919573114398762e-05"/>
+      <joint joint="seg12_ry" coef="3.2390888561772186e-06"/>
+    </fixed>
+    <fixed name="bend6.ry" stiffness="13126750.11710939" springlength="0">
+      <joint joint="seg6_ry" coef="1"/>
+      <joint joint="seg7_ry" coef="0.0035872744932593085"/>
+      <joint joint="seg8_ry" coef="0.040493873932488815"/>
+      <joint joint="seg9_ry" coef="0.0035149447236399365"/>
+      <joint joint="seg10_ry" coef="-0.0005154711233479153"/>
+      <joint joint="seg11_ry" coef="0.00015222780794570898"/>
+      <joint joint="seg12_ry" coef="-3.3049162501932776e-05"/>
+    </fixed>
+    <fixed name="bend7.ry" stiffness="13258711.057075301" springlength="0">
+      <joint joint="seg7_ry" coef="1"/>
+      <joint joint="seg8_ry" coef="0.014946724611485426"/>
+      <joint joint="seg9_ry" coef="0.021892214237441383"/>
+      <joint joint="seg10_ry" coef="0.005673064752620408"/>
+      <joint joint="seg11_ry" coef="-0.0016753571102422122"/>
+      <joint joint="seg12_ry" coef="0.00036372559082576035"/>
+    </fixed>
+    <fixed name="bend8.ry" stiffness="12158188.003357382" springlength="0">
+      <joint joint="seg8_ry" coef="1"/>
+      <joint joint="seg9_ry" coef="-0.02047897991378214"/>
+      <joint joint="seg10_ry" coef="0.011477059112769621"/>
+      <joint joint="seg11_ry" coef="0.00975074663864683"/>
+      <joint joint="seg12_ry" coef="-0.0021169194677673055"/>
+    </fixed>
+    <fixed name="bend9.ry" stiffness="10684692.80234948" springlength="0">
+      <joint joint="seg9_ry" coef="1"/>
+      <joint joint="seg10_ry" coef="-0.02690405634967255"/>
+      <joint joint="seg11_ry" coef="0.0017443383503936228"/>
+      <joint joint="seg12_ry" coef="0.010354681890444606"/>
+    </fixed>
+    <fixed name="bend10.ry" stiffness="6465888.997980528" springlength="0">
+      <joint joint="seg10_ry" coef="1"/>
+      <joint joint="seg11_ry" coef="-0.055688576682395935"/>
+      <joint joint="seg12_ry" coef="0.021349797933352732"/>
+    </fixed>
+    <fixed name="bend11.ry" stiffness="6141573.834949521" springlength="0">
+      <joint joint="seg11_ry" coef="1"/>
+      <joint joint="seg12_ry" coef="0.08321417002318843"/>
+    </fixed>
+    <fixed name="bend12.ry" stiffness="1224526.8414986765" springlength="0">
+      <joint joint="seg12_ry" coef="1"/>
+    </fixed>
+    <fixed name="bend1.rz" stiffness="1798434.5884008848" springlength="0">
+      <joint joint="seg1_rz" coef="1"/>
+      <joint joint="seg2_rz" coef="0.46851140151768866"/>
+      <joint joint="seg3_rz" coef="0.06050478793130056"/>
+      <joint joint="seg4_rz" coef="0.0232208678616296"/>
+      <joint joint="seg5_rz" coef="-0.004430141269036446"/>
+      <joint joint="seg6_rz" coef="0.00074253650176372"/>
+      <joint joint="seg7_rz" coef="-6.660169087922932e-05"/>
+      <joint joint="seg8_rz" coef="5.801307152465619e-06"/>
+      <joint joint="seg9_rz" coef="-8.18404679405842e-07"/>
+      <joint joint="seg10_rz" coef="1.2002008925183165e-07"/>
+      <joint joint="seg11_rz" coef="-3.5444071003611096e-08"/>
+      <joint joint="seg12_rz" coef="7.695025489338693e-09"/>
+    </fixed>
+    <fixed name="bend2.rz" stiffness="4833712.632247942" springlength="0">
+      <joint joint="seg2_rz" coef="1"/>
+      <joint joint="seg3_rz" coef="-0.033054982158032806"/>
+      <joint joint="seg4_rz" coef="0.02785669014020779"/>
+      <joint joint="seg5_rz" coef="0.011735130428129356"/>
+      <joint joint="seg6_rz" coef="-0.001966926598198391"/>
+      <joint joint="seg7_rz" coef="0.00017642316164145775"/>
+      <joint joint="seg8_rz" coef="-1.5367251731597925e-05"/>
+      <joint joint="seg9_rz" coef="2.1678960269156005e-06"/>
+      <joint joint="seg10_rz" coef="-3.179247152252344e-07"/>
+      <joint joint="seg11_rz" coef="9.388883353187536e-08"/>
+      <joint joint="seg12_rz" coef="-2.0383577471065654e-08"/>
+    </fixed>
+    <fixed name="bend3.rz" stiffness="7101213.596500877" springlength="0">
+      <joint joint="seg3_rz" coef="1"/>
+      <joint joint="seg4_rz" coef="-0.010306219238310783"/>
+      <joint joint="seg5_rz" coef="0.027930938836329328"/>
+      <joint joint="seg6_rz" coef="0.008206419328489355"/>
+      <joint joint="seg7_rz" coef="-0.000736073448299381"/>
+      <joint joint="seg8_rz" coef="6.411531154820797e-05"/>
+      <joint joint="seg9_rz" coef="-9.044904814308193e-06"/>
+      <joint joint="seg10_rz" coef="1.326446818309629e-06"/>
+      <joint joint="seg11_rz" coef="-3.9172338150850866e-07"/>
+      <joint joint="seg12_rz" coef="8.504444664866001e-08"/>
+    </fixed>
+    <fixed name="bend4.rz" stiffness="7684826.573081934" springlength="0">
+      <joint joint="seg4_rz" coef="1"/>
+      <joint joint="seg5_rz" coef="-0.012583719344031451"/>
+      <joint joint="seg6_rz" coef="0.041056466343192946"/>
+      <joint joint="seg7_rz" coef="0.00419252547861203"/>
+      <joint joint="seg8_rz" coef="-0.0003651878462075429"/>
+      <joint joint="seg9_rz" coef="5.151794834227497e-05"/>
+      <joint joint="seg10_rz" coef="-7.55517278151447e-06"/>
+      <joint joint="seg11_rz" coef="2.2311771486077453e-06"/>
+      <joint joint="seg12_rz" coef="-4.843959664796244e-07"/>
+    </fixed>
+    <fixed name="bend5.rz" stiffness="9770944.016321622" springlength="0">
+      <joint joint="seg5_rz" coef="1"/>
+      <joint joint="seg6_rz" coef="-0.0024475306467024497"/>
+      <joint joint="seg7_rz" coef="0.05093377931846306"/>
+      <joint joint="seg8_rz" coef="0.0024419606374075126"/>
+      <joint joint="seg9_rz" coef="-0.00034449339779049474"/>
+      <joint joint="seg10_rz" coef="5.052039582605884e-05"/>
+      <joint joint="seg11_rz" coef="-1.4919573114398762e-05"/>
+      <joint joint="seg12_rz" coef="3.2390888561772186e-06"/>
+    </fixed>
+    <fixed name="bend6.rz" stiffness="13126750.11710939" springlength="0">
+      <joint joint="seg6_rz" coef="1"/>
+      <joint joint="seg7_rz" coef="0.0035872744932593085"/>
+      <joint joint="seg8_rz" coef="0.040493873932488815"/>
+      <joint joint="seg9_rz" coef="0.0035149447236399365"/>
+      <joint joint="seg10_rz" coef="-0.0005154711233479153"/>
+      <joint joint="seg11_rz" coef="0.00015222780794570898"/>
+      <joint joint="seg12_rz" coef="-3.3049162501932776e-05"/>
+    </fixed>
+    <fixed name="bend7.rz" stiffness="13258711.057075301" springlength="0">
+      <joint joint="seg7_rz" coef="1"/>
+      <joint joint="seg8_rz" coef="0.014946724611485426"/>
+      <joint joint="seg9_rz" coef="0.021892214237441383"/>
+      <joint joint="seg10_rz" coef="0.005673064752620408"/>
+      <joint joint="seg11_rz" coef="-0.0016753571102422122"/>
+      <joint joint="seg12_rz" coef="0.00036372559082576035"/>
+    </fixed>
+    <fixed name="bend8.rz" stiffness="12158188.003357382" springlength="0">
+      <joint joint="seg8_rz" coef="1"/>
+      <joint joint="seg9_rz" coef="-0.02047897991378214"/>
+      <joint joint="seg10_rz" coef="0.011477059112769621"/>
+      <joint joint="seg11_rz" coef="0.00975074663864683"/>
+      <joint joint="seg12_rz" coef="-0.0021169194677673055"/>
+    </fixed>
+    <fixed name="bend9.rz" stiffness="10684692.80234948" springlength="0">
+      <joint joint="seg9_rz" coef="1"/>
+      <joint joint="seg10_rz" coef="-0.02690405634967255"/>
+      <joint joint="seg11_rz" coef="0.0017443383503936228"/>
+      <joint joint="seg12_rz" coef="0.010354681890444606"/>
+    </fixed>
+    <fixed name="bend10.rz" stiffness="6465888.997980528" springlength="0">
+      <joint joint="seg10_rz" coef="1"/>
+      <joint joint="seg11_rz" coef="-0.055688576682395935"/>
+      <joint joint="seg12_rz" coef="0.021349797933352732"/>
+    </fixed>
+    <fixed name="bend11.rz" stiffness="6141573.834949521" springlength="0">
+      <joint joint="seg11_rz" coef="1"/>
+      <joint joint="seg12_rz" coef="0.08321417002318843"/>
+    </fixed>
+    <fixed name="bend12.rz" stiffness="1224526.8414986765" springlength="0">
+      <joint joint="seg12_rz" coef="1"/>
+    </fixed>
     <spatial name="ib.y" stiffness="276000000" springlength="1">
       <site site="ib"/>
       <site site="ib.lever.y"/>
@@ -95,7 +329,7 @@
   </tendon>
 
   <actuator>
-    <general name="spin_servo" joint="spin" ctrllimited="false" forcelimited="false" biastype="affine" gainprm="2232.765555459492" biasprm="0 0 -2232.765555459492"/>
+    <general name="spin_servo" joint="spin" ctrllimited="false" forcelimited="false" biastype="affine" gainprm="2232.7655554594917" biasprm="0 0 -2232.7655554594917"/>
   </actuator>
 
   <sensor>

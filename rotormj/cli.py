@@ -465,11 +465,14 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
 
     c = _load(case)
     path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
-    write_mjcf(c, path, segments=segments, gravity=gravity)
+    from rotormj.sim.segments import resolve_segments
+
+    write_mjcf(c, path, segments=resolve_segments(c, segments), gravity=gravity)
     import mujoco
 
     m = mujoco.MjModel.from_xml_path(str(path))
     doc = {"case": c.name, "mjcf": str(path), "nbody": m.nbody, "njnt": m.njnt, "nq": m.nq, "ntendon": m.ntendon,
+           "shear": bool(c.simulation.shear),
            "segments": sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg"))}
     if as_json:
         _emit(doc)

@@ -310,13 +310,16 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
                           _num(t, "dwell_s", "runup", default=0.0, nonneg=True))
     sim = SimulationSpec()
     if "simulation" in data:
-        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity"))
-        grav = t.get("gravity", False)
-        if not isinstance(grav, bool):
-            raise CaseError("simulation.gravity", f"expected true or false, got {grav!r}")
+        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity", "shear"))
+        flags = {}
+        for key, default in (("gravity", False), ("shear", True)):
+            flags[key] = t.get(key, default)
+            if not isinstance(flags[key], bool):
+                raise CaseError(f"simulation.{key}", f"expected true or false, got {flags[key]!r}")
         sim = SimulationSpec(_int(t, "segments", "simulation", minimum=2),
                              _num(t, "timestep_s", "simulation", positive=True),
-                             _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True), grav)
+                             _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
+                             flags["gravity"], flags["shear"])
 
     return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,

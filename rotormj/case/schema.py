@@ -176,6 +176,7 @@ class SimulationSpec:
     timestep_s: float | None = None
     record_rate_hz: float = 10000.0
     gravity: bool = False
+    shear: bool = True  # shear compliance (kappa G A) in the MuJoCo shaft; False: the no-shear hinge chain
 
 
 @dataclass(frozen=True)

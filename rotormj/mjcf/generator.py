@@ -63,13 +63,10 @@ import numpy as np
 from rotormj.case.schema import Case
 from rotormj.errors import CaseError, RotormjError
 
-# Default segment count (when neither the caller nor [simulation] segments gives one): the
-# smallest N for which every mode below 1.5x the case's top speed (max of [runup] stop_rpm and
-# the rated speed), at rest and at that speed, is within 0.5 % of the FE model without shear
-# (rotormj.sim.linearize.choose_segments).  For the reference pump (top speed 6000 rpm, modes
-# below 150 Hz) this is N = 8 both on grounded bearings (worst 0.38 %) and on the Table 4
-# chains (worst 0.36 %); N = 13 gives 0.1 %.  DEFAULT_SEGMENTS is the fallback if the search
-# fails.
+# Fallback segment count of the generator alone (when neither the caller nor [simulation]
+# segments gives one).  The automatic choice against the FE model is made one layer up, by
+# rotormj.sim.segments.default_segments (run-ups, `rotormj mjcf`, the checked-in models): the
+# generator does not import the simulator.
 DEFAULT_SEGMENTS = 16
 LEVER_M = 1.0             # bearing tendon lever length (m)
 UNBALANCE_MASS_FRACTION = 1e-3
@@ -116,6 +113,65 @@ def segment_inertia(case: Case, a: float, b: float):
 def flexibility_integral(case: Case, a: float, b: float) -> float:
     """integral of dx / EI(x) from a to b (1 / (N m^2) m)."""
     return sum((x1 - x0) / (s.material.youngs_modulus_pa * s.second_moment_m4) for s, x0, x1 in _pieces(case, a, b))
+
+
+def shear_flexibility_integral(case: Case, a: float, b: float) -> float:
+    """integral of dx / (kappa G A(x)) from a to b (m/N), kappa as in the FE model (Cowper)."""
+    from rotormj.rotor.elements import shear_coefficient
+
+    return sum((x1 - x0) / (shear_coefficient(s.material.poisson_ratio, s.inner_diameter_m, s.outer_diameter_m)
+                            * s.material.shear_modulus_pa * s.area_m2) for s, x0, x1 in _pieces(case, a, b))
+
+
+ZIGZAG_ALPHA = 1.0
+ZIGZAG_ORDER = 1
+
+
+def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
+    """Stiffness matrix (N m/rad) of one bending plane on the N - 1 hinge angles of the chain.
+
+    Without shear it is diagonal, ``1 / integral(dx / EI)`` over each span between segment
+    centres.  With shear it is the exact static condensation of the discrete Timoshenko chain
+    onto the hinge angles.  In that chain each segment's bending rotation psi_i differs from
+    its slope s_i (the rigid segment's rotation) by the shear angle g_i = s_i - psi_i; across
+    the span j from the centre of segment j-1 to the centre of segment j (joint at a_j from the
+    first centre, b_j before the second) the shear displacement is u_j = a_j g_{j-1} + b_j g_j,
+    with compliance ``integral(dx / (kappa G A))``, and the bending hinge turns by
+    ``theta_j - (g_j - g_{j-1})``.  Minimising the strain energy over g (no inertia of its own)
+    leaves ``K = Kb - Kb D (D^T Kb D + A^T Ks A)^-1 D^T Kb`` on the hinge angles theta, dense but
+    decaying within a few segments, plus a rank-one spring on the one hinge pattern the
+    condensation leaves free (see the code).  The one approximation is that the segment's rotary inertia
+    turns with s instead of psi (second order in the shear angle); measured, see the README.
+    """
+    xb = np.asarray(xb, float)
+    xc = 0.5 * (xb[:-1] + xb[1:])
+    n = xc.size
+    kb = np.array([1.0 / flexibility_integral(case, xc[j - 1], xc[j]) for j in range(1, n)])
+    if not shear:
+        return np.diag(kb)
+    ks = np.array([1.0 / shear_flexibility_integral(case, xc[j - 1], xc[j]) for j in range(1, n)])
+    D = np.zeros((n - 1, n))
+    A = np.zeros((n - 1, n))
+    for j in range(1, n):
+        D[j - 1, j - 1], D[j - 1, j] = -1.0, 1.0
+        A[j - 1, j - 1], A[j - 1, j] = xb[j] - xc[j - 1], xc[j] - xb[j]
+    Kb = np.diag(kb)
+    Hgg = D.T @ Kb @ D + A.T @ (ks[:, None] * A)
+    K = Kb - Kb @ D @ np.linalg.solve(Hgg, D.T @ Kb)
+    # One hinge pattern costs nothing after the condensation: the zig-zag theta* = D g* with
+    # A g* = 0 (segments turning alternately about centres that stay on a line).  It moves no
+    # centre, so a rank-one spring on it leaves the chain's flexibility under forces at the
+    # centres unchanged; it is given the stiffness it has in the chain without shear.
+    y = np.sqrt(kb)
+    st = np.array([1.0])
+    for _ in range(2 * ZIGZAG_ORDER):
+        st = np.convolve(st, [0.5, -0.5])
+    w = st.size
+    L2 = np.zeros((max(n - w, 0), n - 1))
+    for j in range(n - w):
+        L2[j, j:j + w] = st
+    K = K + ZIGZAG_ALPHA * (y[:, None] * (L2.T @ L2) * y[None, :])
+    return 0.5 * (K + K.T)
 
 
 def segment_boundaries(case: Case, n: int) -> np.ndarray:
@@ -185,32 +241,51 @@ def resolve_chains(case: Case, chains=None) -> dict:
     return dict(support_chains(case))
 
 
-def default_segments(case: Case, chains=None) -> int:
-    """The default segment count (see :data:`DEFAULT_SEGMENTS`)."""
-    from rotormj.sim.linearize import choose_segments
-
-    try:
-        return choose_segments(case, chains)[0]
-    except RotormjError:
-        return DEFAULT_SEGMENTS
-
-
 def _arr(v):
     return [float(v), 0.0, 0.0]
+
+
+# coefficients of a bending tendon below this fraction of its leading one are dropped (the
+# condensed stiffness decays by about exp(-l / sqrt(EI / kappa G A)) per segment)
+TENDON_COEF_TOL = 1e-10
+
+
+def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float) -> None:
+    """Fixed tendons that carry the coupled hinge stiffness ``k_hinge`` in each bending plane.
+
+    With the Cholesky factor ``K = R^T R`` the strain energy is ``sum_k (R theta)_k^2 / 2``:
+    tendon ``bend{k}.<ry|rz>`` has length ``theta_k + sum_{i>k} R_ki / R_kk theta_i`` over the
+    hinge joints ``seg{i}_<ry|rz>`` and stiffness ``R_kk^2`` (and damping ``beta R_kk^2``,
+    rotating like the joints' own).  The planes are identical, so bending stays isotropic in
+    the rotating frame.
+    """
+    R = np.linalg.cholesky(k_hinge).T
+    m = R.shape[0]
+    for ax in ("ry", "rz"):
+        for k in range(m):
+            kk = float(R[k, k] ** 2)
+            t = spec.add_tendon(name=f"bend{k + 1}.{ax}", stiffness=_arr(kk), damping=_arr(beta_s * kk),
+                                springlength=[0.0, 0.0])
+            for i in range(k, m):
+                c = float(R[k, i] / R[k, k])
+                if i == k or abs(c) > TENDON_COEF_TOL:
+                    t.wrap_joint(f"seg{i + 1}_{ax}", c)
 
 
 # ----------------------------------------------------------------------------- builder
 def build_spec(case: Case, segments: int | None = None, gravity: bool | None = None, chains: Mapping | None = None,
                rotating_damping: float = 0.0, *, timestep_s: float | None = None, unbalance: bool = True,
-               lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True) -> mujoco.MjSpec:
+               lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True,
+               shear: bool | None = None) -> mujoco.MjSpec:
     """Build the MuJoCo model of ``case``.
 
     Parameters
     ----------
     case : Case
     segments : int, optional
-        Number of rigid shaft segments N; default ``case.simulation.segments`` or
-        :data:`DEFAULT_SEGMENTS`.
+        Number of rigid shaft segments N; default ``case.simulation.segments``, else
+        :data:`DEFAULT_SEGMENTS` (the automatic choice is
+        :func:`rotormj.sim.segments.default_segments`).
     gravity : bool, optional
         Gravity along -z; default ``case.simulation.gravity`` (False).
     chains : mapping label -> Chain or ChainSpec, optional
@@ -229,11 +304,12 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         Spin servo gain (N m s/rad); default polar inertia / 0.5 ms.
     visual : bool
         Add non-colliding, massless geoms for viewing.
+    shear : bool, optional
+        Shear compliance of the sections in the hinge chain (default ``case.simulation.shear``,
+        True): the hinge stiffness of :func:`hinge_stiffness`, carried by fixed tendons
+        ``bend{k}.ry``, ``bend{k}.rz``.  False: today's chain without shear, hinges EI / l.
     """
-    n = segments or case.simulation.segments
-    if n is None:
-        n = default_segments(case, chains)
-    n = int(n)
+    n = int(segments or case.simulation.segments or DEFAULT_SEGMENTS)
     if n < 2:
         raise CaseError("simulation.segments", f"need at least 2 segments, got {n}")
     gravity = case.simulation.gravity if gravity is None else gravity
@@ -246,8 +322,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     if rotating_damping < 0:
         raise RotormjError(f"rotating_damping: must be >= 0, got {rotating_damping:g}")
 
+    shear = case.simulation.shear if shear is None else bool(shear)
     xb = segment_boundaries(case, n)
     xc = 0.5 * (xb[:-1] + xb[1:])
+    k_hinge = hinge_stiffness(case, xb, shear)
+    # without shear the hinges are independent springs; with shear the stiffness couples them
+    # and lives in fixed tendons (below), the joints carry none themselves
+    k_joint = np.zeros(n - 1) if shear else np.diag(k_hinge).copy()
 
     spec = mujoco.MjSpec()
     spec.modelname = "rotormj_" + "".join(ch if ch.isalnum() else "_" for ch in case.name)
@@ -275,7 +356,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         else:
             origin = xb[i]
             body = bodies[-1].add_body(name=f"seg{i}", pos=[origin - origins[-1], 0, 0])
-            k = 1.0 / flexibility_integral(case, xc[i - 1], xc[i])
+            k = k_joint[i - 1]
             for jn, ax in ((f"seg{i}_ry", [0, 1, 0]), (f"seg{i}_rz", [0, 0, 1])):
                 body.add_joint(name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, axis=ax, pos=[0, 0, 0],
                                stiffness=_arr(k), damping=_arr(rotating_damping * k))
@@ -292,6 +373,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         bodies.append(body)
         origins.append(origin)
         seg_mass.append(m)
+
+    if shear:
+        _add_shear_tendons(spec, k_hinge, rotating_damping)
 
     def seg_of(x: float) -> int:
         return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
@@ -447,16 +531,3 @@ def model_info(model: mujoco.MjModel) -> dict:
         s = model.sensor(i)
         sens[s.name] = (int(model.sensor_adr[i]), int(model.sensor_dim[i]))
     return {"spin_qpos": int(spin.qposadr[0]), "spin_dof": int(spin.dofadr[0]), "sensors": sens}
-
-
-def write_reference_models(directory=None) -> list[Path]:
-    """Regenerate the checked-in models, default settings: ``mjcf/reference_pump.xml`` (the
-    built-in case: the chains of the pedestal support), ``mjcf/reference_pump_rigid.xml``
-    (grounded bearings) and ``mjcf/reference_pump_table4.xml`` (Table 4 chains)."""
-    from rotormj.case.loader import load_reference_case, load_reference_rotor_case
-    from rotormj.sim.cases import table4_case
-
-    d = Path(directory) if directory else Path(__file__).resolve().parents[2] / "mjcf"
-    return [write_mjcf(load_reference_case(), d / "reference_pump.xml"),
-            write_mjcf(load_reference_rotor_case(), d / "reference_pump_rigid.xml"),
-            write_mjcf(table4_case(), d / "reference_pump_table4.xml")]

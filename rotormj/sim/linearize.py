@@ -206,35 +206,3 @@ def stable_timestep(model: mujoco.MjModel, speed_rad_s: float = 0.0, safety: flo
     if not 0 < safety <= 1:
         raise RotormjError(f"safety: must be in (0, 1], got {safety:g}")
     return safety * RK4_LIMIT / max_rate(model, speed_rad_s)
-
-
-def choose_segments(case, chains=None, top_speed_rpm: float | None = None, tol: float = 5e-3,
-                    n_min: int = 6, n_max: int = 80, elements_per_shaft: int = 80) -> tuple[int, float]:
-    """Smallest segment count for which every mode below 1.5x the top speed (at rest and at
-    the top speed) is within ``tol`` of the FE model without shear.  Returns (N, worst error)."""
-    from rotormj.analysis.modal import modal_analysis
-    from rotormj.mjcf.generator import build_spec
-    from rotormj.sim.reference import fe_system
-
-    top = top_speed_rpm or max(case.runup.stop_rpm, case.rated_speed_rpm)
-    f_lim = 1.5 * top / 60
-    fe = fe_system(case, chains, elements_per_shaft=elements_per_shaft)
-    refs = {}
-    for w in (0.0, top * np.pi / 30):
-        f = modal_analysis(fe, w).frequency_hz
-        refs[w] = f[f < f_lim]
-    for n in range(n_min, n_max + 1):
-        try:
-            m = build_spec(case, n, chains=chains, unbalance=False, visual=False).compile()
-        except Exception:
-            continue
-        worst = 0.0
-        for w, fr in refs.items():
-            f = linearize(m, w).frequencies_hz()
-            if f.size < fr.size:
-                worst = np.inf
-                break
-            worst = max(worst, float(np.max(np.abs(f[:fr.size] / fr - 1))) if fr.size else 0.0)
-        if worst <= tol:
-            return n, worst
-    raise RotormjError(f"choose_segments: no N up to {n_max} meets {tol:.2%}")

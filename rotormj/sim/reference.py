@@ -1,5 +1,6 @@
-"""The FE reference the MuJoCo model is checked against: the rotor FE without shear (the
-hinge chain carries no shear) plus the same support chains, assembled."""
+"""The FE reference the MuJoCo model is checked against: the rotor FE, with shear exactly when
+the MuJoCo shaft carries it (``[simulation] shear``, default true), plus the same support
+chains, assembled."""
 
 from __future__ import annotations
 
@@ -16,8 +17,10 @@ def as_chains(chains) -> dict:
             for lab, ch in chains.items()}
 
 
-def fe_system(case: Case, chains=None, *, shear: bool = False, elements_per_shaft: int = 40) -> LinearSystem:
-    """Rotor FE (``shear=False`` by default) on the case's chains (or ``chains``), or grounded."""
+def fe_system(case: Case, chains=None, *, shear: bool | None = None, elements_per_shaft: int = 40) -> LinearSystem:
+    """Rotor FE on the case's chains (or ``chains``), or grounded; Timoshenko (shear) unless
+    ``shear`` or ``[simulation] shear`` says False."""
+    shear = case.simulation.shear if shear is None else bool(shear)
     ch = resolve_chains(case, chains)
     if not ch:
         return rotor_system(case, shear=shear, elements_per_shaft=elements_per_shaft)

@@ -185,7 +185,9 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     chains = resolve_chains(case, chains)
     spec = None
     if model is None:
-        spec = build_spec(case, segments, gravity, chains, rotating_damping)
+        from rotormj.sim.segments import resolve_segments
+
+        spec = build_spec(case, resolve_segments(case, segments, chains), gravity, chains, rotating_damping)
         model = spec.compile()
     n_seg = sum(1 for i in range(model.nbody) if model.body(i).name.startswith("seg"))
     rate = float(record_rate_hz or case.simulation.record_rate_hz)

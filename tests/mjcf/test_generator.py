@@ -11,6 +11,7 @@ from rotormj.case.loader import load_reference_rotor_case as load_reference_case
 from rotormj.mjcf.generator import (build_spec, flexibility_integral, segment_boundaries, segment_inertia, to_xml,
                                     write_mjcf)
 from rotormj.sim.cases import table4_case
+from rotormj.sim.segments import default_segments
 
 ROOT = Path(__file__).resolve().parents[2]
 CHECKED_IN = {"reference_pump.xml": load_pedestal_case, "reference_pump_rigid.xml": load_reference_case,
@@ -61,7 +62,8 @@ def test_total_mass_and_structure(make):
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
     assert np.all(m.opt.gravity == 0)
     assert m.neq == 0  # bearings are true springs (tendons), no soft equality constraints
-    assert m.ntendon == 2 * len(case.bearings)
+    # bearings, and the bending tendons of the shear chain (one per hinge and plane)
+    assert m.ntendon == 2 * len(case.bearings) + 2 * 11
     names = [m.site(i).name for i in range(m.nsite)]
     for st in case.named_positions():
         assert st in names
@@ -117,9 +119,10 @@ def test_xml_reload_identical_dynamics(make, tmp_path):
 @pytest.mark.parametrize("fname", sorted(CHECKED_IN))
 def test_checked_in_models_up_to_date(fname):
     """mjcf/*.xml are the generated reference models (default settings); regenerate with
-    ``python -c "from rotormj.mjcf.generator import write_reference_models; write_reference_models()"``."""
+    ``python -c "from rotormj.sim.cases import write_reference_models; write_reference_models()"``."""
     text = (ROOT / "mjcf" / fname).read_text()
-    assert text == to_xml(CHECKED_IN[fname]())
+    case = CHECKED_IN[fname]()
+    assert text == to_xml(case, segments=default_segments(case))
     m = mujoco.MjModel.from_xml_string(text)
     assert m.nu == 1
 

@@ -1,5 +1,6 @@
-"""Linearisation of the MuJoCo model against the FE model without shear (the hinge chain
-carries no shear), at rest and at 3600 rpm, forward/backward split included."""
+"""Linearisation of the MuJoCo model against the FE model at rest and at 3600 rpm,
+forward/backward split included: the default shaft (with shear) against the Timoshenko FE
+model, and the chain without shear (``shear=False``) against the FE model without shear."""
 
 import numpy as np
 import pytest
@@ -12,37 +13,54 @@ from rotormj.sim.linearize import RK4_LIMIT, linearize, stable_timestep
 from rotormj.sim.reference import fe_system
 
 F_MAX_HZ = 300.0
-# 0.5 % is the spec's tolerance; with disks and bearings mid-segment N = 16 gives <= 0.22 %
-# on the reference pump (1/N^2 convergence; N = 24: 0.08 %, N = 40: 0.03 %).
+# 0.5 % below 300 Hz at a fixed N = 16 (disks and bearings mid-segment, 1/N^2 convergence):
+# measured <= 0.32 % with shear against Timoshenko, <= 0.22 % without against the FE model
+# without shear.  The acceptance figure at the default N is in test_shear_acceptance.py.
 TOL = 5e-3
 N = 16
 
 
-def _pair(case, speed_rpm, n=N):
-    fe = fe_system(case, elements_per_shaft=60)
+def _pair(case, speed_rpm, n=N, shear=True):
+    fe = fe_system(case, shear=shear, elements_per_shaft=60)
     w = speed_rpm * np.pi / 30
     fr = modal_analysis(fe, w).frequency_hz
     fr = fr[fr < F_MAX_HZ]
-    m = build_spec(case, n, unbalance=False, visual=False).compile()
+    m = build_spec(case, n, unbalance=False, visual=False, shear=shear).compile()
     f = linearize(m, w).frequencies_hz()
     return fr, f[:fr.size]
 
 
+@pytest.mark.parametrize("shear", [True, False], ids=["timoshenko", "no-shear"])
 @pytest.mark.parametrize("make", [load_reference_case, table4_case], ids=["grounded", "table4"])
 @pytest.mark.parametrize("rpm", [0.0, 3600.0])
-def test_natural_frequencies_match_fe_without_shear(make, rpm):
-    fr, f = _pair(make(), rpm)
+def test_natural_frequencies_match_fe(make, rpm, shear):
+    fr, f = _pair(make(), rpm, shear=shear)
     assert fr.size >= 2
     err = f / fr - 1
     assert np.max(np.abs(err)) < TOL, np.c_[fr, f, 100 * err]
 
 
-def test_forward_backward_split_matches_fe():
-    fr, f = _pair(load_reference_case(), 3600.0)
-    # the first pair splits by gyroscopic coupling: backward below, forward above
+def test_shear_switch_is_the_difference():
+    """The no-shear chain sits 0.9 % above Timoshenko on the first mode (FE: 1.29 % at N = 16
+    for the chain, 0.92 % between the FE models); with shear the chain is within 0.35 %."""
+    c = load_reference_case()
+    fr, f_shear = _pair(c, 0.0, shear=True)
+    _, f_plain = _pair(c, 0.0, shear=False)
+    assert abs(f_shear[0] / fr[0] - 1) < 3.5e-3
+    assert f_plain[0] / fr[0] - 1 > 8e-3
+
+
+@pytest.mark.parametrize("shear", [True, False], ids=["timoshenko", "no-shear"])
+def test_forward_backward_split_matches_fe(shear):
+    """The first pair splits by gyroscopic coupling: backward below, forward above.  Without
+    shear the chain's split is within 3 % of the FE model's.  With shear the gyroscopic moments
+    act on the rigid segment's tilt, which includes the shear angle, where the Timoshenko
+    element puts them on the section's bending rotation: the split is then the no-shear one,
+    measured 4.5 % above Timoshenko's (0.2455 against 0.2350 Hz, 0.01 % of the frequency)."""
+    fr, f = _pair(load_reference_case(), 3600.0, shear=shear)
     split_fe, split_mj = fr[1] - fr[0], f[1] - f[0]
     assert split_fe > 0.1
-    assert split_mj == pytest.approx(split_fe, rel=0.03)
+    assert split_mj == pytest.approx(split_fe, rel=0.06 if shear else 0.03)
 
 
 def test_independent_of_spin_angle():
