@@ -263,18 +263,13 @@ def runup_case(case):
 
 
 def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, criticals_rpm, run_rpm, mesh):
-    """Review the log, then compare its order-tracked 1x with two predictions:
-
-    - the FE improved model without shear, with the same chains and dampers: the physics the
-      MuJoCo hinge chain carries, so the difference is the simulation's own error (the
-      check);
-    - impedance coupling of the Timoshenko rotor with the support FRFs (the review's
-      ``--predict``): the difference adds what the simulated model neglects, shear above all
-      (reported beside the check).
+    """Review the log, then compare its order-tracked 1x with the prediction by impedance
+    coupling of the Timoshenko rotor with the support FRFs (the review's ``--predict``, the
+    ``couple`` path).  The MuJoCo shaft carries shear (``[simulation] shear``), so the
+    difference is the simulation's own error plus what the improved model's chains miss of
+    the support (small on the reference case: the improved-vs-coupled check above).
     """
-    from rotormj.analysis.unbalance import unbalance_response
-    from rotormj.coupling.improved import improved_system
-    from rotormj.coupling.paths import resonance_peaks
+    from rotormj.coupling.paths import coupled_unbalance_response, resonance_peaks
     from rotormj.review import review_log
 
     lo, hi = 1.05 * run_rpm[0] + 50, 0.98 * run_rpm[1]  # inside the tracked speeds (windows of revolutions)
@@ -292,10 +287,8 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
     if not pred:
         return
     rpm = np.array(d["prediction"]["speed_rpm"], dtype=float)
-    noshear = improved_system(run_case, chains=chains, shear=False, **mesh)
-    fine = np.linspace(rpm.min(), rpm.max(), 2000)
-    u_pts = unbalance_response(noshear, run_case.unbalances, rpm * RPM, [station])
-    u_fine = unbalance_response(noshear, run_case.unbalances, fine * RPM, [station])
+    fine = np.linspace(rpm.min(), rpm.max(), 1500)
+    u_fine = coupled_unbalance_response(run_case, fine * RPM, [station], **mesh)
     # a ramp is not a steady state: near a resonance the response lags and the peak is lower
     # (sweep effect, physical): compare away from the criticals (+/- 10 %), and skip the first
     # 10 % of the run, where the start transient (unbalance switched on at speed) decays
@@ -307,12 +300,11 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
         if direction not in pred:
             continue
         p = pred[direction]
-        meas = np.array(p["measured_amplitude_m"], dtype=float)
-        model = np.abs(u_pts.at(station)[k])
-        diff = 100 * (meas / model - 1)
+        diff = np.array(p["difference_pct"], dtype=float)
         err = float(np.nanmax(np.abs(diff[off]))) if np.any(off) else float("nan")
-        res.checks.append(Check(f"simulated vs predicted 1x at {station}.{direction}, off resonance", err, 5.0, "%",
-                                "MuJoCo run-up order-tracked against the FE improved model without shear (same chains)"))
+        res.checks.append(Check(f"simulated vs coupled 1x at {station}.{direction}, off resonance", err, 5.0, "%",
+                                "MuJoCo run-up (shaft with shear) order-tracked against impedance coupling of the "
+                                "Timoshenko rotor with the support FRFs"))
         peaks = resonance_peaks(fine, np.abs(u_fine.at(station)[k]))
         sim_peaks = [q for q in d["criticals"]["peaks"] if q["station"] == station and q["direction"] == direction]
         shift = None
@@ -320,15 +312,13 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
             big = max(peaks, key=lambda q: q["magnitude_m_per_n"])
             sp = min(sim_peaks, key=lambda q: abs(q["speed_rpm"] - big["frequency_hz"]))
             shift = 100 * (sp["speed_rpm"] / big["frequency_hz"] - 1)
-            res.checks.append(Check(f"simulated vs predicted peak speed at {station}.{direction}", abs(shift), 1.0, "%",
-                                    f"{sp['speed_rpm']:.0f} rpm simulated vs {big['frequency_hz']:.0f} rpm predicted "
+            res.checks.append(Check(f"simulated vs coupled peak speed at {station}.{direction}", abs(shift), 1.0, "%",
+                                    f"{sp['speed_rpm']:.0f} rpm simulated vs {big['frequency_hz']:.0f} rpm coupled "
                                     "(the ramp delays the peak a little)"))
-        tim = np.array(p["difference_pct"], dtype=float)
         res.stages["review"]["prediction"][direction] = {
-            "noshear_off_resonance_max_abs_difference_pct": err, "noshear_peak_speed_difference_pct": shift,
-            "timoshenko_coupled_off_resonance_max_abs_difference_pct": float(np.nanmax(np.abs(tim[off]))) if np.any(off) else None,
-            "timoshenko_coupled_max_abs_difference_pct": p["max_abs_difference_pct"],
-            "timoshenko_coupled_rms_difference_pct": p["rms_difference_pct"]}
+            "coupled_off_resonance_max_abs_difference_pct": err, "coupled_peak_speed_difference_pct": shift,
+            "coupled_max_abs_difference_pct": p["max_abs_difference_pct"],
+            "coupled_rms_difference_pct": p["rms_difference_pct"]}
 
 
 def _json_default(o):
@@ -379,12 +369,10 @@ def _report(case, res: DemoResult) -> str:
                  f"{fmt(c['amplification_factor'], '.2f')} | {fmt(c['separation_margin_pct'], '.1f')} | "
                  f"{fmt(c.get('required_margin_pct'), '.1f')} | {c['verdict']} |")
     for dr, p in rv.get("prediction", {}).items():
-        t = p["timoshenko_coupled_off_resonance_max_abs_difference_pct"]
-        L.append(f"\nSimulated against predicted 1x ({dr}), off resonance: {p['noshear_off_resonance_max_abs_difference_pct']:.2f} % "
-                 "against the FE improved model without shear (the simulated physics); "
-                 + (f"{t:.1f} % against impedance coupling of the Timoshenko rotor" if t is not None else "")
-                 + " (the hinge chain carries no shear: its resonances sit 1-2 % higher, which moves the response "
-                 "near them).")
+        sh = p["coupled_peak_speed_difference_pct"]
+        L.append(f"\nSimulated against coupled 1x ({dr}): off resonance {p['coupled_off_resonance_max_abs_difference_pct']:.2f} %"
+                 + (f", peak speed {sh:+.2f} %" if sh is not None else "")
+                 + " (impedance coupling of the Timoshenko rotor with the support FRFs; the MuJoCo shaft carries shear).")
     L += [""] + [f"![{k}]({v})" for k, v in res.plots.items() if k.startswith("review_")] + [""]
     L += ["## Timings (s)", "", " ".join(f"{k} {v}" for k, v in res.timings_s.items()), ""]
     return "\n".join(L)

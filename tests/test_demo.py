@@ -18,7 +18,8 @@ def test_demo_quick(tmp_path, monkeypatch):
     assert len(checks) >= 8
     failed = [c for c in checks.values() if not c["ok"]]
     assert not failed, failed
-    assert any(n.startswith("simulated vs predicted 1x") for n in checks)
+    assert any(n.startswith("simulated vs coupled 1x") for n in checks)
+    assert any(n.startswith("simulated vs coupled peak speed") for n in checks)
     out = tmp_path / "logs" / "demo"
     report = (out / "report.md").read_text()
     for png in doc["plots"].values():

@@ -123,6 +123,10 @@ def shear_flexibility_integral(case: Case, a: float, b: float) -> float:
                             * s.material.shear_modulus_pa * s.area_m2) for s, x0, x1 in _pieces(case, a, b))
 
 
+# Zig-zag spring of hinge_stiffness: weight (1 = a zig-zag as stiff as without shear) and the
+# order of the difference (1: second differences).  Smaller weights lengthen the stable step
+# (alpha = 0.1: max |lambda| 3.7e4 instead of 9.9e4 1/s at N = 20 on the reference pump) but
+# put the second bending mode 5 % low: not used.
 ZIGZAG_ALPHA = 1.0
 ZIGZAG_ORDER = 1
 
@@ -158,10 +162,14 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
     Kb = np.diag(kb)
     Hgg = D.T @ Kb @ D + A.T @ (ks[:, None] * A)
     K = Kb - Kb @ D @ np.linalg.solve(Hgg, D.T @ Kb)
-    # One hinge pattern costs nothing after the condensation: the zig-zag theta* = D g* with
-    # A g* = 0 (segments turning alternately about centres that stay on a line).  It moves no
-    # centre, so a rank-one spring on it leaves the chain's flexibility under forces at the
-    # centres unchanged; it is given the stiffness it has in the chain without shear.
+    # The condensation leaves the zig-zag hinge patterns (segments turning alternately about
+    # centres that stay almost on a line) nearly free: one of them, theta* = D g* with
+    # A g* = 0, exactly.  The segments' rotary inertia turns with the slope, so these would
+    # be spurious low modes (seen: in-band modes 44 % low on the short thick rotor at N = 30).
+    # A spring on the second difference of the (EI-scaled) hinge angles gives a zig-zag the
+    # stiffness it has in the chain without shear and leaves smooth bending almost untouched
+    # (measured cost: the shear part of a mid-span point-load deflection is 5 % short at
+    # N = 20, 3 % at N = 40; natural frequencies in the acceptance tests).
     y = np.sqrt(kb)
     st = np.array([1.0])
     for _ in range(2 * ZIGZAG_ORDER):

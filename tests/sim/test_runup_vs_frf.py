@@ -1,55 +1,48 @@
-"""Issue 5: a slow run-up's 1x amplitude, order-tracked from the spin angle, follows the FRF
-prediction within 3 % away from the resonances, and its peaks sit within 1 % of the predicted
-critical speeds; a fast ramp is measurably worse at the peak (lower and later).
+"""Issues 5 and 11: a slow run-up's 1x amplitude, order-tracked from the spin angle, follows
+the prediction within 2 % away from the resonances, and its peaks sit within 0.3 % of the
+predicted critical speeds; a fast ramp is measurably worse at the peak (lower and later).
 
-Reference: the synchronous unbalance response of the FE improved model WITHOUT shear on the same
-chains and dampers (`rotormj.sim.reference.fe_system`), the physics the hinge chain carries.
+Reference: impedance coupling of the Timoshenko rotor with the support FRF of the same chains
+and dampers (`rotormj.coupling.paths.coupled_unbalance_response`, the product's `couple` path);
+the MuJoCo shaft carries shear.
 
 Test case: the reference pump on the Table 4 chains, chain dampers c_i = beta k_i with
-beta = 3e-4 s and bearing dashpots 5e5 N s/m.  FE modes at 5300-6000 rpm: 89.1 Hz 5.4 %,
+beta = 3e-4 s and bearing dashpots 5e5 N s/m.  Modes at 5300-6000 rpm: 89.1 Hz 5.4 %,
 100.4 Hz 1.84 % (the vertical rotor mode, the least damped: bearing dashpots saturate near
-1.84 % because the z chains are stiff), 100.1 Hz 9.5 %, 111.2 Hz 6.2 %.  FE peaks at the
-impeller: y 5356 rpm (AF 9.2), z 6030 rpm (AF 27), y 6741 rpm (outside this run).
+1.84 % because the z chains are stiff), 100.1 Hz 9.5 %, 111.2 Hz 6.2 %.  Coupled peaks at the
+impeller: y ~5330 rpm, z ~5975 rpm, y ~6740 rpm (outside this run).
 
-How fast is slow?  For a mode (zeta, w) swept at alpha (rad/s^2) the envelope lags the steady
-curve by about 1 / (zeta w) in time, and off resonance, at a detuning Delta, the relative
-amplitude error is about Re(j alpha / (zeta w + j Delta)^2): at the edge of the compared band
-(Delta = 2 zeta w, see below) 0.16 alpha / (zeta w)^2.  Measured with constant rates (18
-segments, c = 3e5, zeta 1.6 %): the vertical peak +0.56 % late at 3 Hz/s, +2 % at 15 Hz/s; the
-band-edge error -3.8 % at 3 Hz/s.  A constant rate slow enough for the 1.84 % vertical mode
-(2.5 Hz/s) over 0.83-1.20 x the first critical is 13 s of simulation (~45 s of CPU): too long
-here.  So the slow run-up is slow where it matters, as on a test stand: 8 Hz/s up to 5700 rpm
-(alpha / (zeta w)^2 = 0.06 for the 5.4 % horizontal mode, 0.37 for the vertical one 6 % below
-its critical, where Delta = 3 zeta w), then 2.5 Hz/s (alpha / (zeta w)^2 = 0.12 for the vertical
-mode) through the vertical critical to the end.  The fast ramp is 20 Hz/s throughout (8x the
-rate at the vertical critical, 2.5x at the horizontal one).  See benchmarks/bench_runup_rate.py
-for the errors against a constant ramp rate.
+How slow is slow?  For a mode (zeta, w) swept at alpha (rad/s^2) the envelope lags the steady
+curve by about 1.5-2 / (zeta w) in time, and off resonance, at a detuning Delta, the relative
+amplitude error is about alpha / Delta^2.  Peak within 0.3 %: the lag must be below 0.3 % of
+the speed, so <= 3 Hz/s through the y peak (tau = 34 ms) and 1.2 Hz/s through the z peak
+(tau = 86 ms); the flank below the z peak, compared from 3.2 % below it, is approached at
+2 Hz/s.  Elsewhere 8 Hz/s.  The fast ramp is 20 Hz/s throughout.  See
+benchmarks/bench_runup_rate.py for the errors against a constant ramp rate.
 
-Model: 20 shaft segments (the brief's dwell test: 0.2 % near the critical).  Its steady 1x at
-the impeller (own linearisation, measured with c = 3e5) is within 0.35 % of the FE model at 4500-6500 rpm and its peak
-speeds within 0.01 %; 16, 17 and 19 segments are 1-6 % off on the vertical peak's flank (the
-impeller sits on a hinge), 18 within 0.9 %.  Gravity off (the case default).
-Run time: ~30 s on one core (7.3 s + 1.2 s simulated, RK4 at 2.1e-5 s).
+Model: 24 shaft segments.  Its steady 1x at the impeller (own linearisation) is within 0.62 %
+of the coupled prediction at 4450-6400 rpm (20 segments: 1.4 %, on the z flank).  Gravity off.
+Run time: ~10 s simulated, RK4 at 1.9e-5 s: about a minute on one idle core.
 """
 
 import numpy as np
 import pytest
 
-from rotormj.analysis.unbalance import unbalance_response
+from rotormj.coupling.paths import coupled_unbalance_response
 from rotormj.mjcf.generator import build_spec
 from rotormj.review.critical import find_criticals
 from rotormj.review.orders import track_orders
 from rotormj.sim.cases import table4_case
 from rotormj.sim.profile import RPM, SpeedProfile
-from rotormj.sim.reference import fe_system
 from rotormj.sim.runup import run_profile
 
-N = 20
+N = 24
 CHAIN_BETA_S = 3e-4
 BEARING_C = 5e5
-START_RPM, END_RPM = 4450.0, 6400.0   # 0.83 to 1.20 x the first critical (5338 rpm)
-SLOW_FROM_RPM, SLOW_TO_RPM = 5700.0, END_RPM
-RATE_HZ_S, SLOW_RATE_HZ_S, FAST_RATE_HZ_S = 8.0, 2.5, 20.0
+START_RPM, END_RPM = 4450.0, 6400.0   # 0.83 to 1.20 x the first critical (5330 rpm)
+# (from rpm, rate Hz/s) pieces of the slow run-up
+PIECES = ((START_RPM, 8.0), (5150.0, 3.0), (5480.0, 8.0), (5600.0, 2.0), (5850.0, 1.2), (6020.0, 2.0), (6150.0, 8.0))
+FAST_RATE_HZ_S = 20.0
 REVS = 4                # order-tracking window (whole revolutions; 40 ms at 100 Hz)
 RECORD_PER_REV = 20     # samples per revolution at the top speed (the 1x fit needs >= 4)
 # Start transient (unbalance switched on at speed, zero initial deflection): it decays with the
@@ -59,13 +52,11 @@ SKIP_S = 0.4
 FINE_STEP_RPM = 1.0     # FE grid for the peaks: parabolic vertex error << 1 rpm
 
 
-def _profile(scale: float = 1.0) -> SpeedProfile:
-    pts = [(START_RPM, RATE_HZ_S), (SLOW_FROM_RPM, SLOW_RATE_HZ_S), (SLOW_TO_RPM, RATE_HZ_S), (END_RPM, None)]
+def _profile() -> SpeedProfile:
     t, r = [0.0], [START_RPM]
-    for (a, rate), (b, _) in zip(pts[:-1], pts[1:]):
-        if b <= a:
-            continue
-        t.append(t[-1] + (b - a) / (60.0 * rate * scale))
+    ends = [p[0] for p in PIECES[1:]] + [END_RPM]
+    for (a, rate), b in zip(PIECES, ends):
+        t.append(t[-1] + (b - a) / (60.0 * rate))
         r.append(b)
     return SpeedProfile.table(t, r)
 
@@ -75,9 +66,8 @@ def case():
     return table4_case(CHAIN_BETA_S, bearing_c_n_s_per_m=BEARING_C)
 
 
-@pytest.fixture(scope="module")
-def fe(case):
-    return fe_system(case)
+def _coupled(case, rpm):
+    return coupled_unbalance_response(case, np.asarray(rpm, float) * RPM, ["impeller"])
 
 
 @pytest.fixture(scope="module")
@@ -86,10 +76,10 @@ def model(case):
 
 
 @pytest.fixture(scope="module")
-def fe_peaks(case, fe):
-    """FE criticals per direction (parabolic peak and half-power points on a 1 rpm grid)."""
+def fe_peaks(case):
+    """Coupled criticals per direction (parabolic peak and half-power points on a 1 rpm grid)."""
     fine = np.arange(START_RPM, END_RPM + 1000.0, FINE_STEP_RPM)
-    u = unbalance_response(fe, case.unbalances, fine * RPM, ["impeller"])
+    u = _coupled(case, fine)
     Y, Z = u.at("impeller")
     return {d: find_criticals(fine, x, "impeller", d) for d, x in (("y", Y), ("z", Z))}
 
@@ -114,7 +104,7 @@ def fast(case, model):
 
 def _match(sim_crits, c):
     near = [s for s in sim_crits if abs(s.speed_rpm / c.speed_rpm - 1) < 0.05]
-    assert near, f"no simulated peak within 5 % of the FE critical at {c.speed_rpm:.0f} rpm"
+    assert near, f"no simulated peak within 5 % of the coupled critical at {c.speed_rpm:.0f} rpm"
     return min(near, key=lambda s: abs(s.speed_rpm - c.speed_rpm))
 
 
@@ -122,15 +112,14 @@ def _in_run(c, sp):
     return sp.min() < c.n1_rpm and c.n2_rpm < sp.max()
 
 
-def test_slow_runup_follows_frf_off_resonance(case, fe, fe_peaks, slow):
-    """Within 3 % outside the compared bands.  Band: the half-power band [N1, N2] of each FE peak
-    doubled about the peak, [Nc - 2 (Nc - N1), Nc + 2 (N2 - Nc)].  Budget: discretisation
-    <= 0.35 % (above) + sweep lag, 0.16 alpha / (zeta w)^2 = 1.9 % at the vertical band's edges
-    at 2.5 Hz/s and ~2 % on the vertical flank before 5700 rpm at 8 Hz/s + order-tracking
-    leakage of the decaying transients (4-revolution windows of whole revolutions: small).
-    Measured: y 1.0 % (at 4799 rpm), z 2.3 % (at 5689 rpm)."""
+def test_slow_runup_follows_frf_off_resonance(case, fe_peaks, slow):
+    """Within 2 % outside the compared bands.  Band: the half-power band [N1, N2] of each
+    coupled peak doubled about the peak, [Nc - 2 (Nc - N1), Nc + 2 (N2 - Nc)].  Budget:
+    discretisation <= 0.62 % (above) + sweep lag (alpha / Delta^2 ~ 1 % at the z band's lower
+    edge at 2 Hz/s) + order-tracking leakage of the decaying transients (4-revolution windows
+    of whole revolutions: small)."""
     t, sp, ph = slow
-    u = unbalance_response(fe, case.unbalances, sp * RPM, ["impeller"])
+    u = _coupled(case, sp)
     worst = {}
     for k, d in enumerate(("y", "z")):
         ref = np.abs(u.at("impeller")[k])
@@ -141,16 +130,16 @@ def test_slow_runup_follows_frf_off_resonance(case, fe, fe_peaks, slow):
         assert off.sum() >= 20, (d, off.sum())  # the comparison covers something
         err = np.abs(ph[d])[off] / ref[off] - 1
         worst[d] = (float(np.max(np.abs(err))), float(sp[off][np.argmax(np.abs(err))]))
-        assert np.max(np.abs(err)) < 0.03, (d, worst[d])
+        assert np.max(np.abs(err)) < 0.02, (d, worst[d])
     print("off-resonance max |error| (fraction, at rpm):", worst)
 
 
 def test_slow_runup_peak_speeds(fe_peaks, slow):
-    """Peak speed within 1 %: parabolic vertex of the tracked amplitude (review.critical) against
-    the FE vertex on a 1 rpm grid.  Budget: the sweep delays the peak by ~1.5-2 tau in time
-    (0.4 % at the vertical critical at 2.5 Hz/s, 0.6 % at the horizontal one at 8 Hz/s) +
-    discretisation 0.01 % + parabola on 1-revolution steps (< 0.1 %).  Measured: y +0.55 %,
-    z +0.39 %."""
+    """Peak speed within 0.3 %: parabolic vertex of the tracked amplitude (review.critical)
+    against the coupled vertex on a 1 rpm grid.  Budget: the sweep delays the peak by ~1.5-2
+    tau in time (0.15-0.2 % at 1.2 Hz/s at the vertical critical, 0.15-0.2 % at 3 Hz/s at the
+    horizontal one) + discretisation (peak speeds of the linearised model within 0.05 %) +
+    parabola on 1-revolution steps (< 0.1 %)."""
     t, sp, ph = slow
     n = 0
     for d in ("y", "z"):
@@ -160,10 +149,10 @@ def test_slow_runup_peak_speeds(fe_peaks, slow):
                 continue
             s = _match(sim, c)
             n += 1
-            assert abs(s.speed_rpm / c.speed_rpm - 1) < 0.01, (d, s.speed_rpm, c.speed_rpm)
+            assert abs(s.speed_rpm / c.speed_rpm - 1) < 0.003, (d, s.speed_rpm, c.speed_rpm)
             # the lag delays the peak: a peak found early would mean something else is wrong
             assert s.speed_rpm > c.speed_rpm * (1 - 0.002), (d, s.speed_rpm, c.speed_rpm)
-            print(f"{d}: peak {s.speed_rpm:.0f} rpm vs FE {c.speed_rpm:.0f} rpm ({100 * (s.speed_rpm / c.speed_rpm - 1):+.2f} %), "
+            print(f"{d}: peak {s.speed_rpm:.0f} rpm vs coupled {c.speed_rpm:.0f} rpm ({100 * (s.speed_rpm / c.speed_rpm - 1):+.2f} %), "
                   f"amplitude {100 * (s.amplitude_m / c.amplitude_m - 1):+.2f} %")
     assert n == 2  # the horizontal and the vertical critical
 
@@ -172,12 +161,12 @@ def test_fast_ramp_is_lower_and_later_at_the_vertical_critical(fe_peaks, slow, f
     """The 1.84 % vertical mode at 20 Hz/s (alpha / (zeta w)^2 = 0.93): the sweep effect is
     physical and large (measured: -9 % amplitude against the slow run, +2.2 % speed).  Bounds, so that the test
     fails if the simulated run were somehow steady: the fast peak is at least 4 % lower than
-    the slow one and at least 1 % later than the FE critical (the slow one is within 1 %)."""
+    the slow one and at least 1 % later than the coupled critical (the slow one is within 1 %)."""
     c = max(fe_peaks["z"], key=lambda q: q.amplitude_m)
     s_slow = _match(find_criticals(slow[1], slow[2]["z"], "impeller", "z"), c)
     s_fast = _match(find_criticals(fast[1], fast[2]["z"], "impeller", "z"), c)
     print(f"z peak: slow {s_slow.speed_rpm:.0f} rpm {s_slow.amplitude_m * 1e6:.1f} um, fast {s_fast.speed_rpm:.0f} rpm "
-          f"{s_fast.amplitude_m * 1e6:.1f} um, FE {c.speed_rpm:.0f} rpm {c.amplitude_m * 1e6:.1f} um")
+          f"{s_fast.amplitude_m * 1e6:.1f} um, coupled {c.speed_rpm:.0f} rpm {c.amplitude_m * 1e6:.1f} um")
     assert s_fast.amplitude_m < 0.96 * s_slow.amplitude_m
     assert s_fast.speed_rpm > 1.01 * c.speed_rpm
     assert s_fast.speed_rpm > s_slow.speed_rpm
