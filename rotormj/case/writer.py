@@ -82,7 +82,7 @@ def case_to_toml(case: Case) -> str:
                               "dwell_s": r.dwell_s})
     s = case.simulation
     out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
-                                   "gravity": s.gravity})
+                                   "gravity": s.gravity, "shear": s.shear})
     return "\n".join(out)
 
 

@@ -14,9 +14,14 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   ``seg{i-1}`` with its origin at the joint point (the boundary between the two segments) and
   two bending hinges ``seg{i}_ry``, ``seg{i}_rz`` about its own y and z axes; the bending is
   isotropic in the rotating frame.
-- Hinge stiffness between segments i-1 and i: ``1 / integral(dx / EI(x))`` over the span from
-  the centre of segment i-1 to the centre of segment i (``EI / l`` for a uniform shaft), so a
-  step in diameter inside the span is treated exactly as a series flexibility.
+- Hinge stiffness between segments i-1 and i without shear (``[simulation] shear = false``):
+  ``1 / integral(dx / EI(x))`` over the span from the centre of segment i-1 to the centre of
+  segment i (``EI / l`` for a uniform shaft), so a step in diameter inside the span is treated
+  exactly as a series flexibility.  With shear (the default) the spans also have the shear
+  compliance ``integral(dx / (kappa G A))`` and the stiffness is that of the Timoshenko chain
+  condensed onto the hinge angles (:func:`hinge_stiffness`); it couples the hinges and is
+  carried by fixed tendons ``bend{k}.ry``, ``bend{k}.rz`` over the hinge joints, which then
+  have no stiffness of their own.
 - Segment mass, centre of mass, diametral inertia about the centre of mass and polar inertia
   are integrated exactly over the stepped sections the segment covers.
 - Segment boundaries are chosen so that every disk and bearing is at the centre of a segment

@@ -99,3 +99,15 @@ def test_round_trip_random_cases(n, seed, phase):
     c2 = loads_case(case_to_toml(c))
     assert c2 == c
     assert math.isclose(c2.unbalances[0].phase_rad, math.radians(phase), rel_tol=1e-15, abs_tol=1e-15)
+
+
+def test_simulation_shear_switch():
+    """`[simulation] shear` (issue 11): default true, false builds the chain without shear; a
+    non-boolean is refused naming the key; the writer keeps it."""
+    base = reference_rotor_case_text()
+    assert loads_case(base).simulation.shear is True
+    off = loads_case(base + "\n[simulation]\nshear = false\n")
+    assert off.simulation.shear is False
+    assert loads_case(case_to_toml(off)).simulation.shear is False
+    with pytest.raises(CaseError, match=r"simulation\.shear: expected true or false, got 'no'"):
+        loads_case(base + "\n[simulation]\nshear = \"no\"\n")
