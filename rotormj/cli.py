@@ -59,15 +59,9 @@ def _load(case_path):
 
 
 def _emit(doc: dict):
-    click.echo(json.dumps(doc, indent=1, allow_nan=False, default=_json_default))
+    from rotormj.api._common import dumps
 
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+    click.echo(dumps(doc))
 
 
 def _stderr_console():
@@ -147,28 +141,23 @@ def cli():
 @json_option
 def modal(case, speed_rpm, modes, model, as_json):
     """Damped natural frequencies, damping and whirl at spin speeds."""
-    from rotormj.analysis.modal import modal_analysis
-    from rotormj.models import build_system
+    from rotormj.api.modal import modal as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
-    speeds = list(speed_rpm) or [0.0]
-    results = [modal_analysis(sys_, s * RPM, n_modes=modes) for s in speeds]
-    doc = {"case": c.name, "model": sys_.name, "speeds_rpm": speeds, "modes": [r.as_dicts() for r in results]}
+    res = run(case, speed_rpm=list(speed_rpm) or 0.0, modes=modes, model=model)
     if as_json:
-        _emit(doc)
+        _emit(res.to_dict())
         return
     from rich.table import Table
 
     from rich.console import Console
 
-    t = Table(title=f"{c.name}: natural frequencies (Hz)")
+    t = Table(title=f"{res.case}: natural frequencies (Hz)")
     t.add_column("mode")
-    for s in speeds:
+    for s in res.speeds_rpm:
         t.add_column(f"{s:g} rpm")
     for k in range(modes):
         row = [str(k)]
-        for r in results:
+        for r in res.per_speed:
             if k < r.frequency_hz.size:
                 row.append(f"{r.frequency_hz[k]:.2f} {r.whirl[k][:3]} z={r.damping_ratio[k]:.3g}")
             else:
@@ -189,21 +178,12 @@ def modal(case, speed_rpm, modes, model, as_json):
 @json_option
 def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
     """Campbell diagram with tracked modes and 1x critical speeds."""
-    from rotormj.analysis.campbell import campbell as run
-    from rotormj.models import build_system
+    from rotormj.api.campbell import campbell as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
     with _progress("Campbell", as_json) as cb:
-        r = run(sys_, np.linspace(from_rpm, to_rpm, n_speeds) * RPM, n_modes=modes, progress=cb)
-    doc = {"case": c.name, "model": sys_.name, **r.to_dict()}
-    if plot:
-        from rotormj.plots import plot_campbell
-
-        plot_campbell(r, plot, c.rated_speed_rpm, f"{c.name}: Campbell diagram")
-        doc["plot"] = str(plot)
+        r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb)
     if as_json:
-        _emit(doc)
+        _emit(r.to_dict())
         return
     click.echo(f"critical speeds (1x): " + (", ".join(f"{x.speed_rpm:.1f} rpm ({x.whirl})" for x in r.critical_speeds) or "none in range"))
     if plot:
@@ -211,35 +191,6 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
 
 
 # --------------------------------------------------------------------------- frf
-def _freq_grid(to_hz: float, lines: int) -> np.ndarray:
-    # no 0 Hz line: free-free substructures are singular there
-    return np.linspace(to_hz / lines, to_hz, lines)
-
-
-def _frf_doc(frf, speed_label):
-    pairs = []
-    for i, o in enumerate(frf.outputs):
-        for j, n in enumerate(frf.inputs):
-            h = frf.h[:, i, j]
-            pairs.append({"output": o, "input": n, "real": h.real.tolist(), "imag": h.imag.tolist(),
-                          "magnitude_m_per_n": np.abs(h).tolist(), "phase_deg": np.degrees(np.angle(h)).tolist(),
-                          "peaks": _peaks(frf.freq_hz, np.abs(h), "frequency_hz", "magnitude_m_per_n")})
-    return {"freq_hz": frf.freq_hz.tolist(), "speed_rpm": speed_label, "pairs": pairs}
-
-
-def _peaks(x, y, xname, yname):
-    from scipy.signal import find_peaks
-
-    k, _ = find_peaks(y)
-    return [{xname: float(x[i]), yname: float(y[i])} for i in k]
-
-
-def _write_csv(frf, path):
-    from rotormj.frf.io import write_csv
-
-    write_csv(frf, path)
-
-
 @cli.command()
 @case_argument
 @_frf_options
@@ -249,27 +200,15 @@ def _write_csv(frf, path):
 @json_option
 def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, as_json):
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
-    from rotormj.analysis.frf import receptance
-    from rotormj.models import build_system
+    from rotormj.api.frf import frf as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
-    r = receptance(sys_, _freq_grid(to_hz, lines), list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous)
-    _report_frf(c, r, sys_.name, "synchronous" if synchronous else speed_rpm, csv_path, plot,
-                f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed_rpm:g} rpm'}", as_json)
+    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+                    synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
 
-def _report_frf(c, r, model_name, speed_label, csv_path, plot, title, as_json):
-    """The shared tail of ``frf`` and ``couple``: CSV, plot, JSON or text."""
-    doc = {"case": c.name, "model": model_name, **_frf_doc(r, speed_label)}
-    if csv_path:
-        _write_csv(r, csv_path)
-        doc["csv"] = str(csv_path)
-    if plot:
-        from rotormj.plots import plot_frfs
-
-        plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], plot, title)
-        doc["plot"] = str(plot)
+def _report_frf(res, as_json):
+    """The shared tail of ``frf`` and ``couple``: JSON or text."""
+    doc = res.to_dict()
     if as_json:
         _emit(doc)
         return
@@ -290,31 +229,14 @@ def _report_frf(c, r, model_name, speed_label, csv_path, plot, title, as_json):
 @json_option
 def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
-    from rotormj.analysis.unbalance import unbalance_response
-    from rotormj.models import build_system
+    from rotormj.api.unbalance import unbalance as run
 
-    c = _load(case)
-    sys_ = build_system(c, model)
-    st = list(stations) or [d.name for d in c.disks] + [b.name for b in c.bearings]
-    lo = max(from_rpm, to_rpm / n_speeds)
-    speeds = np.linspace(lo, to_rpm, n_speeds) * RPM
-    r = unbalance_response(sys_, c.unbalances, speeds, st)
-    doc = {"case": c.name, "model": sys_.name, **r.to_dict()}
-    doc["peaks"] = {s: {d: _peaks(r.speeds_rpm, np.abs(x), "speed_rpm", "amplitude_m")
-                        for d, x in zip(("y", "z"), r.at(s))} for s in st}
-    if plot:
-        from rotormj.plots import plot_unbalance
-
-        curves = []
-        for s in st[:2]:
-            y, z = r.at(s)
-            curves += [(f"{s}.y", r.speeds_rpm, y), (f"{s}.z", r.speeds_rpm, z)]
-        plot_unbalance(curves, plot, f"{c.name}: unbalance response", rated_speed_rpm=c.rated_speed_rpm)
-        doc["plot"] = str(plot)
+    r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)
+    doc = r.to_dict()
     if as_json:
         _emit(doc)
         return
-    for s in st:
+    for s in r.stations:
         for d in ("y", "z"):
             pk = doc["peaks"][s][d]
             txt = ", ".join(f"{p['speed_rpm']:.0f} rpm: {p['amplitude_m'] * 1e6:.2f} um" for p in pk) or "no peak in range"
@@ -361,12 +283,9 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
            "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
     if plot:
-        from rotormj.plots import plot_frfs
+        from rotormj.plots import plot_support_fit
 
-        curves = []
-        for lab, (f, h, hf) in fit.data.items():
-            curves += [(f"support {lab}", f, h), (f"chain {lab}", f, hf)]
-        plot_frfs(curves, plot, f"{c.name}: support FRF (eq. 12) vs equivalent chains")
+        plot_support_fit(fit, plot, f"{c.name}: support FRFs and equivalent chains (eq. 12)")
         doc["plot"] = str(plot)
     if write_to:
         from dataclasses import replace
@@ -383,9 +302,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
     for lab, ch in fit.chains.items():
         e = fit.fit_error_db.get(lab, {})
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
-                   f"fit error max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB")
+                   f"fit error vs the combined FRF max {e.get('max', float('nan')):.2f} dB, "
+                   f"rms {e.get('rms', float('nan')):.2f} dB")
     for m in fit.dropped_modes:
-        click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+        click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
 
@@ -401,21 +321,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
 @json_option
 def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
-    from rotormj.coupling.paths import coupled_receptance
+    from rotormj.api.frf import couple as run
 
-    c = _load(case)
-    freq = _freq_grid(to_hz, lines)
-    sup = None
-    if support_frf:
-        from rotormj.frf.io import read_frf
-        from rotormj.supports.sources import port_labels
-
-        data = read_frf(support_frf)
-        ports = port_labels(c)
-        sup = data.select(ports, ports).interpolate(freq)
-    r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed_rpm * RPM, synchronous=synchronous, support=sup)
-    _report_frf(c, r, "impedance coupling", "synchronous" if synchronous else speed_rpm, csv_path, plot,
-                f"{c.name}: coupled receptance", as_json)
+    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+                    synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
 
 
 @cli.command()
@@ -465,19 +374,33 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
 
     c = _load(case)
     path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
-    from rotormj.sim.segments import resolve_segments
-
-    write_mjcf(c, path, segments=resolve_segments(c, segments), gravity=gravity)
+    segments, why = _auto_segments(c, segments, as_json)
+    write_mjcf(c, path, segments=segments, gravity=gravity)
     import mujoco
 
     m = mujoco.MjModel.from_xml_path(str(path))
     doc = {"case": c.name, "mjcf": str(path), "nbody": m.nbody, "njnt": m.njnt, "nq": m.nq, "ntendon": m.ntendon,
            "shear": bool(c.simulation.shear),
            "segments": sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg"))}
+    if why:
+        doc["segments_reason"] = why
     if as_json:
         _emit(doc)
     else:
         click.echo(f"wrote {path}: {doc['segments']} shaft segments, {m.nbody} bodies, {m.njnt} joints, {m.ntendon} tendons")
+
+
+def _auto_segments(c, segments, quiet: bool):
+    """(N, reason): the automatic segment count when neither --segments nor [simulation]
+    segments gives one, said on stderr (the search takes a few seconds)."""
+    if segments is not None or c.simulation.segments is not None:
+        return segments, None
+    from rotormj.sim.segments import segment_choice
+
+    n, why = segment_choice(c)
+    if not quiet:
+        click.echo(why, err=True)
+    return n, why
 
 
 def _slug(name: str) -> str:
@@ -525,6 +448,7 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
     else:
         profile = SpeedProfile.from_case(c)
     path = Path(out) if out else Path("logs") / f"{_slug(c.name)}-{time.strftime('%Y%m%d-%H%M%S')}.mcap"
+    segments, why = _auto_segments(c, segments, as_json)
     path.parent.mkdir(parents=True, exist_ok=True)
     status, err = "completed", None
     with _sim_progress(profile.duration_s, as_json) as cb:
@@ -538,6 +462,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         except SimulationError as e:
             status, res, err = "diverged", getattr(e, "result", None), str(e)
     doc = {"case": c.name, "log": str(path), "status": status}
+    if why:
+        doc["segments_reason"] = why
     if res is not None:
         doc.update({"duration_s": res.duration_s, "timestep_s": res.timestep_s, "segments": res.segments,
                     "record_rate_hz": res.record_rate_hz, "steps": res.steps, "wall_s": res.wall_s,
@@ -609,11 +535,20 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         from rotormj.record import recover
 
         rep = recover(broken, fixed)
-        extra["recovered"] = {"input": str(broken), "output": str(fixed), "samples": rep.samples,
-                              "last_t_s": rep.last_t_s if math.isfinite(rep.last_t_s) else None,
-                              "truncated": rep.truncated, "problem": rep.problem or None}
-        click.echo(f"recovered {rep.samples} samples up to t = {rep.last_t_s:.6g} s from {broken} into {fixed}"
-                   + (f" ({rep.problem})" if rep.problem else ""), err=True)
+        extra["recovered"] = {"input": str(broken), "output": str(fixed), **rep.to_dict()}
+        last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
+        click.echo(f"recovered {rep.samples} samples (last at t = {last}), {rep.chunks_kept} intact chunk(s), "
+                   f"from {broken} into {fixed}", err=True)
+        for b in rep.damaged:
+            click.echo(f"  dropped {b.describe()}", err=True)
+        if rep.gaps_s:
+            from rotormj.record.damage import format_gaps
+
+            click.echo(f"  samples lost (time ranges): {format_gaps(rep.gaps_s, limit=20)}", err=True)
+        elif rep.damaged:
+            click.echo("  no samples lost (the other state channel holds the dropped chunks' samples)", err=True)
+        if rep.truncated:
+            click.echo(f"  the file was cut off (no footer): samples after t = {last} were not written", err=True)
         log = log or fixed
     elif fixed:
         _err("-o is the output of --recover")
@@ -629,23 +564,44 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         _emit(doc)
         return
     s = doc["summary"]
+    if s.get("damaged_unread_chunks"):
+        n = len(s["damaged_unread_chunks"])
+        click.echo(f"warning: {n} damaged chunk(s) in channels the review does not read (first at byte "
+                   f"{s['damaged_unread_chunks'][0]['offset']}); the review is unaffected; "
+                   f"`rotormj review --recover {log} -o FIXED.mcap` repairs the file for other viewers", err=True)
+    if s.get("gaps_s"):
+        from rotormj.record.damage import format_gaps
+
+        click.echo(f"warning: samples missing in {format_gaps(s['gaps_s'])}; no order-tracking window spans a gap",
+                   err=True)
     click.echo(f"{s['file']}: {s['samples']} samples, {s['duration_s']:.3f} s at {s['record_rate_hz']:.0f} Hz, "
                f"{s['speed_min_rpm']:.0f}-{s['speed_max_rpm']:.0f} rpm, phase from {s['phase_reference']}")
     c = s["case"]
     click.echo(f"case: {c['name'] or 'unknown'} (rated {c['rated_speed_rpm'] or '?'} rpm); "
                f"stations: {', '.join(s['stations'])}")
-    peaks = doc["criticals"]["peaks"]
-    if not peaks:
+    if s.get("station_aliases"):
+        click.echo("same station under two names (reviewed once): "
+                   + ", ".join(f"{a} = {k}" for a, k in s["station_aliases"].items()))
+    groups = doc["criticals"]["critical_speeds"]
+    if not groups:
         click.echo("no critical speed in the run")
-    for p in peaks:
-        af = "n/a" if p["amplification_factor"] is None else f"{p['amplification_factor']:.2f}"
-        click.echo(f"critical {p['station']}.{p['direction']}: {p['speed_rpm']:.0f} rpm, "
-                   f"{p['amplitude_m'] * 1e6:.3g} um, AF {af}")
-        if p["separation_margin_pct"] is not None:
-            click.echo(f"  separation margin {p['separation_margin_pct']:.1f} % ({p['position']} rated), "
-                       f"required {p['required_margin_pct']:.1f} %: {p['verdict']}")
+    for g in groups:
+        af = "n/a" if g["amplification_factor"] is None else f"{g['amplification_factor']:.2f}"
+        afp = "" if g["af_phase_slope"] is None else f" (phase slope {g['af_phase_slope']:.2f})"
+        ratio = "" if g["whirl_ratio"] is None else f" (whirl ratio {g['whirl_ratio']:+.3f} at {g['whirl_station']})"
+        click.echo(f"critical {g['speed_rpm']:.0f} rpm, {g['whirl'] or '?'} whirl{ratio}, AF {af}{afp} "
+                   f"at {g['station']}.{g['direction']}")
+        if g["separation_margin_pct"] is not None:
+            click.echo(f"  separation margin {g['separation_margin_pct']:.1f} % ({g['position']} rated), "
+                       f"required {g['required_margin_pct']:.1f} %: {g['verdict']}")
         else:
-            click.echo(f"  {p['verdict']}")
+            click.echo(f"  {g['verdict']}")
+        click.echo("  " + ", ".join(f"{c['station']}.{c['direction']} {c['amplitude_m'] * 1e6:.3g} um at "
+                                    f"{c['speed_rpm']:.0f} rpm" for c in g["stations"]))
+    rj = doc["criticals"]["rejected_peaks"]
+    if rj["count"]:
+        click.echo(f"{rj['count']} local maxima are not criticals: "
+                   + "; ".join(f"{n} {why}" for why, n in rj["by_reason"].items()))
     if doc["prediction"]:
         for st, dd in doc["prediction"]["stations"].items():
             for d, v in dd.items():

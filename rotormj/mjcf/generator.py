@@ -50,7 +50,9 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   ``<bearing>.<d>.len``, ``<bearing>.<d>.lenvel`` (tendon length and velocity);
   ``<bearing>.chain1.<d>.pos``, ``.vel`` (top mass of the chain).
 
-Damping only where it is stationary: bearing and support dashpots.  ``rotating_damping``
+Damping only where it is stationary: bearing and support dashpots.  The case's ``[damping]``
+(stationary Rayleigh damping of the shaft) is not carried: a case with it is refused unless
+``[simulation] omit_shaft_damping = true`` (:func:`check_shaft_damping`).  ``rotating_damping``
 (beta, s) adds joint damping ``beta * k`` on the spinning bending hinges: this is rotating
 (internal) damping and destabilises forward whirl above the first critical speed; it is off
 by default and offered only to study that effect.  Gravity is off by default.
@@ -254,6 +256,23 @@ def resolve_chains(case: Case, chains=None) -> dict:
     return dict(support_chains(case))
 
 
+def check_shaft_damping(case: Case) -> None:
+    """Refuse a case with ``[damping]`` unless ``[simulation] omit_shaft_damping = true``.
+
+    The case's Rayleigh damping is stationary (it acts on the shaft's motion in the fixed
+    frame).  Joint damping on the spinning bending hinges would be rotating (internal) damping,
+    which destabilises forward whirl above the first critical speed (beta = 2e-4 s gave
+    Re lambda = +11.6 1/s at 200 Hz on the reference pump), and forces applied from Python
+    between steps are one step stale and drift unstable; so the model carries none.
+    """
+    d = case.damping
+    if (d.alpha_1_per_s or d.beta_s) and not case.simulation.omit_shaft_damping:
+        raise CaseError("damping", f"alpha_1_per_s = {d.alpha_1_per_s:g}, beta_s = {d.beta_s:g}: the MuJoCo model cannot "
+                        "carry stationary shaft damping (hinge damping on the spinning shaft would be rotating, "
+                        "destabilising damping); set [simulation] omit_shaft_damping = true to simulate without it "
+                        "(its FE reference then leaves it out too), or give the damping as bearing or support dashpots")
+
+
 def _arr(v):
     return [float(v), 0.0, 0.0]
 
@@ -322,6 +341,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         True): the hinge stiffness of :func:`hinge_stiffness`, carried by fixed tendons
         ``bend{k}.ry``, ``bend{k}.rz``.  False: today's chain without shear, hinges EI / l.
     """
+    check_shaft_damping(case)
     n = int(segments or case.simulation.segments or DEFAULT_SEGMENTS)
     if n < 2:
         raise CaseError("simulation.segments", f"need at least 2 segments, got {n}")
@@ -450,8 +470,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
 
     # support chains and bearings
     for b in case.bearings:
-        if abs(b.k_n_per_m[0, 1]) > 0 or abs(b.k_n_per_m[1, 0]) > 0 or abs(b.c_n_s_per_m[0, 1]) > 0 or abs(b.c_n_s_per_m[1, 0]) > 0:
-            raise CaseError(f"bearing {b.name}", "cross-coupled coefficients (k_yz, k_zy, c_yz, c_zy) are not supported by the MuJoCo model")
+        if b.cross_coupled or b.speed_dependent:
+            raise CaseError(f"bearing {b.name}", "cross-coupled or speed-dependent coefficients (k_yz, k_zy, c_yz, c_zy, "
+                            "speeds_rpm) are not supported by the MuJoCo model yet")
         for j, d in enumerate(DIRS):
             off = [0.0, 0.0, 0.0]
             off[1 + j] = -lever_m

@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 import scipy.linalg as sl
 
-from rotormj.errors import RotormjError
+from rotormj.errors import CaseError, RotormjError
 from rotormj.arrays import readonly as _ro
 
 # RK4's stability limit on the imaginary axis is |lambda h| = 2 sqrt(2) = 2.83 and on the

@@ -4,7 +4,7 @@ chains, assembled."""
 
 from __future__ import annotations
 
-from rotormj.case.schema import Case
+from rotormj.case.schema import Case, ProportionalDamping
 from rotormj.mjcf.generator import resolve_chains
 from rotormj.rotor.assembly import rotor_system
 from rotormj.supports.chains import Chain
@@ -19,8 +19,14 @@ def as_chains(chains) -> dict:
 
 def fe_system(case: Case, chains=None, *, shear: bool | None = None, elements_per_shaft: int = 40) -> LinearSystem:
     """Rotor FE on the case's chains (or ``chains``), or grounded; Timoshenko (shear) unless
-    ``shear`` or ``[simulation] shear`` says False."""
+    ``shear`` or ``[simulation] shear`` says False.
+
+    Without the case's ``[damping]``: the MuJoCo model carries no shaft damping
+    (:func:`rotormj.mjcf.generator.check_shaft_damping`).
+    """
     shear = case.simulation.shear if shear is None else bool(shear)
+    if case.damping != ProportionalDamping():
+        case = case.replace(damping=ProportionalDamping())
     ch = resolve_chains(case, chains)
     if not ch:
         return rotor_system(case, shear=shear, elements_per_shaft=elements_per_shaft)

@@ -19,7 +19,7 @@ from rotormj.sim.linearize import linearize
 CHOICE_TOL = 2e-3
 
 
-def top_speed_rpm(case) -> float:
+def case_top_speed_rpm(case) -> float:
     """The speed the model must cover: max of [runup] stop_rpm and the rated speed (rpm)."""
     return float(max(case.runup.stop_rpm, case.rated_speed_rpm))
 
@@ -34,7 +34,7 @@ def reference_modes(case, chains=None, top_rpm: float | None = None, *, shear: b
     from rotormj.analysis.modal import modal_analysis
     from rotormj.sim.reference import fe_system
 
-    top = top_rpm or top_speed_rpm(case)
+    top = top_rpm or case_top_speed_rpm(case)
     f_lim = 1.5 * top / 60
     fe = fe_system(case, chains, shear=shear, elements_per_shaft=elements_per_shaft)
     out = {}
@@ -58,33 +58,68 @@ def mode_errors(model, refs: dict) -> float:
 
 
 def choose_segments(case, chains=None, top_speed_rpm: float | None = None, tol: float = CHOICE_TOL,
-                    n_min: int = 6, n_max: int = 80, elements_per_shaft: int = 80,
-                    shear: bool | None = None) -> tuple[int, float]:
+                    n_min: int = 6, n_max: int = 40, elements_per_shaft: int = 80,
+                    shear: bool | None = None, best_effort: bool = False) -> tuple[int, float]:
     """Smallest segment count for which every mode below 1.5x the top speed (at rest and at
     the top speed) is within ``tol`` of the FE model: Timoshenko when the MuJoCo shaft carries
-    shear (the default), else the FE model without shear.  Returns (N, worst error)."""
+    shear (the default), else the FE model without shear.  Returns (N, worst error).
+
+    The search is bounded by ``n_max`` (40: the serial chain's dense mass matrix makes each
+    step cost grow fast with N).  If no N meets ``tol``, raises, or with ``best_effort``
+    returns the N with the smallest worst error.
+    """
+    from rotormj.errors import CaseError
+
     shear = case.simulation.shear if shear is None else bool(shear)
     refs = reference_modes(case, chains, top_speed_rpm, shear=shear, elements_per_shaft=elements_per_shaft)
+    best = (n_min, np.inf)
     for n in range(n_min, n_max + 1):
         try:
             m = build_spec(case, n, chains=chains, unbalance=False, visual=False, shear=shear).compile()
+        except CaseError:
+            raise
         except Exception:
             continue
         worst = mode_errors(m, refs)
         if worst <= tol:
             return n, worst
-    raise RotormjError(f"choose_segments: no N up to {n_max} meets {tol:.2%}")
+        if worst < best[1]:
+            best = (n, worst)
+    if best_effort:
+        return best
+    f_lim = 1.5 * (top_speed_rpm or case_top_speed_rpm(case)) / 60
+    raise RotormjError(f"choose_segments: no N from {n_min} to {n_max} has every mode below {f_lim:.1f} Hz within "
+                       f"{tol:.2%} of the FE model; best N = {best[0]} (worst {best[1]:.2%})")
+
+
+def segment_choice(case, chains=None, tol: float = CHOICE_TOL) -> tuple[int, str]:
+    """The automatic segment count and why: (N, one-line reason for the user).
+
+    The smallest N (6..40) whose modes below 1.5x the top speed, at rest and at that speed,
+    are within ``tol`` of the FE model (Timoshenko unless ``[simulation] shear = false``); if
+    none is, the best N found, said so.
+    """
+    from rotormj.mjcf.generator import check_shaft_damping
+
+    check_shaft_damping(case)
+    top = case_top_speed_rpm(case)
+    n, worst = choose_segments(case, chains, tol=tol, best_effort=True)
+    fe = "Timoshenko FE model" if case.simulation.shear else "FE model without shear"
+    what = f"modes below {1.5 * top / 60:.0f} Hz (1.5x the top speed {top:.0f} rpm), at rest and at speed,"
+    if worst <= tol:
+        return n, f"{n} segments (automatic): the fewest with every one of the {what} within {tol:.1%} of the {fe} (worst {worst:.2%})"
+    if not np.isfinite(worst):
+        return DEFAULT_SEGMENTS, (f"{DEFAULT_SEGMENTS} segments (fallback): no N from 6 to 40 reproduces the {what}; "
+                                  "set [simulation] segments")
+    return n, (f"{n} segments (automatic, best effort): no N from 6 to 40 has all {what} within {tol:.1%} of the "
+               f"{fe}; this one is the closest (worst {worst:.2%})")
 
 
 def default_segments(case, chains=None) -> int:
-    """``[simulation] segments`` if given, else :func:`choose_segments` (falling back to
-    :data:`rotormj.mjcf.generator.DEFAULT_SEGMENTS` if no N meets the tolerance)."""
+    """``[simulation] segments`` if given, else :func:`segment_choice`."""
     if case.simulation.segments:
         return int(case.simulation.segments)
-    try:
-        return choose_segments(case, chains)[0]
-    except RotormjError:
-        return DEFAULT_SEGMENTS
+    return segment_choice(case, chains)[0]
 
 
 def resolve_segments(case, segments: int | None = None, chains=None) -> int:
