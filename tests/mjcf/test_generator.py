@@ -163,3 +163,53 @@ def test_segment_choice_with_omitted_shaft_damping_matches_the_undamped_case(ref
     n1, why1 = segment_choice(_with_shaft_damping(omit=True))
     assert n1 == n0 == choose_segments(ref)[0]
     assert why1 == why0 and why1.startswith(f"{n0} segments (automatic)")
+
+
+def _three_point_deflection(case, n, shear):
+    """Mid-span deflection relative to the end centres of a uniform shaft under a unit force at
+    the middle centre, reacted at the end centres, from the chain's hinge stiffness (the root
+    DOFs drop out of a self-equilibrated load)."""
+    from rotormj.mjcf.generator import hinge_stiffness
+
+    xb = np.linspace(0, case.length_m, n + 1)
+    xc = 0.5 * (xb[1:] + xb[:-1])
+    im = n // 2
+    span, a = xc[-1] - xc[0], xc[im] - xc[0]
+    f = np.zeros(n)
+    f[im], f[0], f[-1] = 1.0, -(span - a) / span, -a / span
+    h = np.array([sum(f[i] * (xc[i] - xj) for i in range(n) if xc[i] > xj) for xj in xb[1:-1]])
+    return h @ np.linalg.solve(hinge_stiffness(case, xb, shear), h), a, span - a, span
+
+
+def test_shear_hinge_stiffness_carries_timoshenko_shear(monkeypatch):
+    """The condensed hinge stiffness adds exactly the Timoshenko shear deflection a b / (L kappa G A)
+    of a three-point bend (Cowper's kappa, as the FE element) to the chain's bending deflection,
+    when the zig-zag spring is off; with it (default), the shear part is 5.3 % short at N = 20
+    (documented in the generator and the README)."""
+    import rotormj.mjcf.generator as g
+    from rotormj.rotor.elements import shear_coefficient
+    from rotormj.sim.cases import short_thick_rotor_case
+
+    case = short_thick_rotor_case()
+    s = case.shaft[0]
+    kga = shear_coefficient(s.material.poisson_ratio, 0.0, s.outer_diameter_m) * s.material.shear_modulus_pa * s.area_m2
+    plain, a, b, span = _three_point_deflection(case, 20, False)
+    np.testing.assert_allclose(np.diag(g.hinge_stiffness(case, np.linspace(0, 1, 21), False)),
+                               s.material.youngs_modulus_pa * s.second_moment_m4 / 0.05, rtol=1e-12)
+    with_zz, *_ = _three_point_deflection(case, 20, True)
+    assert (with_zz - plain) / (a * b / (span * kga)) == pytest.approx(1 - 0.053, abs=0.005)
+    monkeypatch.setattr(g, "ZIGZAG_ALPHA", 1e-9)
+    for n in (10, 20):
+        plain, a, b, span = _three_point_deflection(case, n, False)
+        shear, *_ = _three_point_deflection(case, n, True)
+        assert shear - plain == pytest.approx(a * b / (span * kga), rel=1e-6)
+
+
+def test_generator_does_not_import_the_simulator():
+    """Layers read one way (issue 11): mjcf <- sim, no import back."""
+    import subprocess
+    import sys
+
+    code = "import sys, rotormj.mjcf.generator; print(sorted(m for m in sys.modules if m.startswith('rotormj.sim')))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "[]", out

@@ -13,16 +13,18 @@ beta = 3e-4 s and bearing dashpots 5e5 N s/m.  Modes at 5300-6000 rpm: 89.1 Hz 5
 impeller: y ~5330 rpm, z ~5975 rpm, y ~6740 rpm (outside this run).
 
 How slow is slow?  For a mode (zeta, w) swept at alpha (rad/s^2) the envelope lags the steady
-curve by about 1.5-2 / (zeta w) in time, and off resonance, at a detuning Delta, the relative
-amplitude error is about alpha / Delta^2.  Peak within 0.3 %: the lag must be below 0.3 % of
-the speed, so <= 3 Hz/s through the y peak (tau = 34 ms) and 1.2 Hz/s through the z peak
-(tau = 86 ms); the flank below the z peak, compared from 3.2 % below it, is approached at
-2 Hz/s.  Elsewhere 8 Hz/s.  The fast ramp is 20 Hz/s throughout.  See
+curve by about 1.5-2 / (zeta w) in time, and off resonance, at a detuning Delta (rad/s), the
+relative amplitude error is about alpha / Delta^2.  Peak within 0.3 %: the lag must be below
+0.3 % of the speed, so 3 Hz/s through the y peak (tau = 34 ms) and 1.2 Hz/s through the z peak
+(tau = 86 ms).  Off resonance = outside 3 half-power half-widths of each peak (z: +/- 5.4 %,
+y: +/- 16 %); 2 Hz/s on the z flanks keeps alpha / Delta^2 near 1 % there, 10 Hz/s below
+5150 rpm 0.9 % (measured with 8 Hz/s right after the z band: 8.4 % at 6200 rpm, the sweep
+physics, not the model).  The fast ramp is 20 Hz/s throughout.  See
 benchmarks/bench_runup_rate.py for the errors against a constant ramp rate.
 
 Model: 24 shaft segments.  Its steady 1x at the impeller (own linearisation) is within 0.62 %
 of the coupled prediction at 4450-6400 rpm (20 segments: 1.4 %, on the z flank).  Gravity off.
-Run time: ~10 s simulated, RK4 at 1.9e-5 s: about a minute on one idle core.
+Run time: 13 s + 1 s simulated, RK4 at 1.9e-5 s: about a minute on one idle core.
 """
 
 import numpy as np
@@ -39,9 +41,10 @@ from rotormj.sim.runup import run_profile
 N = 24
 CHAIN_BETA_S = 3e-4
 BEARING_C = 5e5
-START_RPM, END_RPM = 4450.0, 6400.0   # 0.83 to 1.20 x the first critical (5330 rpm)
+START_RPM, END_RPM = 3600.0, 6400.0   # 0.68 to 1.20 x the first critical (5330 rpm)
 # (from rpm, rate Hz/s) pieces of the slow run-up
-PIECES = ((START_RPM, 8.0), (5150.0, 3.0), (5480.0, 8.0), (5600.0, 2.0), (5850.0, 1.2), (6020.0, 2.0), (6150.0, 8.0))
+PIECES = ((START_RPM, 10.0), (5150.0, 3.0), (5480.0, 2.0), (5850.0, 1.2), (6020.0, 2.0))
+BAND_HALF_WIDTHS = 3  # "off resonance": outside Nc -/+ 3 half-power half-widths of every peak
 FAST_RATE_HZ_S = 20.0
 REVS = 4                # order-tracking window (whole revolutions; 40 ms at 100 Hz)
 RECORD_PER_REV = 20     # samples per revolution at the top speed (the 1x fit needs >= 4)
@@ -113,11 +116,11 @@ def _in_run(c, sp):
 
 
 def test_slow_runup_follows_frf_off_resonance(case, fe_peaks, slow):
-    """Within 2 % outside the compared bands.  Band: the half-power band [N1, N2] of each
-    coupled peak doubled about the peak, [Nc - 2 (Nc - N1), Nc + 2 (N2 - Nc)].  Budget:
-    discretisation <= 0.62 % (above) + sweep lag (alpha / Delta^2 ~ 1 % at the z band's lower
-    edge at 2 Hz/s) + order-tracking leakage of the decaying transients (4-revolution windows
-    of whole revolutions: small)."""
+    """Within 2 % outside the excluded bands.  Band: the half-power band [N1, N2] of each
+    coupled peak tripled about the peak, [Nc - 3 (Nc - N1), Nc + 3 (N2 - Nc)].  Budget:
+    discretisation <= 0.62 % (above) + sweep lag (alpha / Delta^2 <= 1 % at the band edges, see
+    the module docstring) + order-tracking leakage of the decaying transients (4-revolution
+    windows of whole revolutions: small)."""
     t, sp, ph = slow
     u = _coupled(case, sp)
     worst = {}
@@ -125,7 +128,8 @@ def test_slow_runup_follows_frf_off_resonance(case, fe_peaks, slow):
         ref = np.abs(u.at("impeller")[k])
         off = t > t[0] + SKIP_S
         for c in fe_peaks[d]:  # the peaks this channel shows (y's modes hardly appear in z)
-            lo, hi = c.speed_rpm - 2 * (c.speed_rpm - c.n1_rpm), c.speed_rpm + 2 * (c.n2_rpm - c.speed_rpm)
+            lo = c.speed_rpm - BAND_HALF_WIDTHS * (c.speed_rpm - c.n1_rpm)
+            hi = c.speed_rpm + BAND_HALF_WIDTHS * (c.n2_rpm - c.speed_rpm)
             off &= ~((sp > lo) & (sp < hi))
         assert off.sum() >= 20, (d, off.sum())  # the comparison covers something
         err = np.abs(ph[d])[off] / ref[off] - 1
