@@ -45,7 +45,7 @@ def test_bearing_stiffness_study(tmp_path, capsys):
     rows = [dict(zip(head, map(float, ln.split()))) for ln in lines[1:4]]
     assert [r["k_factor"] for r in rows] == [0.5, 1.0, 2.0]
     # stiffer bearings, higher first critical (Rayleigh)
-    crit = [r["first_critical_rpm"] for r in rows]
+    crit = [r["crit1_rpm"] for r in rows]
     assert crit[0] < crit[1] < crit[2]
     # the k = 1 row is the unmodified case: the CLI's Campbell on the built-in case, no with_values
     from click.testing import CliRunner
@@ -54,9 +54,15 @@ def test_bearing_stiffness_study(tmp_path, capsys):
 
     doc = json.loads(CliRunner().invoke(cli, ["campbell", "--speeds", "12", "--modes", "6", "--json"]).stdout)
     assert crit[1] == pytest.approx(doc["critical_speeds_rpm"][0], rel=1e-5)  # printed with 6 digits
+    assert rows[1]["crit2_rpm"] == pytest.approx(doc["critical_speeds_rpm"][1], rel=1e-5)
+    # and the response at rated is the CLI's unbalance on the unmodified case at 1800 rpm
+    doc = json.loads(CliRunner().invoke(cli, ["unbalance", "--from-rpm", "900", "--to-rpm", "1800", "--speeds", "2",
+                                              "--at", "impeller", "--json"]).stdout)
+    assert rows[1]["impeller_y_at_rated_um"] == pytest.approx(doc["stations"]["impeller"]["y_amplitude_m"][-1] * 1e6,
+                                                              rel=1e-5)
     with open(tmp_path / "t.csv") as fh:
         table = list(csv.DictReader(fh))
-    assert len(table) == 3 and float(table[1]["first_critical_rpm"]) == pytest.approx(crit[1], rel=1e-5)
+    assert len(table) == 3 and float(table[1]["crit1_rpm"]) == pytest.approx(crit[1], rel=1e-5)
 
 
 @pytest.fixture(scope="module")
@@ -129,3 +135,18 @@ def test_read_runup_log(table4_file, tmp_path, capsys):
         assert f"DataFrame: {log.n_samples} rows" in out
     except ImportError:
         assert "pandas is not installed: numpy arrays only" in out
+
+
+def test_readme_python_section_shows_the_first_example():
+    text = (EXAMPLES.parent / "README.md").read_text()
+    sec = text[text.index("## Python"):]
+    sec = sec[:sec.index("\n## ", 1)]
+    assert "examples/bearing_stiffness_study.py" in sec
+    code = re.search(r"```python\n(.*?)```", sec, re.S).group(1)
+    compile(code, "README.md", "exec")
+    for name in set(re.findall(r"rotormj\.([a-z_]+)\(", code)):
+        assert name in rotormj.__all__, name
+    # the snippet's calls are the example's
+    example = (EXAMPLES / "bearing_stiffness_study.py").read_text()
+    for call in ("rotormj.with_values(", "rotormj.campbell(", "rotormj.unbalance(", "separation_margin_pct("):
+        assert call in code and call in example
