@@ -518,9 +518,15 @@ def _sim_progress(duration_s: float, quiet: bool):
 @click.option("--recover", "broken", type=click.Path(exists=True, dir_okay=False),
               help="Repair a killed recording first (with -o FIXED.mcap); LOG defaults to FIXED.")
 @click.option("-o", "--output", "fixed", type=click.Path(dir_okay=False), help="Output of --recover.")
+@click.option("--probes", "probes", type=click.Path(exists=True, dir_okay=False),
+              help="Probe map (TOML, docs/probe-maps.md): read proximity probes and a keyphasor from any topics.")
+@click.option("--slow-roll-rpm", "slow_roll_rpm", nargs=2, type=click.FloatRange(min=0),
+              help="Subtract the 1x and 2x vectors measured between these speeds (slow roll), e.g. 200 500.")
+@click.option("--slow-roll-auto", is_flag=True, help="Slow-roll compensation with the band found automatically.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @json_option
-def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, as_json):
+def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes, slow_roll_rpm, slow_roll_auto,
+           quiet, as_json):
     """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits, spectrogram.
 
     The MCAP channels a log needs are in docs/mcap-channels.md.
@@ -553,11 +559,15 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         _err("-o is the output of --recover")
     if not log:
         _err("give a LOG file (or --recover BROKEN.mcap -o FIXED.mcap)")
+    if slow_roll_rpm and slow_roll_auto:
+        _err("give --slow-roll-rpm LO HI or --slow-roll-auto, not both")
+    slow_roll = "auto" if slow_roll_auto else (tuple(slow_roll_rpm) if slow_roll_rpm else None)
     if extract_to:
         extra["extracted"] = extract_case(log, extract_to)
         click.echo(f"case written to {extract_to}", err=True)
     with _progress("review", quiet or as_json) as cb:
-        r = review_log(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, progress=cb)
+        r = review_log(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, progress=cb,
+                       probes=probes, slow_roll=slow_roll)
     doc = {**r.to_dict(), **extra}
     if as_json:
         _emit(doc)
@@ -578,6 +588,14 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     c = s["case"]
     click.echo(f"case: {c['name'] or 'unknown'} (rated {c['rated_speed_rpm'] or '?'} rpm); "
                f"stations: {', '.join(s['stations'])}")
+    if s.get("keyphasor"):
+        k = s["keyphasor"]
+        click.echo(f"keyphasor: {k['pulses']} pulses from {k['source']}; {k['missing']} missing, {k['extra']} extra, "
+                   f"{k['irregular']} irregular (tolerance {k['tolerance_rev']:g} rev)")
+    if doc.get("slow_roll"):
+        sr = doc["slow_roll"]
+        click.echo(f"slow-roll compensation: {sr['orders']} orders, {sr['from_rpm']:.0f}-{sr['to_rpm']:.0f} rpm "
+                   f"({'automatic' if sr['auto'] else 'given'}, {sr['windows']} windows)")
     if s.get("station_aliases"):
         click.echo("same station under two names (reviewed once): "
                    + ", ".join(f"{a} = {k}" for a, k in s["station_aliases"].items()))

@@ -233,21 +233,27 @@ def classify_peaks(speed_rpm, x1, station: str, direction: str, rated_speed_rpm:
     rated = float(rated_speed_rpm) if rated_speed_rpm and rated_speed_rpm > 0 else float("nan")
     out, rejected = [], []
     phase = np.unwrap(np.angle(x1))
+    left_max = np.maximum.accumulate(amp)
+    right_max = np.maximum.accumulate(amp[::-1])[::-1]
     for i, prom in zip(k, props["prominences"]):
         i = int(i)
+        if amp[i] < MIN_HEIGHT * top:
+            rejected.append(RejectedPeak(station, direction, float(sp[i]), float(amp[i]), REJECT_SMALL))
+            continue
+        if prom < (1 - HALF) * amp[i]:
+            # on one side at least the amplitude does not fall to peak/sqrt(2) before a larger
+            # peak (a shoulder, a ripple) or before the run's end
+            higher = left_max[i - 1] > amp[i] or right_max[i + 1] > amp[i]
+            rejected.append(RejectedPeak(station, direction, float(sp[i]), float(amp[i]),
+                                         REJECT_SHOULDER if higher else REJECT_END))
+            continue
         nc, ac, n1, n2, af = half_power(sp, amp, i)
 
         def reject(reason):
             rejected.append(RejectedPeak(station, direction, float(nc), float(ac), reason))
 
-        if amp[i] < MIN_HEIGHT * top:
-            reject(REJECT_SMALL)
-            continue
         if not (np.isfinite(n1) and np.isfinite(n2)):
-            left = np.flatnonzero(amp[:i] > amp[i])
-            right = np.flatnonzero(amp[i + 1:] > amp[i])
-            # the walk to peak/sqrt(2) ran off the run: was a larger peak in the way?
-            reject(REJECT_SHOULDER if (left.size or right.size) and prom < (1 - HALF) * amp[i] else REJECT_END)
+            reject(REJECT_END)
             continue
         band = (sp >= n1) & (sp <= n2)
         if amp[band].max() > amp[i]:

@@ -64,6 +64,9 @@ class Review:
         The same merged: one entry per physical critical, with each station's amplitude.
     rejected_peaks : tuple of RejectedPeak
         Local maxima that are not criticals, with the reason.
+    uncompensated_track : OrderTrack or None
+        With slow-roll compensation, the track before it (``track`` is compensated).
+    slow_roll : SlowRollCompensation or None
     rated_speed_rpm : float or None
     orbits : tuple of Orbit
     spectrogram : Spectrogram or None
@@ -83,6 +86,8 @@ class Review:
     plots: Mapping = field(default_factory=dict)
     critical_speeds: tuple = ()
     rejected_peaks: tuple = ()
+    uncompensated_track: OrderTrack | None = None
+    slow_roll: object = None
 
     def __post_init__(self):
         object.__setattr__(self, "critical_speeds", tuple(self.critical_speeds))
@@ -99,6 +104,8 @@ class Review:
         return _clean({
             "summary": dict(self.summary),
             "orders": self.track.to_dict(),
+            "orders_uncompensated": self.uncompensated_track.to_dict() if self.uncompensated_track is not None else None,
+            "slow_roll": self.slow_roll.to_dict() if self.slow_roll is not None else None,
             "criticals": {"standard": _crit.STANDARD, "rated_speed_rpm": self.rated_speed_rpm,
                           "formulas": FORMULAS, "peaks": [c.to_dict() for c in self.criticals],
                           "critical_speeds": [g.to_dict() for g in self.critical_speeds],
@@ -125,7 +132,8 @@ def _safe(name: str) -> str:
 
 def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bool = False,
                progress: Callable[[int, int], None] | None = None, *, stations: Sequence[str] | None = None,
-               revs_per_window: int = 4, step_revs: int = 1, orders: Sequence[int] = (1, 2)) -> Review:
+               revs_per_window: int = 4, step_revs: int = 1, orders: Sequence[int] = (1, 2),
+               probes=None, slow_roll=None) -> Review:
     """Review a run-up log: summary, order tracking, critical speeds (API 684), orbits, spectrogram.
 
     Parameters
@@ -143,6 +151,13 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
     stations : sequence of str, optional
         Stations to review (default: every station with y and z).
     revs_per_window, step_revs, orders : order-tracking settings.
+    probes : path or ProbeMap, optional
+        Read the log through a probe map (docs/probe-maps.md): proximity probes on any topics,
+        a keyphasor pulse signal or event channel, the machine's rotation.
+    slow_roll : None, "auto" or (from_rpm, to_rpm), optional
+        Subtract the 1x and 2x vectors of a slow-roll band (`rotormj.review.slowroll`); the
+        criticals are then found on the compensated response and both are plotted.  Default:
+        the probe map's ``[slow_roll]``, else none.
 
     Raises
     ------
@@ -160,14 +175,42 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
         if progress is not None:
             progress(done, stages)
 
-    log = read_log(path, verify_all=True)
+    pmap = kp_report = None
+    if probes is not None:
+        from rotormj.review.probes import ProbeMap, load_probe_map, read_probe_log
+
+        pmap = probes if isinstance(probes, ProbeMap) else load_probe_map(probes)
+        log, kp_report = read_probe_log(path, pmap)
+        if slow_roll is None and pmap.slow_roll is not None:
+            sr_spec = pmap.slow_roll
+            slow_roll = "auto" if sr_spec.auto else (sr_spec.from_rpm, sr_spec.to_rpm)
+    else:
+        log = read_log(path, verify_all=True)
     case, problem = log_case(log)
     sig = run_signals(log, stations, case)
     rated = rated_speed_rpm(log, case)
     step()
-    summary = summarize(path, log, sig, case, problem)
+    summary = dict(summarize(path, log, sig, case, problem))
+    if pmap is not None:
+        summary["probe_map"] = pmap.to_dict()
+    if kp_report is not None:
+        summary["keyphasor"] = kp_report.to_dict()
     step()
     track = order_track(sig, orders=orders, revs_per_window=revs_per_window, step_revs=step_revs)
+    raw_track, sr = None, None
+    if slow_roll is not None:
+        from rotormj.review.slowroll import compensate_slow_roll
+
+        if isinstance(slow_roll, str):
+            if slow_roll != "auto":
+                raise ReviewError(f"slow_roll {slow_roll!r}: expected 'auto' or (from_rpm, to_rpm)")
+            band = (None, None)
+        else:
+            band = tuple(float(x) for x in slow_roll)
+        sr_orders = pmap.slow_roll.orders if pmap is not None and pmap.slow_roll is not None else (1, 2)
+        raw_track = track
+        track, sr = compensate_slow_roll(track, *band, orders=sr_orders)
+        summary["slow_roll"] = sr.to_dict()
     step()
     crits, rejected = [], []
     lag = max(1, revs_per_window // max(step_revs, 1))  # tracked points between independent windows
@@ -196,12 +239,20 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
 
         out = Path(plot_dir)
         title = summary["case"]["name"] or path.stem
+        comp = (f", slow-roll compensated ({sr.from_rpm:.0f}-{sr.to_rpm:.0f} rpm)" if sr is not None else "")
         for s in track.stations:
             cs = [c for c in crits if c.station == s]
             plots[f"bode.{s}"] = str(P.plot_bode(track, s, out / f"bode_{_safe(s)}.png", cs, pred, rated,
-                                                 f"{title}: {s} order-tracked response"))
+                                                 f"{title}: {s} order-tracked response{comp}"))
             plots[f"polar.{s}"] = str(P.plot_polar(track, s, out / f"polar_{_safe(s)}.png", cs,
-                                                   f"{title}: {s} 1x polar plot (labels: rpm)"))
+                                                   f"{title}: {s} 1x polar plot (labels: rpm){comp}"))
+            if raw_track is not None:
+                plots[f"bode.{s}.uncompensated"] = str(P.plot_bode(
+                    raw_track, s, out / f"bode_{_safe(s)}_uncompensated.png", (), None, rated,
+                    f"{title}: {s} order-tracked response, without slow-roll compensation"))
+                plots[f"polar.{s}.uncompensated"] = str(P.plot_polar(
+                    raw_track, s, out / f"polar_{_safe(s)}_uncompensated.png", (),
+                    f"{title}: {s} 1x polar plot, without slow-roll compensation"))
         for rpm in orbit_rpm:
             group = [o for o in orbits if o.requested_rpm == float(rpm)]
             plots[f"orbits.{float(rpm):g}"] = str(P.plot_orbits(group, out / f"orbits_{float(rpm):g}rpm.png",
@@ -210,7 +261,7 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
                                                       track.orders, f"{title}: {spec.field} spectrogram"))
         step()
     return Review(str(path), summary, track, tuple(crits), rated, tuple(orbits), spec, pred, plots,
-                  tuple(merged), tuple(rejected))
+                  tuple(merged), tuple(rejected), raw_track, sr)
 
 
 def extract_case(path, out_toml, out_mjcf=None) -> dict:

@@ -1,0 +1,295 @@
+"""Probe maps on a synthetic measured run-up written by another library (the Foxglove SDK):
+proximity probes 45 deg left and right of top in mils on a protobuf channel, a keyphasor voltage
+on a JSON channel with one missing pulse, 2 % noise, a slow-roll runout vector, a machine that
+turns counter-clockwise seen from the driver."""
+
+import math
+
+import numpy as np
+import pytest
+
+foxglove = pytest.importorskip("foxglove")  # test extra: foxglove-sdk
+
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory  # noqa: E402
+
+from rotormj.review import review_log  # noqa: E402
+from rotormj.review.keyphasor import clean_pulses, pulse_edges  # noqa: E402
+from rotormj.review.probes import ProbeMapError, direction_rad, load_probe_map  # noqa: E402
+
+MIL = 25.4e-6
+RPM = math.pi / 30
+# The model that writes the log: a Jeffcott rotor (isotropic, forward circular whirl),
+# x(Omega) = e r^2 / (1 - r^2 + 2 j zeta r), r = Omega / w_n, at the disk; the out-board probes
+# see 35 % of it, 10 deg later.
+WN_RPM, ZETA, ECC_M = 3000.0, 0.05, 5e-6
+OB_SCALE = 0.35 * np.exp(-1j * np.radians(10))
+FS_HZ, RAMP = 4000.0, (150.0, 4500.0, 150.0)  # rpm, rpm, rpm/s: 29 s
+RUNOUT_MIL = {"disk_x": 0.30 * np.exp(1j * 0.7), "disk_y": 0.25 * np.exp(-1j * 1.9),
+              "ob_x": 0.20 * np.exp(1j * 2.5), "ob_y": 0.15 * np.exp(1j * 0.2)}
+RUNOUT_2X_MIL = 0.05
+NOISE = 0.02  # of each probe's largest dynamic reading
+MISSING_REV = 700  # the keyphasor pulse of this revolution is not in the signal
+KP_BASE_V, KP_NOTCH_V, KP_WIDTH_RAD = -10.0, -18.0, np.radians(20)
+
+
+def jeffcott(rpm):
+    r = rpm / WN_RPM
+    return ECC_M * r**2 / (1 - r**2 + 2j * ZETA * r)
+
+
+def exact_af(zeta):  # half-power AF of |r^2 / (1 - r^2 + 2 j zeta r)| (tests/review/test_critical.py)
+    a, b = 1 - 8 * zeta**2 * (1 - zeta**2), 4 * zeta**2 - 2
+    u1, u2 = sorted(np.roots([a, b, 1.0]).real)
+    return 1 / np.sqrt(1 - 2 * zeta**2) / (np.sqrt(u2) - np.sqrt(u1))
+
+
+def _proto_class():
+    fdp = descriptor_pb2.FileDescriptorProto(name="daq/proximity.proto", package="daq", syntax="proto3")
+    msg = fdp.message_type.add(name="Proximity")
+    for i, name in enumerate(RUNOUT_MIL, start=1):
+        msg.field.add(name=f"{name}_mil", number=i, type=descriptor_pb2.FieldDescriptorProto.TYPE_DOUBLE,
+                      label=descriptor_pb2.FieldDescriptorProto.LABEL_OPTIONAL)
+    pool = descriptor_pool.DescriptorPool()
+    pool.Add(fdp)
+    fds = descriptor_pb2.FileDescriptorSet(file=[fdp]).SerializeToString()
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName("daq.Proximity")), fds
+
+
+def probe_signals(rng):
+    """Times, spin angle, the probes' readings (mils) and the keyphasor voltage."""
+    r0, r1, rate = RAMP
+    t = np.arange(int((r1 - r0) / rate * FS_HZ)) / FS_HZ
+    rpm = r0 + rate * t
+    theta = RPM * (r0 * t + rate * t**2 / 2)  # the rotation angle, counter-clockwise seen from the driver
+    e = np.exp(1j * theta)
+    x = jeffcott(rpm)
+    disp = {"disk": x, "ob": OB_SCALE * x}
+    # seen from the driver: (right, up) = (Re, Im) of (X e^{j theta}) turns counter-clockwise, with the rotation
+    read = {}
+    for st, X in disp.items():
+        right, up = (X * e).real, (X * e).imag
+        for p, beta in (("x", 45.0), ("y", -45.0)):  # x 45 deg right of top, y 45 deg left
+            b = np.radians(beta)
+            read[f"{st}_{p}"] = (right * np.sin(b) + up * np.cos(b)) / MIL
+    peak = {k: np.abs(v).max() for k, v in read.items()}
+    for k in read:
+        read[k] = (read[k] + (RUNOUT_MIL[k] * e).real + (RUNOUT_2X_MIL * e**2).real
+                   + rng.normal(0, NOISE * peak[k], t.size))
+    phase = np.mod(theta, 2 * np.pi)
+    notch = np.where(phase < KP_WIDTH_RAD, 0.5 * (1 - np.cos(2 * np.pi * phase / KP_WIDTH_RAD)), 0.0)
+    rev = np.floor(theta / (2 * np.pi)).astype(int)
+    notch[rev == MISSING_REV] = 0.0
+    kp = KP_BASE_V + (KP_NOTCH_V - KP_BASE_V) * notch + rng.normal(0, 0.05, t.size)
+    return t, rpm, theta, read, kp
+
+
+def write_measured_log(path, rng):
+    """The log, written with the Foxglove SDK (not rotormj's recorder)."""
+    t, rpm, theta, read, kp = probe_signals(rng)
+    cls, fds = _proto_class()
+    ctx = foxglove.Context()
+    writer = foxglove.open_mcap(str(path), allow_overwrite=True, context=ctx)
+    probes = foxglove.Channel("/daq/proximity", schema=foxglove.Schema(name="daq.Proximity", encoding="protobuf",
+                                                                          data=fds),
+                              message_encoding="protobuf", context=ctx)
+    kp_ch = foxglove.Channel("/daq/keyphasor", schema={"type": "object", "properties": {"volts": {"type": "number"}}},
+                             message_encoding="json", context=ctx)
+    ns = np.rint(t * 1e9).astype(np.int64) + 1_700_000_000 * 10**9  # wall-clock log times
+    names = list(RUNOUT_MIL)
+    cols = np.column_stack([read[k] for k in names])
+    for i in range(t.size):
+        m = cls(**{f"{k}_mil": float(v) for k, v in zip(names, cols[i])})
+        probes.log(m.SerializeToString(), log_time=int(ns[i]))
+        kp_ch.log({"volts": float(kp[i])}, log_time=int(ns[i]))
+    writer.close()
+    return t, rpm, theta
+
+
+PROBES_TOML = """
+[machine]
+name = "synthetic Jeffcott rig"
+rotation = "ccw"            # seen from the driver
+
+[[probe]]
+name = "disk X"
+station = "disk"
+topic = "/daq/proximity"
+field = "disk_x_mil"
+angle_deg = 45
+angle_convention = "right_of_top"
+units = "mil"
+
+[[probe]]
+name = "disk Y"
+station = "disk"
+topic = "/daq/proximity"
+field = "disk_y_mil"
+angle_deg = 45
+angle_convention = "left_of_top"
+units = "mil"
+
+[[probe]]
+name = "ob X"
+station = "ob"
+topic = "/daq/proximity"
+field = "ob_x_mil"
+angle_deg = 45
+angle_convention = "right_of_top"
+units = "mil"
+
+[[probe]]
+name = "ob Y"
+station = "ob"
+topic = "/daq/proximity"
+field = "ob_y_mil"
+angle_deg = 45
+angle_convention = "left_of_top"
+units = "mil"
+
+[keyphasor]
+kind = "pulse"
+topic = "/daq/keyphasor"
+field = "volts"
+edge = "falling"
+threshold = -14.0
+hysteresis = 1.0
+
+[slow_roll]
+auto = true
+"""
+
+
+@pytest.fixture(scope="module")
+def measured(tmp_path_factory):
+    d = tmp_path_factory.mktemp("measured")
+    log = d / "rig.mcap"
+    t, rpm, theta = write_measured_log(log, np.random.default_rng(14))
+    pm = d / "probes.toml"
+    pm.write_text(PROBES_TOML)
+    return log, pm, t, theta
+
+
+@pytest.fixture(scope="module")
+def measured_review(measured):
+    log, pm, _, _ = measured
+    return review_log(log, probes=pm)
+
+
+def test_measured_critical_and_af_within_the_acceptance_bounds(measured_review):
+    r = measured_review
+    (g,) = r.critical_speeds
+    n_peak = WN_RPM / math.sqrt(1 - 2 * ZETA**2)  # peak of |r^2 / (1 - r^2 + 2 j zeta r)|
+    assert g.speed_rpm == pytest.approx(n_peak, rel=0.005)
+    assert g.amplification_factor == pytest.approx(exact_af(ZETA), rel=0.10)
+    assert g.af_phase_slope == pytest.approx(1 / (2 * ZETA), rel=0.10)  # phase slope: 1/(2 zeta) for one DOF
+    assert g.whirl == "forward"  # with the rotation, in a machine turning counter-clockwise
+    assert {c.station for c in g.channels} == {"disk", "ob"}
+    print(f"critical {g.speed_rpm:.1f} rpm (model {n_peak:.1f}), AF {g.amplification_factor:.2f} "
+          f"(model {exact_af(ZETA):.2f}), phase slope AF {g.af_phase_slope:.2f}")
+
+
+def test_measured_1x_after_slow_roll_compensation(measured_review):
+    """1x within 2 % of the model where the response is at least 40 % of its peak, rms within 1.5 %
+    where it is at least 20 %.  Budget: the 2 % white noise leaves sigma = 0.02 sqrt(2 / N)
+    of the peak per phasor component in a window of N >= 213 samples (4 revolutions at 4500 rpm
+    and 4 kHz), 0.48 % of the response at 40 % of the peak (max over the windows ~3 sigma); the
+    slow-roll band (r <= 0.15) holds r^2 / (1 - r^2) <= 2.3 % of the eccentricity of dynamic
+    response, < 0.6 % of the response at 40 %.  Without the compensation the runout (0.15-0.3 mil
+    against 0.8-2 mil) moves it by much more."""
+    r = measured_review
+    # auto band: the slowest windows (4 revolutions each, 229 rpm mean for the first) up to 15 % of the top speed
+    assert r.slow_roll is not None and r.slow_roll.auto and r.slow_roll.from_rpm < 300 and r.slow_roll.to_rpm < 675
+    sp = r.track.speed_rpm
+    worst, rms, worst_raw = 0.0, 0.0, 0.0
+    for st, scale in (("disk", 1.0), ("ob", OB_SCALE)):
+        ref = np.abs(scale * jeffcott(sp))
+        near, wide = ref >= 0.4 * ref.max(), ref >= 0.2 * ref.max()
+        assert near.sum() > 50
+        for d in ("y", "z"):  # a circular orbit: |Y| = |Z| = |x|
+            err = np.abs(r.track.get(st, d)) / ref - 1
+            worst = max(worst, float(np.max(np.abs(err[near]))))
+            rms = max(rms, float(np.sqrt(np.mean(err[wide] ** 2))))
+            raw = np.abs(r.uncompensated_track.get(st, d)) / ref - 1
+            worst_raw = max(worst_raw, float(np.max(np.abs(raw[near]))))
+    print(f"1x max error {100 * worst:.2f} % (>= 40 % of peak), rms {100 * rms:.2f} % (>= 20 %), "
+          f"{100 * worst_raw:.1f} % without compensation")
+    assert worst < 0.02 and rms < 0.015
+    assert worst_raw > 0.05
+
+
+def test_measured_keyphasor_reports_the_missing_pulse(measured_review, measured):
+    _, _, t, theta = measured
+    kp = measured_review.summary["keyphasor"]
+    assert kp["missing"] == 1 and kp["extra"] == 0 and kp["irregular"] == 0
+    t_missing = np.interp(2 * np.pi * MISSING_REV, theta, t)
+    assert kp["missing_t_s"][0] - 1.7e9 == pytest.approx(t_missing, abs=0.02)
+    assert measured_review.summary["phase_reference"] == "spin_angle_rad"
+
+
+def test_measured_plots_with_and_without_compensation(measured, measured_review, tmp_path):
+    from pathlib import Path
+
+    log, pm, _, _ = measured
+    r = review_log(log, probes=pm, plot_dir=tmp_path, stations=("ob",), slow_roll=(100.0, 500.0))
+    assert set(r.plots) == {"bode.ob", "bode.ob.uncompensated", "polar.ob", "polar.ob.uncompensated", "spectrogram"}
+    for p in r.plots.values():
+        assert Path(p).stat().st_size > 10_000
+    assert r.slow_roll.from_rpm == 100.0 and not r.slow_roll.auto
+    d = measured_review.to_dict()
+    assert d["slow_roll"]["vectors"]["disk"]["y"]["1x"]["amplitude_m"] > 0
+    assert d["orders_uncompensated"] is not None and d["summary"]["probe_map"]["rotation_seen_from_driver"] == "ccw"
+
+
+def test_probe_directions_follow_the_convention():
+    # cw machine, seen from the driver +y is to the left: 45 deg left of top is between +y and +z
+    assert math.degrees(direction_rad(45, "left_of_top", "cw")) == pytest.approx(45)
+    assert math.degrees(direction_rad(45, "right_of_top", "cw")) == pytest.approx(135)
+    assert math.degrees(direction_rad(45, "right_of_top", "ccw")) == pytest.approx(45)
+    assert math.degrees(direction_rad(30, "y_to_z", "ccw")) == pytest.approx(30)
+
+
+def test_keyphasor_extra_and_missing_pulses():
+    t = np.cumsum(np.full(200, 0.02))
+    glitch = np.sort(np.r_[np.delete(t, [50, 120, 121]), t[80] + 0.004])
+    rep = clean_pulses(glitch, 0.25)
+    assert len(rep.missing_t_s) == 3 and rep.extra_t_s == (pytest.approx(t[80] + 0.004),)
+    assert rep.revolution[-1] - rep.revolution[0] == 199
+    tt = np.linspace(0, 1, 10001)
+    v = np.where(np.mod(tt, 0.1) < 0.01, 5.0, 0.0)
+    np.testing.assert_allclose(pulse_edges(tt, v, 2.5, "rising")[:3], [0.1, 0.2, 0.3], atol=1e-4)
+
+
+@pytest.mark.parametrize("edit, match", [
+    (("units = \"mil\"", "units = \"mils\"", 1), r"probe 'disk X'\.units: 'mils' is not one of"),
+    (("field = \"disk_y_mil\"", "field = \"disk_yy_mil\"", 1), r"probe 'disk Y': field 'disk_yy_mil' is not in daq.Proximity"),
+    (("topic = \"/daq/keyphasor\"", "topic = \"/daq/kp\"", 1), r"keyphasor: topic '/daq/kp' is not in"),
+    (("angle_convention = \"left_of_top\"", "angle_convention = \"right_of_top\"", 1),
+     r"station 'disk': probes 'disk X' and 'disk Y' are 0 deg apart"),
+    (("angle_deg = 45\n", "angel_deg = 45\n", 1), r"probe 'disk X': unknown key\(s\) 'angel_deg' \(did you mean 'angle_deg'\?\)"),
+])
+def test_probe_map_errors_name_the_probe_and_the_field(measured, tmp_path, edit, match):
+    log = measured[0]
+    bad = tmp_path / "bad.toml"
+    bad.write_text(PROBES_TOML.replace(*edit))
+    with pytest.raises(ProbeMapError, match=match):
+        review_log(log, probes=load_probe_map(bad))
+
+
+def test_cli_review_with_a_probe_map(measured, tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from rotormj.cli import cli
+
+    log, pm, _, _ = measured
+    r = CliRunner().invoke(cli, ["review", str(log), "--probes", str(pm), "--slow-roll-rpm", "100", "500", "--quiet"])
+    assert r.exit_code == 0, r.output
+    assert "1 missing, 0 extra" in r.output and "slow-roll compensation: [1, 2] orders, 100-500 rpm" in r.output
+    assert "critical 30" in r.output and "forward whirl" in r.output
+    d = json.loads(CliRunner().invoke(cli, ["review", str(log), "--probes", str(pm), "--json", "--quiet"]).stdout)
+    assert d["slow_roll"]["auto"] and len(d["criticals"]["critical_speeds"]) == 1
+    bad = tmp_path / "bad.toml"
+    bad.write_text(PROBES_TOML.replace('units = "mil"', 'units = "inch"', 1))
+    r = CliRunner().invoke(cli, ["review", str(log), "--probes", str(bad)])
+    assert r.exit_code == 2 and "probe 'disk X'.units: 'inch' is not one of m, mm, um, mil" in r.output
