@@ -101,11 +101,15 @@ model_option = click.option("--model", default="auto", show_default=True,
                                  "auto: improved if the case has a [support], else rotor.")
 
 
+TO_RPM_HELP = ("Highest speed, rpm (default: the case's [runup] stop_rpm, at least 1.25 x the maximum continuous "
+               "speed, as API 684 asks).")
+
+
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
-        click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s)."),
-        click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s)."),
+        click.option("--out", "outs", multiple=True, help="Output DOF label(s); default <first disk>.y."),
+        click.option("--in", "ins", multiple=True, help="Input DOF label(s); default <first disk>.y."),
         click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
         click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
         click.option("--speed-rpm", default=0.0, show_default=True, type=float),
@@ -169,7 +173,7 @@ def modal(case, speed_rpm, modes, model, as_json):
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
@@ -202,7 +206,7 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
     from rotormj.api.frf import frf as run
 
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
 
@@ -220,7 +224,7 @@ def _report_frf(res, as_json):
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
 @click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
@@ -263,6 +267,8 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
     from rotormj.supports.fitting import fit_case_support, fit_support_chains
 
     c = _load(case)
+    if write_to and not case:
+        _err("fit-support --write-case: give the CASE the chains belong to")
     if frf_file:
         from rotormj.frf.io import read_frf
 
@@ -271,7 +277,10 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
         data = read_frf(frf_file)
         keep = data.freq_hz > 0  # a 0 Hz line carries no modal information
         data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
-        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", n_dof, bool(drop_unrealizable))
+        # the bearings are the case's; without a case, the file's own stations (not the pump's)
+        bearings = [b.name for b in c.bearings] if case else list(dict.fromkeys(
+            lab.rsplit(".", 1)[0] for lab in data.outputs if lab.rsplit(".", 1)[-1] in ("y", "z")))
+        fit = fit_support_chains(data, bearings, combine or "coupled", n_dof, bool(drop_unrealizable))
     else:
         if c.support is None:
             _err("fit-support: the case has no [support]; give --frf FILE")
@@ -323,7 +332,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
 
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
 
 
@@ -331,7 +340,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
 @case_argument
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
@@ -671,8 +680,11 @@ def demo(case, out_dir, quick, as_json):
         t.add_row(c.name, f"{c.value:.3g} {c.unit}", f"{c.bound:g} {c.unit}", "[green]yes[/green]" if c.ok else "[red]NO[/red]")
     Console().print(t)
     crit = res.stages["campbell"]["critical_speeds"]
-    click.echo("critical speeds (improved model): " + ", ".join(
-        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit))
+    click.echo("critical speeds (improved model): " + (", ".join(
+        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit)
+        or f"none up to {res.stages['campbell']['to_rpm']:.0f} rpm"))
+    for name, what in res.stages["compare"].get("paths", {}).items():
+        click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
 

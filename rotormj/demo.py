@@ -164,14 +164,18 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
                          progress=lambda d, t: prog("3 coupling / improved / full", d, t), **mesh)
     res.stages["compare"] = cmp_
     res.plots.update({k: Path(v).name for k, v in cmp_["plots"].items()})
+    # only comparisons of two different paths are checks (cmp_["paths"] says which exist)
+    ref = cmp_["reference"]
     for dof, d in cmp_["frf"].items():
-        if cmp_["reference"] == "full":
+        if ref == "full":
             res.checks.append(Check(f"coupled vs full, {dof}", d["paths"]["coupled"]["max_rel_error"], 1e-8, "rel",
                                     "impedance coupling against direct assembly (exact paths)"))
+        if "improved" in d["paths"]:
             imp = d["paths"]["improved"]
-            shift = max((abs(s["shift_pct"]) for s in imp["resonance_shifts"]), default=0.0)
-            res.checks.append(Check(f"improved vs full, {dof}: resonance shift", shift, 5.0, "%",
-                                    f"max |error| {imp['max_abs_error_db']:.2f} dB over 0-300 Hz"))
+            shift = max((abs(s["shift_pct"]) for s in imp["resonance_shifts"]), default=float("nan"))
+            res.checks.append(Check(f"improved vs {ref}, {dof}: resonance shift", shift, 5.0, "%",
+                                    f"max |error| {imp['max_abs_error_db']:.2f} dB over 0-300 Hz"
+                                    + ("" if imp["resonance_shifts"] else "; no resonance in 0-300 Hz to compare")))
     for d, u in cmp_["unbalance"].items():
         pi, pc = u["improved_peaks"], u["coupled_peaks"]
         if pi and pc:
@@ -189,12 +193,16 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     # 4. Campbell and critical speeds -----------------------------------------------------------
     prog("4 Campbell", 0, st.campbell_speeds)
     system = improved_system(case, chains=chains, **mesh)
-    top = 2 * 3600.0
+    # a little beyond the default range (the case's run-up stop, at least 1.25 x MCS, API 684)
+    # so that the run-up can pass the last critical of interest
+    from rotormj.case.defaults import api684_top_rpm, top_speed_rpm
+
+    top = 1.25 * top_speed_rpm(case)
     cb = campbell(system, np.linspace(0, top, st.campbell_speeds) * RPM, n_modes=8,
                   progress=lambda d, t: prog("4 Campbell", d, t))
     res.plots["campbell"] = plot_campbell(cb, out_dir / "campbell.png", rated, f"{case.name}: Campbell diagram (improved model)").name
     crit = [{**c.as_dict(), "separation_margin_pct": separation_margin_pct(c.speed_rpm, rated)} for c in cb.critical_speeds]
-    res.stages["campbell"] = {"critical_speeds": crit}
+    res.stages["campbell"] = {"critical_speeds": crit, "to_rpm": top, "api684_range_rpm": api684_top_rpm(case)}
     lap("campbell")
 
     # 5. MJCF ----------------------------------------------------------------------------------
@@ -212,9 +220,17 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     from rotormj.sim.runup import run_profile
 
     # on an asymmetric support both whirl directions are excited: every 1x crossing counts
-    first_two = sorted(c["speed_rpm"] for c in crit)[:st.n_criticals] or [rated]
-    to_rpm = min(st.to_last * first_two[-1], top)
-    from_rpm = st.from_first * first_two[0]
+    first_two = sorted(c["speed_rpm"] for c in crit)[:st.n_criticals]
+    if first_two:
+        to_rpm = min(st.to_last * first_two[-1], top)
+        from_rpm = st.from_first * first_two[0]
+        why = f"through the first {len(first_two)} critical speed(s) of the improved model"
+    else:
+        # no critical speed up to the top: show the response over the operating range
+        from_rpm, to_rpm = 0.5 * rated, min(api684_top_rpm(case), top)
+        why = f"no critical speed below {top:.0f} rpm: from 0.5 x rated to 1.25 x the maximum continuous speed"
+    if to_rpm <= 1.05 * from_rpm:
+        from_rpm = 0.5 * to_rpm   # never a downward or empty ramp
     profile = SpeedProfile.ramp(from_rpm, to_rpm, st.ramp_rpm_per_s)
     log = out_dir / f"{_slug(case.name)}_runup.mcap"
     run_case, added_c = runup_case(case)
@@ -222,7 +238,9 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     run = run_profile(run_case, profile, out=log, segments=st.segments, record_rate_hz=st.record_rate_hz, chains=chains,
                       keep_arrays=False, progress=lambda t, rpm, frac: prog("6 MuJoCo run-up", frac, 1))
     res.stages["runup"] = {"log": log.name, "from_rpm": from_rpm, "to_rpm": to_rpm, "rate_rpm_per_s": st.ramp_rpm_per_s,
-                           "added_bearing_damping_n_s_per_m": added_c,
+                           "why": why, "added_bearing_damping_n_s_per_m": added_c,
+                           "omitted_shaft_damping": bool(run_case.simulation.omit_shaft_damping and (
+                               case.damping.alpha_1_per_s or case.damping.beta_s)),
                            "duration_s": run.duration_s, "timestep_s": run.timestep_s, "segments": run.segments,
                            "realtime_factor": run.realtime_factor, "max_speed_error_rpm": run.max_speed_error_rpm,
                            "status": run.status}
@@ -255,7 +273,11 @@ def runup_case(case):
     from rotormj.case.loader import loads_case
     from rotormj.case.writer import case_to_toml
 
-    if any(np.any(b.c_n_s_per_m) for b in case.bearings):
+    if case.damping.alpha_1_per_s or case.damping.beta_s:
+        # the MuJoCo model cannot carry stationary shaft damping: the demo simulates without
+        # it (and says so), checked against the FE model without it (sim.reference.fe_system)
+        case = replace(case, simulation=replace(case.simulation, omit_shaft_damping=True))
+    if any(np.any(b.c_n_s_per_m) for b in case.bearings) or any(b.speed_dependent for b in case.bearings):
         return case, 0.0
     c = RUNUP_BEARING_DAMPING_N_S_PER_M
     bearings = tuple(replace(b, c_n_s_per_m=np.diag([c, c])) for b in case.bearings)
@@ -292,7 +314,9 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
     if not pred:
         return
     rpm = np.array(d["prediction"]["speed_rpm"], dtype=float)
-    noshear = improved_system(run_case, chains=chains, shear=False, **mesh)
+    from rotormj.sim.reference import fe_system
+
+    noshear = fe_system(run_case, chains, elements_per_shaft=mesh["elements_per_shaft"])
     fine = np.linspace(rpm.min(), rpm.max(), 2000)
     u_pts = unbalance_response(noshear, run_case.unbalances, rpm * RPM, [station])
     u_fine = unbalance_response(noshear, run_case.unbalances, fine * RPM, [station])

@@ -76,7 +76,7 @@ class CampbellResult(CommandResult):
         return doc
 
 
-def campbell(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float = 0.0, speeds: int = 50,
+def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: float = 0.0, speeds: int = 50,
              modes: int = 8, plot: PathLike | None = None, model: str = "auto",
              progress: Callable[[int, int], None] | None = None) -> CampbellResult:
     """Campbell diagram with tracked modes and 1x critical speeds (``rotormj campbell``).
@@ -85,8 +85,9 @@ def campbell(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float =
     ----------
     case : Case, path, TOML text, dict or None
         See :func:`rotormj.load_case`; None is the built-in reference pump.
-    to_rpm : float, default 6000.0
-        Highest spin speed, rpm.
+    to_rpm : float, optional
+        Highest spin speed, rpm; default :func:`rotormj.case.defaults.top_speed_rpm`: the case's
+        ``[runup] stop_rpm``, at least 1.25 x the maximum continuous speed (API 684).
     from_rpm : float, default 0.0
         Lowest spin speed, rpm.
     speeds : int, default 50
@@ -108,10 +109,14 @@ def campbell(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float =
     from rotormj.analysis.campbell import campbell as run  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    c = as_case(case)
+    if to_rpm is None:
+        from rotormj.case.defaults import top_speed_rpm  # noqa: PLC0415
+
+        to_rpm = top_speed_rpm(c)
     lo, hi = speed_range(from_rpm, to_rpm)
     speeds = check_int("speeds", speeds, 2)
     modes = check_int("modes", modes, 1)
-    c = as_case(case)
     sys_ = build_system(c, model)
     r = run(sys_, np.linspace(lo, hi, speeds) * RPM, n_modes=modes, progress=progress)
     res = CampbellResult(c.name, sys_.name, c.rated_speed_rpm, r)

@@ -111,6 +111,15 @@ def _finish(res: FRFResult, csv, plot) -> FRFResult:
     return res
 
 
+def _labels(c, outputs, inputs):
+    """The DOF labels, ``<first disk>.y`` where not given (not the reference pump's impeller)."""
+    from rotormj.case.defaults import default_station  # noqa: PLC0415
+
+    here = None if outputs is not None and inputs is not None else f"{default_station(c)}.y"
+    return (check_labels("outputs", outputs if outputs is not None else here),
+            check_labels("inputs", inputs if inputs is not None else here))
+
+
 def _grid(to_hz, lines, speed_rpm, synchronous):
     to_hz = check_number("to_hz", to_hz, minimum=0.0, open_min=True)
     lines = check_int("lines", lines, 2)
@@ -120,8 +129,8 @@ def _grid(to_hz, lines, speed_rpm, synchronous):
     return freq_grid(to_hz, lines), speed
 
 
-def frf(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y",),
-        inputs: str | Sequence[str] = ("impeller.y",), to_hz: float = 300.0, lines: int = 1000,
+def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
+        inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
         speed_rpm: float = 0.0, synchronous: bool = False, plot: PathLike | None = None, csv: PathLike | None = None,
         model: str = "auto") -> FRFResult:
     """Receptance between DOFs of the assembled system (``rotormj frf``).
@@ -130,8 +139,8 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y",)
     ----------
     case : Case, path, TOML text, dict or None
         See :func:`rotormj.load_case`; None is the built-in reference pump.
-    outputs, inputs : str or sequence of str, default "impeller.y"
-        DOF labels ``<station>.<y|z|ry|rz>`` or ``x=<m>.<dir>`` (the CLI's ``--out`` / ``--in``).
+    outputs, inputs : str or sequence of str, optional
+        Default ``<first disk>.y`` (:func:`rotormj.case.defaults.default_station`).  DOF labels ``<station>.<y|z|ry|rz>`` or ``x=<m>.<dir>`` (the CLI's ``--out`` / ``--in``).
     to_hz : float, default 300.0
         Highest frequency, Hz.
     lines : int, default 1000
@@ -158,17 +167,17 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y",)
     from rotormj.analysis.frf import receptance  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
-    outs, ins = check_labels("outputs", outputs), check_labels("inputs", inputs)
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
+    outs, ins = _labels(c, outputs, inputs)
     sys_ = build_system(c, model)
     r = receptance(sys_, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous)
     title = f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed:g} rpm'}"
     return _finish(FRFResult(c.name, sys_.name, "synchronous" if synchronous else speed, r, title), csv, plot)
 
 
-def couple(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y",),
-           inputs: str | Sequence[str] = ("impeller.y",), to_hz: float = 300.0, lines: int = 1000,
+def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
+           inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
            speed_rpm: float = 0.0, synchronous: bool = False, support_frf: PathLike | FRF | None = None,
            plot: PathLike | None = None, csv: PathLike | None = None) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
@@ -191,9 +200,9 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] = ("impeller.y
     """
     from rotormj.coupling.paths import coupled_receptance  # noqa: PLC0415
 
-    outs, ins = check_labels("outputs", outputs), check_labels("inputs", inputs)
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
+    outs, ins = _labels(c, outputs, inputs)
     sup = None
     if support_frf is not None:
         from rotormj.supports.sources import port_labels  # noqa: PLC0415

@@ -90,7 +90,7 @@ class UnbalanceResult(CommandResult):
         return doc
 
 
-def unbalance(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float = 0.0, speeds: int = 1000,
+def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: float = 0.0, speeds: int = 1000,
               at: str | Sequence[str] | None = None, plot: PathLike | None = None,
               model: str = "auto") -> UnbalanceResult:
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station
@@ -100,8 +100,9 @@ def unbalance(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float 
     ----------
     case : Case, path, TOML text, dict or None
         See :func:`rotormj.load_case`; None is the built-in reference pump.
-    to_rpm : float, default 6000.0
-        Highest spin speed, rpm.
+    to_rpm : float, optional
+        Highest spin speed, rpm; default :func:`rotormj.case.defaults.top_speed_rpm`: the case's
+        ``[runup] stop_rpm``, at least 1.25 x the maximum continuous speed (API 684).
     from_rpm : float, default 0.0
         Lowest spin speed, rpm; the grid starts at ``max(from_rpm, to_rpm / speeds)`` (no 0 rpm).
     speeds : int, default 1000
@@ -123,9 +124,13 @@ def unbalance(case: CaseLike = None, *, to_rpm: float = 6000.0, from_rpm: float 
     from rotormj.analysis.unbalance import unbalance_response  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    c = as_case(case)
+    if to_rpm is None:
+        from rotormj.case.defaults import top_speed_rpm  # noqa: PLC0415
+
+        to_rpm = top_speed_rpm(c)
     lo, hi = speed_range(from_rpm, to_rpm)
     speeds = check_int("speeds", speeds, 2)
-    c = as_case(case)
     st = list(check_labels("at", at)) if at is not None else [d.name for d in c.disks] + [b.name for b in c.bearings]
     sys_ = build_system(c, model)
     grid = np.linspace(max(lo, hi / speeds), hi, speeds) * RPM

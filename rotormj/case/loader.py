@@ -46,7 +46,7 @@ def reference_rotor_case_text() -> str:
 
 
 def load_reference_case() -> Case:
-    """The built-in reference pump (../shared/reference/README.md) on its default support,
+    """The built-in reference pump (the seed paper's double-suction pump) on its default support,
     the built-in pedestal model."""
     return loads_case(reference_case_text(), source_path=f"<built-in {REFERENCE_CASE}>")
 
@@ -189,13 +189,26 @@ def _list_of_tables(data: dict, key: str) -> list:
     return v
 
 
+def _default_stop_rpm(rated: float, mcs: float | None) -> float:
+    """[runup] stop_rpm default: 1.25 x the maximum continuous speed (API 684's range of the
+    critical speeds of interest), else 6000 rpm when the case gives no speed."""
+    from rotormj.case.defaults import API684_SPEED_FACTOR, FALLBACK_TOP_RPM
+
+    top = mcs or rated
+    return API684_SPEED_FACTOR * top if top > 0 else FALLBACK_TOP_RPM
+
+
 # ----------------------------------------------------------------------------- parse
 def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
     """Validate a parsed TOML document and build the :class:`Case`."""
     _check_keys(data, "", _TOP_KEYS, required=("case", "materials", "shaft"))
-    c = _check_keys(data["case"], "case", ("name", "rated_speed_rpm", "description"), required=("name",))
+    c = _check_keys(data["case"], "case", ("name", "rated_speed_rpm", "max_continuous_speed_rpm", "description"),
+                    required=("name",))
     name = _str(c, "name", "case", required=True)
     rated = _num(c, "rated_speed_rpm", "case", default=0.0, nonneg=True)
+    mcs = _num(c, "max_continuous_speed_rpm", "case", positive=True)
+    if mcs is not None and mcs < rated:
+        raise CaseError("case.max_continuous_speed_rpm", f"{mcs:g} rpm is below the rated speed {rated:g} rpm")
 
     mats_t = data["materials"]
     if not isinstance(mats_t, dict) or not mats_t:
@@ -339,11 +352,11 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
 
     support = _parse_support(data["support"], bearings, base_dir) if "support" in data else None
 
-    runup = RunupSpec()
+    runup = RunupSpec(stop_rpm=_default_stop_rpm(rated, mcs))
     if "runup" in data:
         t = _check_keys(data["runup"], "runup", ("start_rpm", "stop_rpm", "rate_rpm_per_s", "dwell_s"))
         runup = RunupSpec(_num(t, "start_rpm", "runup", default=runup.start_rpm, nonneg=True),
-                          _num(t, "stop_rpm", "runup", default=runup.stop_rpm, nonneg=True),
+                          _num(t, "stop_rpm", "runup", default=_default_stop_rpm(rated, mcs), nonneg=True),
                           _num(t, "rate_rpm_per_s", "runup", default=runup.rate_rpm_per_s, positive=True),
                           _num(t, "dwell_s", "runup", default=0.0, nonneg=True))
     sim = SimulationSpec()
@@ -362,7 +375,7 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
 
     return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,
-                support=support, runup=runup, simulation=sim)
+                support=support, runup=runup, simulation=sim, max_continuous_speed_rpm=mcs)
 
 
 _SOURCES = ("chains", "modal", "frf", "pedestal")

@@ -310,6 +310,8 @@ class Case:
     support: SupportSpec | None = None
     runup: RunupSpec = RunupSpec()
     simulation: SimulationSpec = SimulationSpec()
+    # API 684's maximum continuous speed (rpm); None: the rated speed
+    max_continuous_speed_rpm: float | None = None
     source_path: str | None = field(default=None, compare=False)
     source_text: str | None = field(default=None, compare=False, repr=False)
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rotormj.case.schema import Case
+from rotormj.case.schema import Case, RunupSpec
 
 
 def _v(x) -> str:
@@ -35,7 +35,8 @@ def _table(header: str, items: dict) -> list[str]:
 
 def case_to_toml(case: Case) -> str:
     """TOML text of ``case``; ``loads_case(case_to_toml(c)) == c``."""
-    out = _table("[case]", {"name": case.name, "rated_speed_rpm": case.rated_speed_rpm})
+    out = _table("[case]", {"name": case.name, "rated_speed_rpm": case.rated_speed_rpm,
+                            "max_continuous_speed_rpm": case.max_continuous_speed_rpm})
     for m in case.materials.values():
         out += _table(f"[materials.{m.name}]", {"density_kg_m3": m.density_kg_m3, "youngs_modulus_pa": m.youngs_modulus_pa,
                                                 "poisson_ratio": m.poisson_ratio, "shear_modulus_pa": m.shear_modulus_pa})
@@ -81,9 +82,17 @@ def case_to_toml(case: Case) -> str:
             out += _table("[support.modal]", items)
         if sp.source == "pedestal" and sp.pedestal:
             out += _table("[support.pedestal]", sp.pedestal)
-    r = case.runup
-    out += _table("[runup]", {"start_rpm": r.start_rpm, "stop_rpm": r.stop_rpm, "rate_rpm_per_s": r.rate_rpm_per_s,
-                              "dwell_s": r.dwell_s})
+    # only what differs from the defaults, which follow the case's speeds (a copy of the
+    # derived stop speed would go stale when the rated speed changes)
+    from rotormj.case.loader import _default_stop_rpm
+
+    r, r0 = case.runup, RunupSpec()
+    items = {"start_rpm": r.start_rpm if r.start_rpm != r0.start_rpm else None,
+             "stop_rpm": r.stop_rpm if r.stop_rpm != _default_stop_rpm(case.rated_speed_rpm, case.max_continuous_speed_rpm) else None,
+             "rate_rpm_per_s": r.rate_rpm_per_s if r.rate_rpm_per_s != r0.rate_rpm_per_s else None,
+             "dwell_s": r.dwell_s if r.dwell_s != r0.dwell_s else None}
+    if any(v is not None for v in items.values()):
+        out += _table("[runup]", items)
     s = case.simulation
     out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
                                    "gravity": s.gravity, "omit_shaft_damping": s.omit_shaft_damping or None})

@@ -17,7 +17,7 @@ from rotormj.supports.sources import case_chains, combined_frf, support_frf, sup
 RPM = np.pi / 30
 
 
-def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, lines: int = 1200,
+def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = None, lines: int = 1200,
                   plot_dir: str | Path | None = None, progress=None, chains=None, **mesh) -> dict:
     """Run every path available for ``case`` and compare them at the first disk.
 
@@ -28,6 +28,10 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
     ``plots``.
     """
     step = (lambda k: progress(k, 5)) if progress else (lambda k: None)
+    if to_rpm is None:
+        from rotormj.case.defaults import top_speed_rpm
+
+        to_rpm = top_speed_rpm(case)
     freq = np.linspace(to_hz / lines, to_hz, lines)
     station = case.disks[0].name if case.disks else case.unbalances[0].name
     dofs = [f"{station}.y", f"{station}.z"]
@@ -43,10 +47,14 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
             chains = fit.chains
     imp = improved_system(case, chains=chains, **mesh)
     rigid = rotor_system(case, **mesh)
-    full = full_system(case, **mesh) if has_full and case.support.source != "chains" else (imp if has_full else None)
+    # Which paths exist: a structural support has a full system (rotor + its FE model); for a
+    # chains support the rotor on its chains IS the full system and the improved model, so
+    # only coupling vs that assembly is a comparison; FRF data have no full system at all.
+    improved_is_full = case.support.source == "chains"
+    full = full_system(case, **mesh) if has_full and not improved_is_full else (imp if has_full else None)
     step(1)
     out: dict = {"case": case.name, "station": station, "reference": "full" if full is not None else "coupled",
-                 "frf": {}, "plots": {}}
+                 "frf": {}, "plots": {}, "paths": _paths_available(case, full is not None, improved_is_full)}
     hc = coupled_receptance(case, freq, dofs, dofs, **mesh)
     hi = receptance(imp, freq, dofs, dofs)
     hr = receptance(rigid, freq, dofs, dofs)
@@ -57,6 +65,8 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
         curves = {"coupled": hc.h[:, k, k], "improved": hi.h[:, k, k], "rigid supports": hr.h[:, k, k]}
         if hf is not None:
             curves = {"full": hf.h[:, k, k], **curves}
+        if improved_is_full:
+            del curves["improved"]   # the same system as "full": comparing it would be no check
         comps[dof] = PathComparison(freq, dof, curves)
         out["frf"][dof] = comps[dof].summary(out["reference"])
 
@@ -105,6 +115,20 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
     return out
 
 
+def _paths_available(case: Case, has_full: bool, improved_is_full: bool) -> dict:
+    """What each path is for this case (the demo and ``compare`` say which comparisons exist)."""
+    src = case.support.source
+    if improved_is_full:
+        full = "rotor + the given chains, assembled (the improved model is this same system)"
+    elif has_full:
+        full = f"rotor + the support's structural model ({src}), assembled"
+    else:
+        full = None
+    return {"full": full,
+            "coupled": f"impedance coupling of the rotor FRF with the support FRF ({src})",
+            "improved": None if improved_is_full else "rotor + equivalent chains fitted to the support (eq. 12)"}
+
+
 def _plots(d: Path, case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
     from rotormj.plots import plot_frfs, plot_unbalance
 
@@ -120,12 +144,16 @@ def _plots(d: Path, case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
     ref = "full" if "full" in next(iter(comps.values())).curves else "coupled"
     for dof, c in comps.items():
         dr = dof.rsplit(".", 1)[1]
-        p[f"figure5_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("impedance coupling", freq, c.curves["coupled"]),
-                                            ("rigid supports", freq, c.curves["rigid supports"])],
-                                           d / f"figure5_coupled_vs_full_{dr}.png", f"Fig. 5 ({dof}): impedance coupling vs {ref}"))
-        p[f"figure6_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("improved model", freq, c.curves["improved"]),
-                                            ("rigid supports", freq, c.curves["rigid supports"])],
-                                           d / f"figure6_improved_vs_full_{dr}.png", f"Fig. 6 ({dof}): improved model vs {ref}"))
+        # only plots that compare two different paths (no coupling against itself)
+        if ref == "full":
+            p[f"figure5_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("impedance coupling", freq, c.curves["coupled"]),
+                                                ("rigid supports", freq, c.curves["rigid supports"])],
+                                               d / f"figure5_coupled_vs_full_{dr}.png", f"Fig. 5 ({dof}): impedance coupling vs full system"))
+        if "improved" in c.curves:
+            p[f"figure6_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("improved model", freq, c.curves["improved"]),
+                                                ("rigid supports", freq, c.curves["rigid supports"])],
+                                               d / f"figure6_improved_vs_{ref}_{dr}.png",
+                                               f"Fig. 6 ({dof}): improved model vs {'full system' if ref == 'full' else 'impedance coupling'}"))
     rpm = speeds * 30 / np.pi
     y_i, z_i = ui.at(station)
     y_c, z_c = uc.at(station)
