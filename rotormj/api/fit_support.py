@@ -130,8 +130,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     if combine is not None:
         check_choice("combine", combine, ("coupled", "driving"))
     c = as_case(case)
-    if write_case is not None and case is None:
-        raise RotormjError("fit-support --write-case: give the CASE the chains belong to")
+    if write_case is not None and case is None and frf is not None:
+        raise RotormjError("fit-support --frf FILE --write-case: give the CASE the chains belong to")
     if frf is not None:
         data = frf
         if not isinstance(data, FRF):
