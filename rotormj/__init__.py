@@ -47,12 +47,12 @@ _API = {
 }
 __all__ = ["__version__", *_API]
 
-# Four commands share their names with subpackages (rotormj.frf, .review, .sweep, .demo).
+# Five commands share their names with subpackages (rotormj.frf, .review, .sweep, .demo, .mjcf).
 # Importing a subpackage binds it as an attribute of this package, which would hide the
 # function; so on this package ``rotormj.frf`` stays the function.  The subpackages are
 # still imported as usual (``from rotormj.frf.io import read_frf``, ``import rotormj.review``
 # for sys.modules): only the attribute ``rotormj.<name>`` is the API function.
-_SHADOWED = {"frf", "review", "sweep", "demo"}
+_SHADOWED = {"frf", "review", "sweep", "demo", "mjcf"}
 
 
 class _Package(types.ModuleType):
