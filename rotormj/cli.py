@@ -113,6 +113,24 @@ def _frf_options(f):
     return f
 
 
+def _data_options(f):
+    """How measured support files are read: node map and unmeasured pairs (rotormj.frf.assemble)."""
+    for opt in reversed((
+        click.option("--node-map", "node_map", metavar="11=de,12=pe",
+                     help="UFF node number -> station name (also CSV/npz stations n<k>); default the case's "
+                          "[support] nodes."),
+        click.option("--pairs", type=click.Choice(["fill", "strict"]),
+                     help="Unmeasured DOF pairs: fill = transposes by reciprocity, zero y-z cross terms when no y-z "
+                          "pair is measured (default, or [support] pairs); strict = only what was measured."),
+    )):
+        f = opt(f)
+    return f
+
+
+def _echo_note(text: str):
+    click.echo(f"note: {text}", err=True)
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
         try:
@@ -237,8 +255,10 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 # --------------------------------------------------------------------------- fit-support
 @cli.command("fit-support")
 @case_argument
-@click.option("--frf", "frf_file", type=click.Path(dir_okay=False, exists=True),
-              help="Support FRF file (CSV, UFF58, npz) at <bearing>.<y|z>; default: the case's [support].")
+@click.option("--frf", "frf_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file(s) (CSV, UFF58, npz; repeat for one file per driving point): one chain per "
+                   "y/z driving point they hold; default: the case's [support].")
+@_data_options
 @click.option("--dof", "n_dof", type=click.IntRange(1), help="Chain size (default: one DOF per identified mode, "
               "plus one for the out-of-band residual).")
 @click.option("--combine", type=click.Choice(["coupled", "driving"]), help="Eq. 12: coupled = H_driving + H_transfer "
@@ -249,12 +269,14 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
               help='Write the case with [support] source = "chains" holding the fitted chains.')
 @json_option
-def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
-    res = run(case, frf=frf_file, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable, plot=plot,
-              write_case=write_to)
+    if not frf_files and (node_map or pairs):
+        _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
+    res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
+              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
     if as_json:
         _emit(res.to_dict())
         return
@@ -272,17 +294,21 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
 @cli.command()
 @case_argument
 @_frf_options
-@click.option("--support-frf", type=click.Path(dir_okay=False, exists=True),
-              help="Support FRF file (CSV, UFF58, npz) instead of the case's [support].")
+@click.option("--support-frf", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file(s) (CSV, UFF58, npz) instead of the case's [support].")
+@_data_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
 @json_option
-def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
+def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, node_map, pairs, plot, csv_path, as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
 
+    if not support_frf and (node_map or pairs):
+        _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
-                    synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
+                    synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
+                    node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
 
 @cli.command()
 @case_argument

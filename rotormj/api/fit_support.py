@@ -38,6 +38,7 @@ class SupportFitResult(CommandResult):
     base_case: Case
     plot_path: str | None = None
     case_file: str | None = None
+    data: object = None   # rotormj.frf.assemble.SupportData of measured files, if any
 
     @property
     def chains(self) -> dict:
@@ -61,6 +62,11 @@ class SupportFitResult(CommandResult):
 
         specs = tuple(ChainSpec(lab, ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
                       for lab, ch in self.fit.chains.items())
+        missing = [p for p in (f"{b.name}.{d}" for b in self.base_case.bearings for d in ("y", "z"))
+                   if p not in self.fit.chains]
+        if missing:
+            raise RotormjError(f"write_case: no chain for the case's {', '.join(missing)} (fitted: "
+                               f"{', '.join(self.fit.chains)}); a bearing direction without a chain would float")
         c = replace(self.base_case, support=SupportSpec("chains", chains=specs))
         return c.replace(source_text=case_to_toml(c))
 
@@ -83,6 +89,8 @@ class SupportFitResult(CommandResult):
                "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
                                 "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
                "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
+        if self.data is not None:
+            doc["data"] = self.data.summary()
         if self.plot_path is not None:
             doc["plot"] = self.plot_path
         if self.case_file is not None:
@@ -92,7 +100,8 @@ class SupportFitResult(CommandResult):
 
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
-                write_case: PathLike | None = None) -> SupportFitResult:
+                write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
+                notes=None) -> SupportFitResult:
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -100,9 +109,18 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     ----------
     case : Case, path, TOML text, dict or None
         See :func:`rotormj.load_case`; None is the built-in reference pump.
-    frf : path or FRF, optional
-        Support FRF (CSV, UFF58 or npz file, or an :class:`~rotormj.frf.FRF`) at
-        ``<bearing>.<y|z>``; default: the case's ``[support]``.  A 0 Hz line is dropped.
+    frf : path, list of paths or FRF, optional
+        Support FRF file(s) (CSV, UFF58, npz; several are merged, e.g. one per driving point)
+        or an :class:`~rotormj.frf.FRF`; default: the case's ``[support]``. One chain per
+        y/z driving point the data hold (the case's bearings if the data name them), with or
+        without a case; a single driving-point FRF gives a single chain. A 0 Hz line is dropped.
+    node_map : dict[int, str] or str, optional
+        For files: node number -> station (``{11: "ib"}`` or ``"11=ib,12=ob"``); default the
+        case's ``[support] nodes``.
+    pairs : {"fill", "strict"}, optional
+        For files: unmeasured pairs (:mod:`rotormj.frf.assemble`); default the case's, else "fill".
+    notes : callable(str), optional
+        Receives what was done to the files' pairs (filled, skipped, averaged).
     dof : int, optional
         Chain size (default: one DOF per identified mode, plus one for the out-of-band residual).
     combine : {"coupled", "driving"}, optional
@@ -128,7 +146,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     RotormjError
         No ``[support]`` and no ``frf``, or a support that is already chains.
     """
-    from rotormj.supports.fitting import fit_case_support, fit_support_chains  # noqa: PLC0415
+    from rotormj.supports.fitting import fit_case_support, fit_support_chains, fit_support_data  # noqa: PLC0415
 
     dof = check_optional_int("dof", dof, 1)
     if combine is not None:
@@ -136,25 +154,36 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     c = as_case(case)
     if write_case is not None and case is None and frf is not None:
         raise RotormjError("fit-support --frf FILE --write-case: give the CASE the chains belong to")
-    if frf is not None:
-        data = frf
-        if not isinstance(data, FRF):
-            from rotormj.frf.io import read_frf  # noqa: PLC0415
+    sd = None
+    if isinstance(frf, FRF):
+        keep = frf.freq_hz > 0  # a 0 Hz line carries no modal information
+        data = FRF(frf.freq_hz[keep], frf.h[keep], frf.outputs, frf.inputs)
+        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable))
+    elif frf is not None:
+        from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
+        from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
 
-            data = read_frf(frf)
-        keep = data.freq_hz > 0  # a 0 Hz line carries no modal information
-        data = FRF(data.freq_hz[keep], data.h[keep], data.outputs, data.inputs)
+        files = [frf] if isinstance(frf, (str, Path)) else list(frf)
+        sp = c.support if c.support is not None and c.support.source == "frf" else None
+        nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
+            else (dict(sp.nodes) if sp else {})
+        sd = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill"))
+        for n in sd.notes:
+            if notes is not None:
+                notes(n)
         # the bearings are the case's; without a case, the file's own stations (not the pump's)
-        bearings = [b.name for b in c.bearings] if case is not None else list(dict.fromkeys(
-            lab.rsplit(".", 1)[0] for lab in data.outputs if lab.rsplit(".", 1)[-1] in ("y", "z")))
-        fit = fit_support_chains(data, bearings, combine or "coupled", dof, bool(drop_unrealizable))
+        fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof, bool(drop_unrealizable))
     else:
         if c.support is None:
             raise RotormjError("fit-support: the case has no [support]; give --frf FILE")
         if c.support.source == "chains":
             raise RotormjError('fit-support: the case\'s support is already chains (source = "chains")')
         fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable)
-    res = SupportFitResult(c.name, fit, c)
+    if sd is None and c.support is not None and c.support.source == "frf":
+        from rotormj.supports.sources import support_data  # noqa: PLC0415
+
+        sd = support_data(c)
+    res = SupportFitResult(c.name, fit, c, data=sd)
     if plot is not None:
         res.plot(plot)
         res = replace(res, plot_path=str(plot))

@@ -179,7 +179,8 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
 def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
            inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
            speed_rpm: float = 0.0, synchronous: bool = False, support_frf: PathLike | FRF | None = None,
-           plot: PathLike | None = None, csv: PathLike | None = None) -> FRFResult:
+           plot: PathLike | None = None, csv: PathLike | None = None, node_map=None, pairs: str | None = None,
+           notes=None) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
 
     Parameters
@@ -191,7 +192,15 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     support_frf : path or FRF, optional
         Support receptance at ``<bearing>.<y|z>`` (a CSV, UFF58 or npz file, or an
         :class:`~rotormj.frf.FRF`) instead of the case's ``[support]``; interpolated onto the
-        frequency lines, which must lie inside its band.
+        frequency lines, which must lie inside its band. Several files (a list) are merged
+        (:func:`rotormj.frf.assemble.read_support_frf`).
+    node_map : dict[int, str] or str, optional
+        For files: node number -> station (``{11: "ib"}`` or ``"11=ib,12=ob"``); default the
+        case's ``[support] nodes``.
+    pairs : {"fill", "strict"}, optional
+        For files: unmeasured pairs (default the case's ``[support] pairs``, else "fill").
+    notes : callable(str), optional
+        Receives what was done to the files' pairs (filled, skipped, averaged).
 
     Returns
     -------
@@ -208,11 +217,20 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
         from rotormj.supports.sources import port_labels  # noqa: PLC0415
 
         data = support_frf
-        if not isinstance(data, FRF):
-            from rotormj.frf.io import read_frf  # noqa: PLC0415
-
-            data = read_frf(support_frf)
         ports = port_labels(c)
+        if not isinstance(data, FRF):
+            from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
+            from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
+
+            files = [support_frf] if isinstance(support_frf, (str, Path)) else list(support_frf)
+            sp = c.support if c.support is not None and c.support.source == "frf" else None
+            nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
+                else (dict(sp.nodes) if sp else {})
+            sd = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill"))
+            for n in sd.notes:
+                if notes is not None:
+                    notes(n)
+            data = sd.require(ports, "couple: support_frf")
         sup = data.select(ports, ports).interpolate(freq)
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous, support=sup)
     return _finish(FRFResult(c.name, "impedance coupling", "synchronous" if synchronous else speed, r,
