@@ -94,11 +94,16 @@ model_option = click.option("--model", default="auto", show_default=True,
                             help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
                                  "auto: improved if the case has a [support], else rotor.")
 
+
+TO_RPM_HELP = ("Highest speed, rpm (default: the case's [runup] stop_rpm, at least 1.25 x the maximum continuous "
+               "speed, as API 684 asks).")
+
+
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
-        click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s)."),
-        click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s)."),
+        click.option("--out", "outs", multiple=True, help="Output DOF label(s); default <first disk>.y."),
+        click.option("--in", "ins", multiple=True, help="Input DOF label(s); default <first disk>.y."),
         click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
         click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
         click.option("--speed-rpm", default=0.0, show_default=True, type=float),
@@ -177,7 +182,7 @@ def modal(case, speed_rpm, modes, model, as_json):
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
@@ -209,7 +214,7 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
     from rotormj.api.frf import frf as run
 
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
 def _report_frf(res, as_json):
@@ -225,7 +230,7 @@ def _report_frf(res, as_json):
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
 @click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
@@ -301,7 +306,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 
     if not support_frf and (node_map or pairs):
         _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
                     node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
 
@@ -309,7 +314,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 @case_argument
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
@@ -607,8 +612,11 @@ def demo(case, out_dir, quick, as_json):
         t.add_row(c.name, f"{c.value:.3g} {c.unit}", f"{c.bound:g} {c.unit}", "[green]yes[/green]" if c.ok else "[red]NO[/red]")
     Console().print(t)
     crit = res.stages["campbell"]["critical_speeds"]
-    click.echo("critical speeds (improved model): " + ", ".join(
-        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit))
+    click.echo("critical speeds (improved model): " + (", ".join(
+        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit)
+        or f"none up to {res.stages['campbell']['to_rpm']:.0f} rpm"))
+    for name, what in res.stages["compare"].get("paths", {}).items():
+        click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
 def main(argv: list[str] | None = None):
