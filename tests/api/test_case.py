@@ -78,3 +78,24 @@ def test_with_values_errors_name_the_path():
         rotormj.with_values(None, {"disk[9].mass_kg": 1.0})
     with pytest.raises(rotormj.CaseError, match="scale factor: expected a finite number"):
         rotormj.with_values(None, scale={"disk[0].mass_kg": float("nan")})
+
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+_BASE = rotormj.load_case(None)
+_PATHS = {"bearing[ib].k_zz_n_per_m": lambda c: c.bearings[0].k_n_per_m[1, 1],
+          "bearing[ob].c_yy_n_s_per_m": lambda c: c.bearings[1].c_n_s_per_m[0, 0],
+          "disk[0].mass_kg": lambda c: c.disks[0].mass_kg,
+          "unbalance[0].magnitude_kg_m": lambda c: c.unbalances[0].magnitude_kg_m}
+
+
+@settings(max_examples=25, deadline=None)
+@given(path=st.sampled_from(sorted(_PATHS)), factor=st.floats(0.01, 100.0))
+def test_scaling_is_setting_the_scaled_value(path, factor):
+    get = _PATHS[path]
+    scaled = rotormj.with_values(_BASE, scale={path: factor})
+    assert scaled == rotormj.with_values(_BASE, {path: get(_BASE) * factor})
+    assert get(scaled) == pytest.approx(get(_BASE) * factor, rel=1e-15)
+    # a changed case survives its own TOML (what a run-up attaches to its log)
+    assert loads_case(scaled.source_text) == scaled
