@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rotormj.case.schema import Case
+from rotormj.case.schema import Case, RunupSpec
 
 
 def _v(x) -> str:
@@ -22,6 +22,8 @@ def _v(x) -> str:
         return repr(float(x))
     if isinstance(x, str):
         return '"' + x.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{k} = {_v(v)}" for k, v in x.items()) + "}"
     if isinstance(x, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_v(e) for e in (x.tolist() if isinstance(x, np.ndarray) else x)) + "]"
     raise TypeError(f"cannot write {type(x).__name__} to TOML")
@@ -35,7 +37,8 @@ def _table(header: str, items: dict) -> list[str]:
 
 def case_to_toml(case: Case) -> str:
     """TOML text of ``case``; ``loads_case(case_to_toml(c)) == c``."""
-    out = _table("[case]", {"name": case.name, "rated_speed_rpm": case.rated_speed_rpm})
+    out = _table("[case]", {"name": case.name, "rated_speed_rpm": case.rated_speed_rpm,
+                            "max_continuous_speed_rpm": case.max_continuous_speed_rpm})
     for m in case.materials.values():
         out += _table(f"[materials.{m.name}]", {"density_kg_m3": m.density_kg_m3, "youngs_modulus_pa": m.youngs_modulus_pa,
                                                 "poisson_ratio": m.poisson_ratio, "shear_modulus_pa": m.shear_modulus_pa})
@@ -68,7 +71,9 @@ def case_to_toml(case: Case) -> str:
     sp = case.support
     if sp is not None:
         out += _table("[support]", {"source": sp.source, "combine": sp.combine, "n_dof": sp.n_dof,
-                                    "file": sp.frf_file, "drop_unrealizable": sp.drop_unrealizable})
+                                    "file": (list(sp.files) if len(sp.files) > 1 else sp.frf_file),
+                                    "drop_unrealizable": sp.drop_unrealizable,
+                                    "nodes": sp.nodes or None, "pairs": sp.pairs if sp.source == "frf" else None})
         for c in sp.chains:
             out += _table(f'[support.chains."{c.label}"]', {"mass_kg": c.mass_kg, "stiffness_n_per_m": c.stiffness_n_per_m,
                                                             "damping_n_s_per_m": c.damping_n_s_per_m})
@@ -81,9 +86,17 @@ def case_to_toml(case: Case) -> str:
             out += _table("[support.modal]", items)
         if sp.source == "pedestal" and sp.pedestal:
             out += _table("[support.pedestal]", sp.pedestal)
-    r = case.runup
-    out += _table("[runup]", {"start_rpm": r.start_rpm, "stop_rpm": r.stop_rpm, "rate_rpm_per_s": r.rate_rpm_per_s,
-                              "dwell_s": r.dwell_s})
+    # only what differs from the defaults, which follow the case's speeds (a copy of the
+    # derived stop speed would go stale when the rated speed changes)
+    from rotormj.case.loader import _default_stop_rpm
+
+    r, r0 = case.runup, RunupSpec()
+    items = {"start_rpm": r.start_rpm if r.start_rpm != r0.start_rpm else None,
+             "stop_rpm": r.stop_rpm if r.stop_rpm != _default_stop_rpm(case.rated_speed_rpm, case.max_continuous_speed_rpm) else None,
+             "rate_rpm_per_s": r.rate_rpm_per_s if r.rate_rpm_per_s != r0.rate_rpm_per_s else None,
+             "dwell_s": r.dwell_s if r.dwell_s != r0.dwell_s else None}
+    if any(v is not None for v in items.values()):
+        out += _table("[runup]", items)
     s = case.simulation
     out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
                                    "gravity": s.gravity, "shear": s.shear, "omit_shaft_damping": s.omit_shaft_damping or None})
