@@ -186,7 +186,9 @@ def test_shear_hinge_stiffness_carries_timoshenko_shear(monkeypatch):
     of a three-point bend (Cowper's kappa, as the FE element) to the chain's bending deflection,
     when the zig-zag spring is off; with it (default), the shear part is 5.3 % short at N = 20
     (documented in the generator and the README)."""
-    import rotormj.mjcf.generator as g
+    import importlib
+
+    g = importlib.import_module("rotormj.mjcf.generator")  # (rotormj.mjcf is also the API function)
     from rotormj.rotor.elements import shear_coefficient
     from rotormj.sim.cases import short_thick_rotor_case
 

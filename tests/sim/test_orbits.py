@@ -1,5 +1,7 @@
-"""The product's central test: steady 1x orbits at the impeller from MuJoCo against the FE
-improved model without shear (same chains) and against the MuJoCo model's own linearisation.
+"""Steady 1x orbits at the impeller from MuJoCo against the FE improved model (Timoshenko, as
+the shaft with shear: `rotormj.sim.reference.fe_system`, same chains) and against the MuJoCo
+model's own linearisation (the integrator's error).  The issue-11 comparison with the coupled
+FRFs themselves (1 %, 1 degree) is in test_orbits_vs_coupled.py.
 
 Test case: the reference pump on the Table 4 chains with stationary damping so that a short
 dwell reaches steady state: stiffness-proportional chain dampers c_i = beta k_i with
