@@ -102,9 +102,7 @@ def with_values(case: CaseLike, values: Mapping[str, Any] | None = None, /, *,
     from rotormj.sweep.study import StudyError, apply_path  # noqa: PLC0415
 
     base = load_case(case)
-    # the canonical TOML of the object (not its source text: Case.replace keeps a stale one);
-    # it writes every key explicitly, so a path to a defaulted key resolves too
-    data = tomllib.loads(case_to_toml(base))
+    data, base_dir = _editable(base)
     for mapping, is_scale in ((values or {}, False), (scale or {}, True)):
         for path, v in mapping.items():
             v = _plain(v)
@@ -114,8 +112,34 @@ def with_values(case: CaseLike, values: Mapping[str, Any] | None = None, /, *,
                 apply_path(data, str(path), v, str(path), scale=is_scale)
             except StudyError as e:
                 raise CaseError(str(path), e.problem) from None
-    new = case_from_dict(data)
+    new = case_from_dict(data, base_dir=base_dir)
     return new.replace(source_text=case_to_toml(new))
+
+
+def _editable(case: Case) -> tuple[dict, Path | None]:
+    """The TOML document to edit for ``case`` and the directory its relative paths start from.
+
+    Its own source text when that still describes it (as a study edits its base case's text,
+    so a path means the same in both; ``Case.replace`` keeps a stale text, hence the check),
+    else the canonical TOML of the object.
+    """
+    from rotormj.case.loader import case_from_dict  # noqa: PLC0415
+    from rotormj.case.writer import case_to_toml  # noqa: PLC0415
+
+    if case.source_text:
+        sp = case.source_path
+        base_dir = Path(sp).parent if sp and not sp.startswith("<") else None
+        try:
+            data = tomllib.loads(case.source_text)
+            if case_from_dict(copy.deepcopy(data), base_dir=base_dir) == case:
+                return data, base_dir
+        except (tomllib.TOMLDecodeError, CaseError):
+            pass
+    data = tomllib.loads(case_to_toml(case))
+    if case_from_dict(copy.deepcopy(data)) != case:
+        raise CaseError("", "this case cannot be written to TOML exactly (case_to_toml misses a setting), so it "
+                        "cannot be changed by parameter path; load it from its file instead")
+    return data, None
 
 
 def _finite_number(v) -> bool:

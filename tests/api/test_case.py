@@ -85,7 +85,8 @@ from hypothesis import strategies as st
 
 _BASE = rotormj.load_case(None)
 _PATHS = {"bearing[ib].k_zz_n_per_m": lambda c: c.bearings[0].k_n_per_m[1, 1],
-          "bearing[ob].c_yy_n_s_per_m": lambda c: c.bearings[1].c_n_s_per_m[0, 0],
+          "bearing[ob].k_yy_n_per_m": lambda c: c.bearings[1].k_n_per_m[0, 0],
+          "disk[impeller].polar_inertia_kg_m2": lambda c: c.disks[0].polar_inertia_kg_m2,
           "disk[0].mass_kg": lambda c: c.disks[0].mass_kg,
           "unbalance[0].magnitude_kg_m": lambda c: c.unbalances[0].magnitude_kg_m}
 
@@ -99,3 +100,32 @@ def test_scaling_is_setting_the_scaled_value(path, factor):
     assert get(scaled) == pytest.approx(get(_BASE) * factor, rel=1e-15)
     # a changed case survives its own TOML (what a run-up attaches to its log)
     assert loads_case(scaled.source_text) == scaled
+
+
+def test_a_key_the_case_file_leaves_out_can_be_set_not_scaled():
+    # as in a study: the built-in file gives no bearing damping, so there is nothing to scale
+    with pytest.raises(rotormj.CaseError, match=r"bearing\[ob\]\.c_yy_n_s_per_m: .*nothing to scale"):
+        rotormj.with_values(None, scale={"bearing[ob].c_yy_n_s_per_m": 2.0})
+    c = rotormj.with_values(None, {"bearing[ob].c_yy_n_s_per_m": 1500.0})
+    assert c.bearings[1].c_n_s_per_m[0, 0] == 1500.0
+
+
+def test_a_replaced_case_is_edited_as_it_is_not_as_its_stale_text():
+    base = rotormj.load_case(None)
+    renamed = base.replace(name="other pump")  # source_text still says the old name
+    got = rotormj.with_values(renamed, {"disk[0].mass_kg": 60.0})
+    assert got.name == "other pump" and got.disks[0].mass_kg == 60.0
+
+
+def test_relative_support_file_still_resolves_after_a_change(tmp_path, monkeypatch):
+    from rotormj.case.loader import reference_rotor_case_text
+    from rotormj.frf.io import write_csv
+    from rotormj.supports.sources import support_frf
+
+    d = tmp_path / "cases"
+    d.mkdir()
+    write_csv(support_frf(load_file(None), np.linspace(1, 300, 300)), d / "support.csv")
+    (d / "pump.toml").write_text(reference_rotor_case_text() + '\n[support]\nsource = "frf"\nfile = "support.csv"\n')
+    monkeypatch.chdir(tmp_path)  # elsewhere than the case file
+    c = rotormj.with_values(d / "pump.toml", {"disk[0].mass_kg": 60.0})
+    assert c.support.frf_file == str(d / "support.csv") and c.disks[0].mass_kg == 60.0
