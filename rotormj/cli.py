@@ -95,6 +95,26 @@ def _progress(description: str, quiet: bool):
 
 case_argument = click.argument("case", required=False, type=click.Path(dir_okay=False))
 json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout, nothing else.")
+force_option = click.option("--force", is_flag=True,
+                            help="Overwrite existing output files (an input file is never overwritten).")
+
+
+def _check_outputs(force: bool = False, files=(), dirs=(), inputs=()):
+    """Check every output path before any work (rotormj.outputs: the one overwrite rule).
+
+    ``files`` and ``dirs`` are (option name, path or None) pairs; ``inputs`` the input paths.
+    """
+    from rotormj.outputs import check_output_dir, check_output_file
+
+    ins = [i for i in inputs if i]
+    for what, path in files:
+        if path:
+            check_output_file(path, overwrite=force, inputs=ins, what=what)
+    for what, path in dirs:
+        if path:
+            check_output_dir(path, inputs=ins, what=what)
+
+
 model_option = click.option("--model", default="auto", show_default=True,
                             type=click.Choice(["auto", "rotor", "improved", "full"]),
                             help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
@@ -175,10 +195,13 @@ def modal(case, speed_rpm, modes, model, as_json):
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
 @click.option("--plot", type=click.Path(dir_okay=False), help="Write the Campbell diagram PNG here.")
 @model_option
+@force_option
 @json_option
-def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
+def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_json):
     """Campbell diagram with tracked modes and 1x critical speeds."""
     from rotormj.api.campbell import campbell as run
+
+    _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     with _progress("Campbell", as_json) as cb:
         r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb)
@@ -197,10 +220,13 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
 @model_option
+@force_option
 @json_option
-def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, as_json):
+def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, force, as_json):
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
     from rotormj.api.frf import frf as run
+
+    _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case])
 
     _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
@@ -226,10 +252,13 @@ def _report_frf(res, as_json):
 @click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
 @click.option("--plot", type=click.Path(dir_okay=False))
 @model_option
+@force_option
 @json_option
-def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
+def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as_json):
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
     from rotormj.api.unbalance import unbalance as run
+
+    _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)
     doc = r.to_dict()
@@ -256,11 +285,15 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
               help="Drop (and report) modes no chain can represent instead of failing.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Support vs chain FRFs (the paper's Figure 3).")
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
-              help='Write the case with [support] source = "chains" holding the fitted chains.')
+              help='Write the case with [support] source = "chains" holding the fitted chains '
+                   '(never over the input case).')
+@force_option
 @json_option
-def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
+def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, force, as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.supports.fitting import fit_case_support, fit_support_chains
+
+    _check_outputs(force, files=[("--plot", plot), ("--write-case", write_to)], inputs=[case, frf_file])
 
     c = _load(case)
     if frf_file:
@@ -320,10 +353,13 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
               help="Support FRF file (CSV, UFF58, npz) instead of the case's [support].")
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
+@force_option
 @json_option
-def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
+def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, force, as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
+
+    _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case, support_frf])
 
     _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
@@ -339,6 +375,8 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
     """Full system, impedance coupling and the improved model side by side."""
     from rotormj.coupling.compare import compare_paths
+
+    _check_outputs(dirs=[("--plot-dir", plot_dir)], inputs=[case])
 
     c = _load(case)
     if c.support is None:
@@ -369,13 +407,15 @@ def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
 @click.option("--segments", type=click.IntRange(2), help="Shaft segments (default: automatic).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="MJCF file (default mjcf/<case>.xml).")
 @click.option("--gravity/--no-gravity", default=None, help="Override [simulation] gravity.")
+@force_option
 @json_option
-def mjcf_cmd(case, segments, out, gravity, as_json):
+def mjcf_cmd(case, segments, out, gravity, force, as_json):
     """Write the MuJoCo model (flexible-joint shaft on the support chains) as MJCF."""
     from rotormj.mjcf.generator import write_mjcf
 
     c = _load(case)
     path = Path(out) if out else Path("mjcf") / (_slug(c.name) + ".xml")
+    _check_outputs(force, files=[("-o", path)], inputs=[case])
     write_mjcf(c, path, segments=segments, gravity=gravity)
     import mujoco
 
@@ -408,9 +448,10 @@ def _slug(name: str) -> str:
 @click.option("--record-rate-hz", type=click.FloatRange(min=0, min_open=True))
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="MCAP log (default logs/<case>-<time>.mcap).")
+@force_option
 @json_option
 def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_down, segments, timestep_s,
-           record_rate_hz, out, as_json):
+           record_rate_hz, out, force, as_json):
     """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log."""
     import time
 
@@ -433,6 +474,7 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
     else:
         profile = SpeedProfile.from_case(c)
     path = Path(out) if out else Path("logs") / f"{_slug(c.name)}-{time.strftime('%Y%m%d-%H%M%S')}.mcap"
+    _check_outputs(force, files=[("-o", path)], inputs=[case])
     path.parent.mkdir(parents=True, exist_ok=True)
     status, err = "completed", None
     with _sim_progress(profile.duration_s, as_json) as cb:
@@ -502,8 +544,9 @@ def _sim_progress(duration_s: float, quiet: bool):
               help="Repair a killed recording first (with -o FIXED.mcap); LOG defaults to FIXED.")
 @click.option("-o", "--output", "fixed", type=click.Path(dir_okay=False), help="Output of --recover.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
+@force_option
 @json_option
-def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, as_json):
+def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, force, as_json):
     """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits, spectrogram.
 
     The MCAP channels a log needs are in docs/mcap-channels.md.
@@ -511,9 +554,11 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     from rotormj.review import extract_case, review_log
 
     extra = {}
+    if broken and not fixed:
+        _err("--recover BROKEN.mcap needs -o FIXED.mcap")
+    _check_outputs(force, files=[("-o", fixed), ("--extract-case", extract_to)], dirs=[("--plot-dir", plot_dir)],
+                   inputs=[log, broken])
     if broken:
-        if not fixed:
-            _err("--recover BROKEN.mcap needs -o FIXED.mcap")
         from rotormj.record import recover
 
         rep = recover(broken, fixed)
@@ -530,7 +575,8 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         elif rep.damaged:
             click.echo("  no samples lost (the other state channel holds the dropped chunks' samples)", err=True)
         if rep.truncated:
-            click.echo(f"  the file was cut off (no footer): samples after t = {last} were not written", err=True)
+            click.echo(f"  the recording ended without its footer (killed?): nothing after t = {last} was in the file",
+                       err=True)
         log = log or fixed
     elif fixed:
         _err("-o is the output of --recover")
@@ -598,6 +644,7 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet):
         _err("give --workers or --scheduler, not both")
     st = load_study(study)
     out = Path(out_dir) if out_dir else Path("logs") / Path(study).stem
+    _check_outputs(dirs=[("--out", out)], inputs=[study])
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     try:
@@ -633,6 +680,7 @@ def demo(case, out_dir, quick, as_json):
 
     from rotormj.demo import run_demo
 
+    _check_outputs(dirs=[("--out", out_dir)], inputs=[case])
     err = _stderr_console()
     with Progress(TextColumn("{task.description:32s}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                   TimeElapsedColumn(), console=err, disable=as_json) as p:

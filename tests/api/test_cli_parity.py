@@ -44,7 +44,7 @@ def test_modal_other_case_and_model(table4_file):
 
 def test_campbell_with_plot(tmp_path):
     api = rotormj.campbell(to_rpm=4000, speeds=6, modes=3, plot=tmp_path / "a.png")
-    cli_doc = cli_json("campbell", "--to-rpm", "4000", "--speeds", "6", "--modes", "3", "--plot", str(tmp_path / "a.png"))
+    cli_doc = cli_json("campbell", "--to-rpm", "4000", "--speeds", "6", "--modes", "3", "--plot", str(tmp_path / "a.png"), "--force")
     same(api.to_dict(), cli_doc)
     assert (tmp_path / "a.png").stat().st_size > 10_000
 
@@ -53,7 +53,7 @@ def test_frf_with_csv(tmp_path):
     api = rotormj.frf(outputs=["impeller.y", "impeller.z"], inputs="impeller.y", lines=120, speed_rpm=1800,
                       csv=tmp_path / "h.csv")
     same(api.to_dict(), cli_json("frf", "--out", "impeller.y", "--out", "impeller.z", "--lines", "120",
-                                 "--speed-rpm", "1800", "--csv", str(tmp_path / "h.csv")))
+                                 "--speed-rpm", "1800", "--csv", str(tmp_path / "h.csv"), "--force"))
     assert api.h_m_per_n.shape == (120, 2, 1)
 
 
@@ -78,5 +78,5 @@ def test_couple_case_support_and_support_file(tmp_path):
 def test_unbalance_with_plot(tmp_path):
     api = rotormj.unbalance(speeds=40, at=["impeller", "ib"], plot=tmp_path / "u.png")
     same(api.to_dict(), cli_json("unbalance", "--speeds", "40", "--at", "impeller", "--at", "ib",
-                                 "--plot", str(tmp_path / "u.png")))
+                                 "--plot", str(tmp_path / "u.png"), "--force"))
     np.testing.assert_allclose(api.amplitude_m("impeller", "z"), np.abs(api.z_m[:, 0]))
