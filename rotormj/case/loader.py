@@ -60,10 +60,11 @@ def load_case(path: str | Path | None = None) -> Case:
     """Load a case file; ``None`` gives the built-in reference case."""
     if path is None:
         return load_reference_case()
+    from rotormj.inputs import read_text_file
+
     p = Path(path)
-    if not p.is_file():
-        raise CaseError("", f"case file {str(p)!r} not found")
-    return loads_case(p.read_text(), source_path=str(p))
+    text = read_text_file(p, lambda m: CaseError("", m), what="case file", max_bytes=16 * 2**20)
+    return loads_case(text, source_path=str(p))
 
 
 def loads_case(text: str, source_path: str | None = None) -> Case:

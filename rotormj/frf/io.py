@@ -29,6 +29,7 @@ from typing import Mapping
 import numpy as np
 
 from rotormj.errors import FRFError
+from rotormj.inputs import excerpt
 from rotormj.frf.core import FRF
 
 __all__ = [
@@ -162,11 +163,10 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
         frequencies, wrong column counts, unknown units/kind, unknown column suffixes,
         duplicate or unpaired columns; naming the DOF pair when the matrix is incomplete.
     """
+    from rotormj.inputs import read_text_file
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as e:
-        raise FRFError(f"{p}: cannot read ({e})") from None
+    text = read_text_file(p, lambda m: FRFError(m), what="FRF file", encoding="utf-8-sig")
     lines = text.splitlines()
 
     kind: str | None = None
@@ -187,11 +187,11 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
                 key, val = m.group(1).lower(), m.group(2)
                 if key == "kind":
                     if val not in _KINDS:
-                        raise FRFError(f"{p}, line {n}: unknown kind {val!r}; expected one of {', '.join(_KINDS)}")
+                        raise FRFError(f"{p}, line {n}: unknown kind {excerpt(val)}; expected one of {', '.join(_KINDS)}")
                     kind, kind_line = val, n
                 elif key == "units":
                     if val not in CSV_UNITS:
-                        raise FRFError(f"{p}, line {n}: unknown units {val!r}; expected one of "
+                        raise FRFError(f"{p}, line {n}: unknown units {excerpt(val)}; expected one of "
                                        f"{', '.join(CSV_UNITS)}")
                     units, units_line = val, n
                 else:
@@ -206,7 +206,8 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
     if header is None:
         raise FRFError(f"{p}: no header row (expected 'freq_hz, <out>/<in>.re, <out>/<in>.im, ...')")
     if header[0] != "freq_hz":
-        raise FRFError(f"{p}, line {header_line}: first column must be 'freq_hz', got {header[0]!r}")
+        raise FRFError(f"{p}, line {header_line}: first column must be 'freq_hz', got {excerpt(header[0])} "
+                       "(is this an FRF CSV file?)")
 
     # kind and units
     if units is not None:
@@ -224,16 +225,16 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
     seen: dict[str, int] = {}
     for c, name in enumerate(header[1:], start=1):
         if name in seen:
-            raise FRFError(f"{p}, line {header_line}: duplicate column {name!r} (columns {seen[name] + 1} "
+            raise FRFError(f"{p}, line {header_line}: duplicate column {excerpt(name)} (columns {seen[name] + 1} "
                            f"and {c + 1})")
         seen[name] = c
         pair_s, dot, suffix = name.rpartition(".")
         if not dot or suffix not in _SUFFIXES:
-            raise FRFError(f"{p}, line {header_line}, column {c + 1}: {name!r} has an unknown suffix "
-                           f"{suffix!r}; expected <out>/<in>.re|.im|.mag|.phase_deg")
+            raise FRFError(f"{p}, line {header_line}, column {c + 1}: {excerpt(name)} has an unknown suffix "
+                           f"{excerpt(suffix, 12)}; expected <out>/<in>.re|.im|.mag|.phase_deg")
         out, slash, inp = pair_s.partition("/")
         if not slash or not out or not inp or "/" in inp:
-            raise FRFError(f"{p}, line {header_line}, column {c + 1}: {name!r} is not "
+            raise FRFError(f"{p}, line {header_line}, column {c + 1}: {excerpt(name)} is not "
                            f"<out>/<in>.<suffix> (e.g. ob.y/ib.y.re)")
         cols.setdefault((out, inp), {})[suffix] = c
     pairs_cols: dict[tuple[str, str], tuple[str, int, int]] = {}
@@ -269,18 +270,18 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
             try:
                 x = float(v)
             except ValueError:
-                raise FRFError(f"{p}, line {n}, column {c + 1} ({header[c]}): not a number: {v!r}") from None
+                raise FRFError(f"{p}, line {n}, column {c + 1} ({excerpt(header[c])}): not a number: {excerpt(v)}") from None
             if not math.isfinite(x):
-                raise FRFError(f"{p}, line {n}, column {c + 1} ({header[c]}): not finite: {v!r}")
+                raise FRFError(f"{p}, line {n}, column {c + 1} ({excerpt(header[c])}): not finite: {excerpt(v)}")
             data[r, c] = x
     f = data[:, 0]
     if f[0] < 0:
-        raise FRFError(f"{p}, line {rows[0][0]}: negative frequency {f[0]!r} Hz")
+        raise FRFError(f"{p}, line {rows[0][0]}: negative frequency {float(f[0]):g} Hz")
     bad = np.flatnonzero(np.diff(f) <= 0)
     if bad.size:
         r = int(bad[0]) + 1
         raise FRFError(f"{p}, line {rows[r][0]}: frequencies must be strictly increasing "
-                       f"({f[r - 1]!r} Hz on line {rows[r - 1][0]}, then {f[r]!r} Hz)")
+                       f"({float(f[r - 1]):g} Hz on line {rows[r - 1][0]}, then {float(f[r]):g} Hz)")
 
     pairs: dict[tuple[str, str], np.ndarray] = {}
     for key, (form, c1, c2) in pairs_cols.items():
@@ -447,13 +448,13 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
         uff = pyuff.UFF(str(p))
         types = [int(t) for t in uff.get_set_types()]
     except Exception as e:  # pyuff raises bare Exceptions
-        raise FRFError(f"{p}: not a readable Universal File ({e})") from None
+        raise FRFError(f"{p}: not a readable Universal File ({excerpt(e, 120)})") from None
 
     def read(i):
         try:
             return uff.read_sets(i)
         except Exception as e:
-            raise FRFError(f"{p}, record {i} (dataset {types[i]}): pyuff cannot parse it ({e})") from None
+            raise FRFError(f"{p}, record {i} (dataset {types[i]}): pyuff cannot parse it ({excerpt(e, 120)})") from None
 
     # units (dataset 164): SI = file value / factor
     length_f = force_f = 1.0
@@ -712,11 +713,19 @@ def read_npz(path: str | PathLike, *, drop_zero_hz: bool = False) -> FRF:
     FRFError
         Naming the missing or malformed key.
     """
+    import zipfile
+    import zlib
+
     p = Path(path)
+    if not p.is_file():
+        raise FRFError(f"{p}: no such file" if not p.exists() else f"{p}: not a regular file")
     try:
         z = np.load(p, allow_pickle=False)
-    except (OSError, ValueError) as e:
-        raise FRFError(f"{p}: not a readable .npz ({e})") from None
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        raise FRFError(f"{p}: not a readable .npz ({excerpt(e, 120)})") from None
+    if not isinstance(z, np.lib.npyio.NpzFile):
+        raise FRFError(f"{p}: a single .npy array, not an .npz archive of the keys {list(_NPZ_KEYS)} "
+                       "(write it with rotormj.frf.io.write_npz)")
     with z:
         missing = [k for k in _NPZ_KEYS if k not in z.files]
         if missing:
@@ -724,7 +733,9 @@ def read_npz(path: str | PathLike, *, drop_zero_hz: bool = False) -> FRF:
         try:
             arr = {k: z[k] for k in _NPZ_KEYS}
         except ValueError as e:  # object arrays need pickles
-            raise FRFError(f"{p}: a key holds Python objects, which are not read ({e})") from None
+            raise FRFError(f"{p}: a key holds Python objects, which are not read ({excerpt(e, 120)})") from None
+        except (OSError, EOFError, zipfile.BadZipFile, zlib.error) as e:
+            raise FRFError(f"{p}: a damaged member in the archive ({excerpt(e, 120)})") from None
     for k in ("outputs", "inputs"):
         if arr[k].ndim != 1 or arr[k].dtype.kind != "U":
             raise FRFError(f"{p}, key {k!r}: expected a 1-D unicode array, got {arr[k].dtype} {arr[k].shape}")

@@ -500,9 +500,10 @@ def loads_study(text: str, source_path: str | None = None, base_dir: str | Path 
         cp = Path(case_rel)
         if not cp.is_absolute() and base_dir is not None:
             cp = Path(base_dir) / cp
-        if not cp.is_file():
-            raise StudyError("study.case", f"case file {str(cp)!r} not found")
-        base_text, case_dir, case_path = cp.read_text(), str(cp.parent), str(cp)
+        from rotormj.inputs import read_text_file
+
+        base_text = read_text_file(cp, lambda m: StudyError("study.case", m), what="case file", max_bytes=16 * 2**20)
+        case_dir, case_path = str(cp.parent), str(cp)
     try:
         tomllib.loads(base_text)
     except tomllib.TOMLDecodeError as e:
@@ -523,7 +524,8 @@ def loads_study(text: str, source_path: str | None = None, base_dir: str | Path 
 
 
 def load_study(path: str | Path) -> Study:
+    from rotormj.inputs import read_text_file
+
     p = Path(path)
-    if not p.is_file():
-        raise StudyError("", f"study file {str(p)!r} not found")
-    return loads_study(p.read_text(), source_path=str(p))
+    text = read_text_file(p, lambda m: StudyError("", m), what="study file", max_bytes=16 * 2**20)
+    return loads_study(text, source_path=str(p))
