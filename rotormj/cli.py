@@ -99,6 +99,12 @@ force_option = click.option("--force", is_flag=True,
                             help="Overwrite existing output files (an input file is never overwritten).")
 
 
+def _check_range(lo, hi, lo_name: str, hi_name: str):
+    """A speed/frequency range must increase (a reversed one would give descending axes)."""
+    if lo is not None and hi is not None and not lo < hi:
+        _err(f"{lo_name} {lo:g} must be below {hi_name} {hi:g}")
+
+
 def _check_outputs(force: bool = False, files=(), dirs=(), inputs=()):
     """Check every output path before any work (rotormj.outputs: the one overwrite rule).
 
@@ -201,6 +207,7 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_jso
     """Campbell diagram with tracked modes and 1x critical speeds."""
     from rotormj.api.campbell import campbell as run
 
+    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
     _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     with _progress("Campbell", as_json) as cb:
@@ -258,6 +265,7 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
     from rotormj.api.unbalance import unbalance as run
 
+    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
     _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)

@@ -92,6 +92,53 @@ def _check_keys(table: Any, path: str, allowed: tuple[str, ...], required: tuple
     return table
 
 
+# Plausibility bounds by unit suffix of the key (absolute values): a value beyond them is a
+# typo or a unit slip (e.g. MPa for Pa), and would overflow or silently remove every mode
+# (1e300 Pa).  Documented in README.md ("Case file", limits).  suffix -> (smallest nonzero, largest)
+MAGNITUDE_LIMITS = {
+    "_pa": (1e3, 1e13),
+    "_kg_m3": (1e-3, 1e6),
+    "_kg_m2": (1e-12, 1e10),
+    "_kg_m": (0.0, 1e3),
+    "_kg": (1e-9, 1e10),
+    "_n_s_per_m": (0.0, 1e13),
+    "_n_per_m": (0.0, 1e16),
+    "_m_per_n": (0.0, 1.0),
+    "_m": (1e-7, 1e3),
+    "_rpm": (0.0, 1e7),
+    "_rpm_per_s": (1e-9, 1e8),
+    "_hz": (1e-9, 1e8),
+    "_1_per_s": (0.0, 1e6),
+    "_s": (0.0, 1e6),
+    "_deg": (0.0, 1e6),
+}
+_UNIT_NAMES = {"_pa": "Pa", "_kg_m3": "kg/m^3", "_kg_m2": "kg m^2", "_kg_m": "kg m", "_kg": "kg",
+               "_n_s_per_m": "N s/m", "_n_per_m": "N/m", "_m_per_n": "m/N", "_m": "m", "_rpm": "rpm",
+               "_rpm_per_s": "rpm/s", "_hz": "Hz", "_1_per_s": "1/s", "_s": "s", "_deg": "deg"}
+#: Largest number of [[shaft]] sections and of elements asked for one section.
+MAX_SECTIONS = 1000
+MAX_ELEMENTS_PER_SECTION = 1000
+
+
+def _limits(key: str):
+    for suffix in sorted(MAGNITUDE_LIMITS, key=len, reverse=True):
+        if key.endswith(suffix):
+            return suffix, MAGNITUDE_LIMITS[suffix]
+    return None, None
+
+
+def _check_magnitude(full: str, key: str, v: float):
+    suffix, lim = _limits(key)
+    if lim is None or v == 0:
+        return
+    lo, hi = lim
+    unit = _UNIT_NAMES.get(suffix, suffix[1:])
+    if abs(v) > hi:
+        raise CaseError(full, f"{v:g} is beyond the plausible {hi:g} {unit} (a typo or a unit slip?)")
+    if abs(v) < lo:
+        raise CaseError(full, f"{v:g} is below the plausible {lo:g} {unit} (a typo or a unit slip?)")
+
+
 def _num(table: dict, key: str, path: str, *, default=None, positive=False, nonneg=False, required=False) -> float:
     full = f"{path}.{key}"
     if key not in table:
@@ -108,10 +155,11 @@ def _num(table: dict, key: str, path: str, *, default=None, positive=False, nonn
         raise CaseError(full, f"must be > 0, got {v:g}")
     if nonneg and v < 0:
         raise CaseError(full, f"must be >= 0, got {v:g}")
+    _check_magnitude(full, key, v)
     return v
 
 
-def _int(table: dict, key: str, path: str, *, default=None, minimum=1) -> int | None:
+def _int(table: dict, key: str, path: str, *, default=None, minimum=1, maximum=None) -> int | None:
     full = f"{path}.{key}"
     if key not in table:
         return default
@@ -120,6 +168,8 @@ def _int(table: dict, key: str, path: str, *, default=None, minimum=1) -> int | 
         raise CaseError(full, f"expected an integer, got {type(v).__name__} {v!r}")
     if v < minimum:
         raise CaseError(full, f"must be >= {minimum}, got {v}")
+    if maximum is not None and v > maximum:
+        raise CaseError(full, f"must be <= {maximum}, got {v}")
     return v
 
 
@@ -159,6 +209,7 @@ def _array(table: dict, key: str, path: str, *, n=None, positive=False, nonneg=F
             raise CaseError(f"{full}[{i}]", f"must be > 0, got {x:g}")
         if nonneg and x < 0:
             raise CaseError(f"{full}[{i}]", f"must be >= 0, got {x:g}")
+        _check_magnitude(f"{full}[{i}]", key, float(x))
     if n is not None and len(v) != n:
         raise CaseError(full, f"expected {n} values (one per mass), got {len(v)}")
     return np.array(v, dtype=float)
@@ -230,6 +281,8 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
     shaft_t = _list_of_tables(data, "shaft")
     if not shaft_t:
         raise CaseError("shaft", "at least one [[shaft]] section is required")
+    if len(shaft_t) > MAX_SECTIONS:
+        raise CaseError("shaft", f"{len(shaft_t)} sections; at most {MAX_SECTIONS} are accepted")
     for i, st in enumerate(shaft_t):
         p = f"shaft[{i}]"
         _check_keys(st, p, ("length_m", "outer_diameter_m", "inner_diameter_m", "material", "name", "elements"),
@@ -245,7 +298,7 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
             hint = f"; did you mean {close[0]!r}?" if close else f"; defined: {', '.join(materials)}"
             raise CaseError(f"{p}.material", f"no material {mat!r}{hint}")
         sections.append(ShaftSection(i, _str(st, "name", p, default=f"section {i}"), x, length, do, di,
-                                     materials[mat], _int(st, "elements", p)))
+                                     materials[mat], _int(st, "elements", p, maximum=MAX_ELEMENTS_PER_SECTION)))
         x += length
     length_total = x
 
@@ -338,6 +391,8 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
         damping = ProportionalDamping(_num(t, "alpha_1_per_s", "damping", default=0.0, nonneg=True),
                                       _num(t, "beta_s", "damping", default=0.0, nonneg=True))
 
+    if "support" in data and not bearings:
+        raise CaseError("support", "a [support] needs at least one [[bearing]] to carry the rotor on it")
     support = _parse_support(data["support"], bearings, base_dir) if "support" in data else None
 
     runup = RunupSpec()
@@ -434,6 +489,11 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
         if resid is not None:
             if not isinstance(resid, list) or len(resid) != len(dofs) or any(not isinstance(r, list) or len(r) != len(dofs) for r in resid):
                 raise CaseError(f"{p}.modal.residual_flexibility_m_per_n", f"expected a {len(dofs)}x{len(dofs)} matrix")
+            for i, row in enumerate(resid):
+                for j, v in enumerate(row):
+                    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                        raise CaseError(f"{p}.modal.residual_flexibility_m_per_n[{i}][{j}]",
+                                        f"expected a finite number (m/N), got {type(v).__name__}")
         modal = {"frequency_hz": freqs, "damping_ratio": zeta, "shapes": np.array(shapes, float), "dofs": tuple(dofs),
                  "residual_flexibility_m_per_n": None if resid is None else np.array(resid, float)}
         return SupportSpec(src, modal=modal, combine=combine, n_dof=n_dof, drop_unrealizable=drop)

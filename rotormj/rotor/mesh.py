@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotormj.case.schema import Case
+from rotormj.errors import CaseError
 
 # Default target element length as a fraction of the shaft length.  With 24 elements over
 # the shaft the first four modes of the reference pump are within 0.05 % of an 8x finer mesh
@@ -14,6 +15,10 @@ from rotormj.case.schema import Case
 # ``elements`` overrides it per section.
 DEFAULT_ELEMENTS_PER_SHAFT = 24
 MERGE_TOL_M = 1e-9
+#: Largest mesh accepted (elements over the whole shaft): 1000 elements are 4004 DOFs, whose
+#: dense M, C, G, K take 128 MB each; beyond that a case is refused before any allocation
+#: (documented in README.md, case file limits).
+MAX_ELEMENTS = 1000
 
 
 @dataclass(frozen=True)
@@ -46,6 +51,10 @@ def mesh_case(case: Case, elements_per_shaft: int = DEFAULT_ELEMENTS_PER_SHAFT) 
     total = case.length_m
     h_max = total / elements_per_shaft
     named = case.named_positions()
+    asked = sum(s.elements or 0 for s in case.shaft) + len(named)
+    if asked > MAX_ELEMENTS or elements_per_shaft > MAX_ELEMENTS:
+        raise CaseError("shaft", f"the mesh would have at least {max(asked, elements_per_shaft)} elements "
+                        f"(sections' elements plus named positions); at most {MAX_ELEMENTS} are accepted")
     xs, secs = [], []
     for s in case.shaft:
         fixed = [s.start_m, s.end_m] + [x for x in named.values() if s.start_m + MERGE_TOL_M < x < s.end_m - MERGE_TOL_M]
@@ -66,6 +75,8 @@ def mesh_case(case: Case, elements_per_shaft: int = DEFAULT_ELEMENTS_PER_SHAFT) 
         for a, b in zip(pts[:-1], pts[1:]):
             xs.append((a, b))
             secs.append(s.index)
+    if len(xs) > MAX_ELEMENTS:
+        raise CaseError("shaft", f"the mesh has {len(xs)} elements; at most {MAX_ELEMENTS} are accepted")
     node_x = [xs[0][0]] + [b for _, b in xs]
     node_x = np.array(node_x)
     el = np.column_stack([np.arange(len(xs)), np.arange(1, len(xs) + 1)])

@@ -196,6 +196,11 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     if h_max is None:
         h_max = stable_timestep(model, profile.max_rpm * RPM, safety)
     dt_rec = 1.0 / rate
+    if h_max > dt_rec * (1 + 1e-9):
+        from rotormj.errors import CaseError
+
+        raise CaseError("timestep_s", f"{h_max:g} s is longer than the record interval {dt_rec:g} s "
+                        f"(record_rate_hz {rate:g}); give a timestep_s <= {dt_rec:g} s or a lower record rate")
     k = max(1, int(math.ceil(dt_rec / h_max - 1e-9)))
     h = dt_rec / k
     model.opt.timestep = h
