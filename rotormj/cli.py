@@ -567,7 +567,7 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
 
     from rotormj.api.sweep import sweep as run
 
-    _check_outputs(dirs=[("--out", out_dir)], inputs=[study])
+    _check_outputs(dirs=[("--out", out_dir or Path("logs") / Path(study).stem)], inputs=[study])
     try:
         with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
                       TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet or as_json) as p:

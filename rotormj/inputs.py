@@ -19,7 +19,7 @@ __all__ = ["read_text_file", "excerpt", "MAX_TEXT_BYTES"]
 MAX_TEXT_BYTES = 512 * 1024 * 1024
 
 
-def excerpt(text, limit: int = 24) -> str:
+def excerpt(text, limit: int = 24, quote: bool = True) -> str:
     """A short, escaped quote of file content for an error message.
 
     Non-printable characters are escaped (``repr``), and anything past ``limit`` characters is
@@ -31,6 +31,8 @@ def excerpt(text, limit: int = 24) -> str:
         The content (converted with ``str``).
     limit : int
         Characters kept at most.
+    quote : bool
+        Keep the quotes of the ``repr``.
     """
     if isinstance(text, bytes):
         text = text.decode("utf-8", "backslashreplace")
@@ -38,7 +40,8 @@ def excerpt(text, limit: int = 24) -> str:
     cut = len(s) > limit
     s = s[:limit]
     r = repr(s)
-    return r[:-1] + "..." + r[-1] if cut else r
+    r = r[:-1] + "..." + r[-1] if cut else r
+    return r if quote else r[1:-1]
 
 
 def read_text_file(path, make_error: Callable[[str], Exception], *, what: str = "file",

@@ -270,9 +270,9 @@ def read_csv(path: str | PathLike, *, symmetric: bool = False, drop_zero_hz: boo
             try:
                 x = float(v)
             except ValueError:
-                raise FRFError(f"{p}, line {n}, column {c + 1} ({excerpt(header[c])}): not a number: {excerpt(v)}") from None
+                raise FRFError(f"{p}, line {n}, column {c + 1} ({excerpt(header[c], quote=False)}): not a number: {excerpt(v)}") from None
             if not math.isfinite(x):
-                raise FRFError(f"{p}, line {n}, column {c + 1} ({excerpt(header[c])}): not finite: {excerpt(v)}")
+                raise FRFError(f"{p}, line {n}, column {c + 1} ({excerpt(header[c], quote=False)}): not finite: {excerpt(v)}")
             data[r, c] = x
     f = data[:, 0]
     if f[0] < 0:

@@ -196,10 +196,12 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     if h_max is None:
         h_max = stable_timestep(model, profile.max_rpm * RPM, safety)
     dt_rec = 1.0 / rate
-    if h_max > dt_rec * (1 + 1e-9):
+    given = timestep_s or case.simulation.timestep_s
+    if given is not None and given > dt_rec * (1 + 1e-9):
+        # an explicit step is never changed without a word (the automatic one is an upper bound)
         from rotormj.errors import CaseError
 
-        raise CaseError("timestep_s", f"{h_max:g} s is longer than the record interval {dt_rec:g} s "
+        raise CaseError("timestep_s", f"{given:g} s is longer than the record interval {dt_rec:g} s "
                         f"(record_rate_hz {rate:g}); give a timestep_s <= {dt_rec:g} s or a lower record rate")
     k = max(1, int(math.ceil(dt_rec / h_max - 1e-9)))
     h = dt_rec / k

@@ -84,7 +84,7 @@ def test_unbalance_with_plot(tmp_path):
 
 def test_fit_support_and_write_case(tmp_path):
     api = rotormj.fit_support(write_case=tmp_path / "a.toml")
-    same(api.to_dict(), cli_json("fit-support", "--write-case", str(tmp_path / "a.toml")))
+    same(api.to_dict(), cli_json("fit-support", "--write-case", str(tmp_path / "a.toml"), "--force"))
     # the written case holds the chains it reports
     c = rotormj.load_case(tmp_path / "a.toml")
     assert c.support.source == "chains"
@@ -99,7 +99,7 @@ def test_compare():
 
 def test_mjcf(table4_file, tmp_path):
     api = rotormj.mjcf(table4_file, segments=6, output=tmp_path / "a.xml")
-    cli_doc = cli_json("mjcf", str(table4_file), "--segments", "6", "-o", str(tmp_path / "a.xml"))
+    cli_doc = cli_json("mjcf", str(table4_file), "--segments", "6", "-o", str(tmp_path / "a.xml"), "--force")
     same(api.to_dict(), cli_doc)
     assert api.model().nbody == api.nbody
 
@@ -135,7 +135,7 @@ def test_review(runup_logs, tmp_path):
     log = str(d / "api.mcap")
     # (no --plot-dir: its ~20 PNGs cost 10 s; tests/test_cli.py covers the plots)
     api = rotormj.review(log, orbit_rpm=2300, predict=True, extract_case=tmp_path / "x.toml")
-    cli_doc = cli_json("review", log, "--quiet", "--orbit-rpm", "2300", "--predict", "--extract-case", str(tmp_path / "x.toml"))
+    cli_doc = cli_json("review", log, "--quiet", "--orbit-rpm", "2300", "--predict", "--extract-case", str(tmp_path / "x.toml"), "--force")
     same(api.to_dict(), cli_doc)
     assert api.speed_rpm.shape == api.order("impeller", "y").shape
 
