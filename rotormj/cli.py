@@ -120,11 +120,16 @@ model_option = click.option("--model", default="auto", show_default=True,
                             help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
                                  "auto: improved if the case has a [support], else rotor.")
 
+
+TO_RPM_HELP = ("Highest speed, rpm (default: the case's [runup] stop_rpm, at least 1.25 x the maximum continuous "
+               "speed, as API 684 asks).")
+
+
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
-        click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s)."),
-        click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s)."),
+        click.option("--out", "outs", multiple=True, help="Output DOF label(s); default <first disk>.y."),
+        click.option("--in", "ins", multiple=True, help="Input DOF label(s); default <first disk>.y."),
         click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
         click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
         click.option("--speed-rpm", default=0.0, show_default=True, type=float),
@@ -203,7 +208,7 @@ def modal(case, speed_rpm, modes, model, as_json):
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
@@ -242,7 +247,7 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
 
     _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case])
 
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
 def _report_frf(res, as_json):
@@ -258,7 +263,7 @@ def _report_frf(res, as_json):
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
 @click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
@@ -344,7 +349,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
     if not support_frf and (node_map or pairs):
         _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case, *support_frf])
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
                     node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
 
@@ -352,7 +357,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 @case_argument
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
@@ -491,10 +496,16 @@ def _sim_progress(duration_s: float, quiet: bool):
 @click.option("--recover", "broken", type=click.Path(exists=True, dir_okay=False),
               help="Repair a killed recording first (with -o FIXED.mcap); LOG defaults to FIXED.")
 @click.option("-o", "--output", "fixed", type=click.Path(dir_okay=False), help="Output of --recover.")
+@click.option("--probes", "probes", type=click.Path(exists=True, dir_okay=False),
+              help="Probe map (TOML, docs/probe-maps.md): read proximity probes and a keyphasor from any topics.")
+@click.option("--slow-roll-rpm", "slow_roll_rpm", nargs=2, type=click.FloatRange(min=0),
+              help="Subtract the 1x and 2x vectors measured between these speeds (slow roll), e.g. 200 500.")
+@click.option("--slow-roll-auto", is_flag=True, help="Slow-roll compensation with the band found automatically.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @force_option
 @json_option
-def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, force, as_json):
+def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes, slow_roll_rpm, slow_roll_auto,
+           quiet, force, as_json):
     """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits, spectrogram.
 
     The MCAP channels a log needs are in docs/mcap-channels.md.
@@ -505,9 +516,12 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
         _err("--recover BROKEN.mcap needs -o FIXED.mcap")
     _check_outputs(force, files=[("-o", fixed), ("--extract-case", extract_to)], dirs=[("--plot-dir", plot_dir)],
                    inputs=[log, broken])
+    if slow_roll_rpm and slow_roll_auto:
+        _err("give --slow-roll-rpm LO HI or --slow-roll-auto, not both")
+    slow_roll = "auto" if slow_roll_auto else (tuple(slow_roll_rpm) if slow_roll_rpm else None)
     with _progress("review", quiet or as_json) as cb:
         res = run(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, extract_case=extract_to,
-                  recover=broken, output=fixed, progress=cb)
+                  recover=broken, output=fixed, progress=cb, probes=probes, slow_roll=slow_roll)
     rep = res.recovery
     if rep is not None:
         last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
@@ -546,6 +560,14 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     c = s["case"]
     click.echo(f"case: {c['name'] or 'unknown'} (rated {c['rated_speed_rpm'] or '?'} rpm); "
                f"stations: {', '.join(s['stations'])}")
+    if s.get("keyphasor"):
+        k = s["keyphasor"]
+        click.echo(f"keyphasor: {k['pulses']} pulses from {k['source']}; {k['missing']} missing, {k['extra']} extra, "
+                   f"{k['irregular']} irregular (tolerance {k['tolerance_rev']:g} rev)")
+    if doc.get("slow_roll"):
+        sr = doc["slow_roll"]
+        click.echo(f"slow-roll compensation: {sr['orders']} orders, {sr['from_rpm']:.0f}-{sr['to_rpm']:.0f} rpm "
+                   f"({'automatic' if sr['auto'] else 'given'}, {sr['windows']} windows)")
     if s.get("station_aliases"):
         click.echo("same station under two names (reviewed once): "
                    + ", ".join(f"{a} = {k}" for a, k in s["station_aliases"].items()))
@@ -651,8 +673,11 @@ def demo(case, out_dir, quick, as_json):
         t.add_row(c.name, f"{c.value:.3g} {c.unit}", f"{c.bound:g} {c.unit}", "[green]yes[/green]" if c.ok else "[red]NO[/red]")
     Console().print(t)
     crit = res.stages["campbell"]["critical_speeds"]
-    click.echo("critical speeds (improved model): " + ", ".join(
-        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit))
+    click.echo("critical speeds (improved model): " + (", ".join(
+        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit)
+        or f"none up to {res.stages['campbell']['to_rpm']:.0f} rpm"))
+    for name, what in res.stages["compare"].get("paths", {}).items():
+        click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
 def main(argv: list[str] | None = None):

@@ -152,6 +152,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     if combine is not None:
         check_choice("combine", combine, ("coupled", "driving"))
     c = as_case(case)
+    if write_case is not None and case is None and frf is not None:
+        raise RotormjError("fit-support --frf FILE --write-case: give the CASE the chains belong to")
     sd = None
     if isinstance(frf, FRF):
         keep = frf.freq_hz > 0  # a 0 Hz line carries no modal information
@@ -169,7 +171,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         for n in sd.notes:
             if notes is not None:
                 notes(n)
-        fit = fit_support_data(sd, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable))
+        # the bearings are the case's; without a case, the file's own stations (not the pump's)
+        fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof, bool(drop_unrealizable))
     else:
         if c.support is None:
             raise RotormjError("fit-support: the case has no [support]; give --frf FILE")
