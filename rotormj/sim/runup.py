@@ -286,6 +286,7 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     # the largest orbit radius over the stations, last RECENT_S seconds (growth-rate diagnosis)
     st_pairs = [(sig.idx[sig.fields.index(f"{st}.y")], sig.idx[sig.fields.index(f"{st}.z")]) for st in case.named_positions()]
     recent_t, recent_r = [], []
+    diagnose = None
     forces = bearing_forces(model, d)
     forces.__enter__()
     wall0 = time.perf_counter()
@@ -328,15 +329,7 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
                 rpm_stop = float(profile.speed_rpm(t_stop))
                 err_msg = (f"simulation diverged at t = {t_stop:.6g} s ({rpm_stop:.0f} rpm): the lateral motion passed "
                            f"{DIVERGED_LIMIT:g} m or MuJoCo flagged a bad state (RK4 step {h:.3g} s, {n_seg} segments)")
-                if recent_t:
-                    from rotormj.sim.stability import diagnose_growth
-
-                    tr, rr = np.concatenate(recent_t), np.concatenate(recent_r)
-                    keep = rr > 0
-                    err_msg += "; " + diagnose_growth(case, chains, tr[keep], rr[keep], rpm_stop,
-                                                      float(np.min(profile.rpm)), float(np.max(profile.rpm)))
-                else:
-                    err_msg += "; use a smaller timestep_s"
+                diagnose = rpm_stop  # growth rate and FE onset: after the loop (not in the wall time)
             tb = t_end[b0:b0 + nb]
             vb = sig.convert(sd_buf[:nb], target_rpm[b0:b0 + nb])
             if nb:
@@ -370,6 +363,16 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         raise
     wall = time.perf_counter() - wall0
     forces.__exit__(None, None, None)
+    if err_msg and diagnose is not None:
+        if recent_t:
+            from rotormj.sim.stability import diagnose_growth
+
+            tr, rr = np.concatenate(recent_t), np.concatenate(recent_r)
+            keep = (rr > 0) & (tr >= tr[-1] - RECENT_S)
+            err_msg += "; " + diagnose_growth(case, chains, tr[keep], rr[keep], diagnose,
+                                              float(np.min(profile.rpm)), float(np.max(profile.rpm)))
+        else:
+            err_msg += "; use a smaller timestep_s"
     if rec is not None:
         if err_msg:
             rec.write_error(float(d.time), err_msg)

@@ -129,7 +129,7 @@ def onset_from_growth(speeds_rad_s, sigmas_1_per_s) -> float:
     return float(roots[0])
 
 
-def fe_onset(case, chains, lo_rad_s: float, hi_rad_s: float, n_grid: int = 25):
+def fe_onset(case, chains, lo_rad_s: float, hi_rad_s: float, n_grid: int = 13):
     """The FE model's onset of instability between two speeds (StabilityResult), on the
     reference the simulator is checked against (:func:`rotormj.sim.reference.fe_system`)."""
     from rotormj.analysis.stability import stability
@@ -141,7 +141,7 @@ def fe_onset(case, chains, lo_rad_s: float, hi_rad_s: float, n_grid: int = 25):
         lo, hi = max(lo_rad_s, rng[0]), min(hi_rad_s, rng[1])
     else:
         lo, hi = lo_rad_s, hi_rad_s
-    return stability(fe, np.linspace(lo, max(hi, lo + 1e-6), n_grid), n_modes=10)
+    return stability(fe, np.linspace(lo, max(hi, lo + 1e-6), n_grid), n_modes=10, xtol_rad_s=1e-3)
 
 
 def diagnose_growth(case, chains, t_s, radius_m, speed_rpm: float, lo_rpm: float, hi_rpm: float) -> str:

@@ -1,0 +1,103 @@
+"""Orbits with cross-coupled, speed-dependent bearings against the coupled FRFs (issue 11).
+
+Reference: the product's ``couple`` path (impedance coupling of the rotor FE, housings free,
+with the support's FRF), the bearings' table coefficients taken at each speed; the support is
+given as chains (Table 4 with dampers c_i = 3e-4 k_i), for which the improved model is exact.
+The rotor FE has the same shear setting as the MuJoCo shaft (``[simulation] shear`` when the
+generator has it, else none: the hinge chain without shear converges to Euler-Bernoulli).
+
+Case: :func:`rotormj.sim.cases.table4_cross_coupled_case` (illustrative fluid-film-like tables,
+k_yz = -k_zy up to 1e8 N/m, direct damping 6.4-8e5 N s/m).  Criticals (FE, no shear, 60
+elements): 5363 rpm (horizontal, 5.3 %), 6004 and 6060 rpm (vertical pair, 1.6 %).
+
+Budget for 1 % / 1 degree in the dwells: the 20-segment model's own linearisation is within
+0.41 % / 0.14 degrees of the coupled FRF at these speeds (measured, impeller and in-board
+bearing; python: rotormj.sim.linearize.unbalance_phasors against coupled_unbalance_response);
+the dwell's start transient decays with the least-damped mode (1.6 % at 101 Hz: tau = 0.096 s,
+0.7 s = 7.3 tau leaves 0.07 %), the 1x fit over whole revolutions.
+"""
+
+import numpy as np
+import pytest
+
+from rotormj.coupling.paths import coupled_unbalance_response
+from rotormj.mjcf.generator import build_spec
+from rotormj.review.orders import track_orders
+from rotormj.sim.cases import table4_cross_coupled_case
+from rotormj.sim.orders import fit_1x
+from rotormj.sim.profile import RPM, SpeedProfile
+from rotormj.sim.runup import run_profile
+
+N = 20
+DWELL_S = 0.7
+FIT_REVS = 10
+# two within 3 % of a critical: 5200 (3.0 % below 5363), 5850 (2.6 % below 6004); 6200 is
+# 2.3 % above the vertical pair
+DWELL_RPM = [3500.0, 5200.0, 5850.0, 6200.0, 7500.0]
+STATIONS = ("impeller", "ib")
+
+
+@pytest.fixture(scope="module")
+def case():
+    return table4_cross_coupled_case()
+
+
+def _shear(case) -> bool:
+    return bool(getattr(case.simulation, "shear", False))
+
+
+def _coupled(case, rpm):
+    return coupled_unbalance_response(case, np.asarray(rpm) * RPM, list(STATIONS), shear=_shear(case), elements_per_shaft=60)
+
+
+@pytest.fixture(scope="module")
+def model(case):
+    return build_spec(case, N).compile()
+
+
+@pytest.mark.parametrize("rpm", DWELL_RPM)
+def test_dwell_orbit_matches_coupled_frf(case, model, rpm):
+    res = run_profile(case, SpeedProfile.dwell(rpm, DWELL_S), segments=N, record_rate_hz=rpm / 60 * 40, model=model)
+    a = res["spin_angle_rad"]
+    ref = _coupled(case, [rpm])
+    worst = [0.0, 0.0]
+    for st in STATIONS:
+        Yr, Zr = ref.at(st)
+        for d, r in (("y", Yr[0]), ("z", Zr[0])):
+            got = fit_1x(a, res[f"{st}.{d}"], FIT_REVS)
+            e_amp, e_deg = abs(got) / abs(r) - 1, np.degrees(np.angle(got / r))
+            worst = [max(worst[0], abs(e_amp)), max(worst[1], abs(e_deg))]
+            assert abs(e_amp) < 0.01, (rpm, st, d, abs(got), abs(r))
+            assert abs(e_deg) < 1.0, (rpm, st, d, e_deg)
+    print(f"dwell {rpm:.0f} rpm: worst 1x amplitude error {100 * worst[0]:.2f} %, phase {worst[1]:.2f} deg")
+
+
+# Slow run-up across the horizontal critical (5363 rpm, 5.3 %) to below the vertical pair:
+# 4300 -> 5750 rpm at 8 Hz/s.  Sweep error off the doubled half-power band: alpha / (zeta w)^2
+# = 0.06 for the horizontal mode (~1 %); the vertical flank at 5750 rpm is 4.2 % below 6004.
+START_RPM, END_RPM, RATE_HZ_S = 4300.0, 5750.0, 8.0
+SKIP_S = 0.4  # start transient, 4 tau of the least-damped mode
+
+
+def test_slow_runup_follows_coupled_frf_off_resonance(case, model):
+    res = run_profile(case, SpeedProfile.ramp(START_RPM, END_RPM, RATE_HZ_S * 60), segments=N,
+                      record_rate_hz=END_RPM / 60 * 20, model=model)
+    assert res.status == "completed"
+    t, sp, ph = track_orders(res["spin_angle_rad"], np.column_stack([res["impeller.y"], res["impeller.z"]]),
+                             res.t_s, res["speed_rpm"], orders=(1,), revs_per_window=4)
+    ref = _coupled(case, sp)
+    Y, Z = ref.at("impeller")
+    # the horizontal peak's half-power band, doubled about the peak, from the reference itself
+    fine = np.arange(START_RPM, END_RPM, 2.0)
+    amp = np.abs(_coupled(case, fine).at("impeller")[0])
+    kp = int(np.argmax(amp))
+    band = fine[amp >= amp[kp] / np.sqrt(2)]
+    lo, hi = fine[kp] - 2 * (fine[kp] - band[0]), fine[kp] + 2 * (band[-1] - fine[kp])
+    off = (t > t[0] + SKIP_S) & ~((sp > lo) & (sp < hi))
+    assert off.sum() >= 20
+    worst = {}
+    for k, (d, r) in enumerate((("y", Y), ("z", Z))):
+        err = np.abs(ph[:, 0, k][off]) / np.abs(r[off]) - 1
+        worst[d] = (float(np.max(np.abs(err))), float(sp[off][np.argmax(np.abs(err))]))
+        assert np.max(np.abs(err)) < 0.02, (d, worst[d])
+    print("cross-coupled run-up, off-resonance max |error| (fraction, at rpm):", worst, "band", (lo, hi))
