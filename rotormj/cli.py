@@ -94,11 +94,16 @@ model_option = click.option("--model", default="auto", show_default=True,
                             help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
                                  "auto: improved if the case has a [support], else rotor.")
 
+
+TO_RPM_HELP = ("Highest speed, rpm (default: the case's [runup] stop_rpm, at least 1.25 x the maximum continuous "
+               "speed, as API 684 asks).")
+
+
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
-        click.option("--out", "outs", multiple=True, default=("impeller.y",), show_default=True, help="Output DOF label(s)."),
-        click.option("--in", "ins", multiple=True, default=("impeller.y",), show_default=True, help="Input DOF label(s)."),
+        click.option("--out", "outs", multiple=True, help="Output DOF label(s); default <first disk>.y."),
+        click.option("--in", "ins", multiple=True, help="Input DOF label(s); default <first disk>.y."),
         click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
         click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
         click.option("--speed-rpm", default=0.0, show_default=True, type=float),
@@ -106,6 +111,24 @@ def _frf_options(f):
     )):
         f = opt(f)
     return f
+
+
+def _data_options(f):
+    """How measured support files are read: node map and unmeasured pairs (rotormj.frf.assemble)."""
+    for opt in reversed((
+        click.option("--node-map", "node_map", metavar="11=de,12=pe",
+                     help="UFF node number -> station name (also CSV/npz stations n<k>); default the case's "
+                          "[support] nodes."),
+        click.option("--pairs", type=click.Choice(["fill", "strict"]),
+                     help="Unmeasured DOF pairs: fill = transposes by reciprocity, zero y-z cross terms when no y-z "
+                          "pair is measured (default, or [support] pairs); strict = only what was measured."),
+    )):
+        f = opt(f)
+    return f
+
+
+def _echo_note(text: str):
+    click.echo(f"note: {text}", err=True)
 
 
 class _Group(click.Group):
@@ -159,7 +182,7 @@ def modal(case, speed_rpm, modes, model, as_json):
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
@@ -191,7 +214,7 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
     from rotormj.api.frf import frf as run
 
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
 
 def _report_frf(res, as_json):
@@ -207,7 +230,7 @@ def _report_frf(res, as_json):
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
 @case_argument
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
 @click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
@@ -232,8 +255,10 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 # --------------------------------------------------------------------------- fit-support
 @cli.command("fit-support")
 @case_argument
-@click.option("--frf", "frf_file", type=click.Path(dir_okay=False, exists=True),
-              help="Support FRF file (CSV, UFF58, npz) at <bearing>.<y|z>; default: the case's [support].")
+@click.option("--frf", "frf_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file(s) (CSV, UFF58, npz; repeat for one file per driving point): one chain per "
+                   "y/z driving point they hold; default: the case's [support].")
+@_data_options
 @click.option("--dof", "n_dof", type=click.IntRange(1), help="Chain size (default: one DOF per identified mode, "
               "plus one for the out-of-band residual).")
 @click.option("--combine", type=click.Choice(["coupled", "driving"]), help="Eq. 12: coupled = H_driving + H_transfer "
@@ -244,12 +269,14 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
               help='Write the case with [support] source = "chains" holding the fitted chains.')
 @json_option
-def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
-    res = run(case, frf=frf_file, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable, plot=plot,
-              write_case=write_to)
+    if not frf_files and (node_map or pairs):
+        _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
+    res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
+              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
     if as_json:
         _emit(res.to_dict())
         return
@@ -267,23 +294,27 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
 @cli.command()
 @case_argument
 @_frf_options
-@click.option("--support-frf", type=click.Path(dir_okay=False, exists=True),
-              help="Support FRF file (CSV, UFF58, npz) instead of the case's [support].")
+@click.option("--support-frf", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="Support FRF file(s) (CSV, UFF58, npz) instead of the case's [support].")
+@_data_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
 @json_option
-def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, plot, csv_path, as_json):
+def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, node_map, pairs, plot, csv_path, as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
 
-    _report_frf(run(case, outputs=outs, inputs=ins, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
-                    synchronous=synchronous, support_frf=support_frf, plot=plot, csv=csv_path), as_json)
+    if not support_frf and (node_map or pairs):
+        _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
+    _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
+                    synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
+                    node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
 
 @cli.command()
 @case_argument
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
-@click.option("--to-rpm", default=6000.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
+@click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
@@ -412,18 +443,27 @@ def _sim_progress(duration_s: float, quiet: bool):
 @click.option("--recover", "broken", type=click.Path(exists=True, dir_okay=False),
               help="Repair a killed recording first (with -o FIXED.mcap); LOG defaults to FIXED.")
 @click.option("-o", "--output", "fixed", type=click.Path(dir_okay=False), help="Output of --recover.")
+@click.option("--probes", "probes", type=click.Path(exists=True, dir_okay=False),
+              help="Probe map (TOML, docs/probe-maps.md): read proximity probes and a keyphasor from any topics.")
+@click.option("--slow-roll-rpm", "slow_roll_rpm", nargs=2, type=click.FloatRange(min=0),
+              help="Subtract the 1x and 2x vectors measured between these speeds (slow roll), e.g. 200 500.")
+@click.option("--slow-roll-auto", is_flag=True, help="Slow-roll compensation with the band found automatically.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @json_option
-def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, as_json):
+def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes, slow_roll_rpm, slow_roll_auto,
+           quiet, as_json):
     """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits, spectrogram.
 
     The MCAP channels a log needs are in docs/mcap-channels.md.
     """
     from rotormj.api.review import review as run
 
+    if slow_roll_rpm and slow_roll_auto:
+        _err("give --slow-roll-rpm LO HI or --slow-roll-auto, not both")
+    slow_roll = "auto" if slow_roll_auto else (tuple(slow_roll_rpm) if slow_roll_rpm else None)
     with _progress("review", quiet or as_json) as cb:
         res = run(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, extract_case=extract_to,
-                  recover=broken, output=fixed, progress=cb)
+                  recover=broken, output=fixed, progress=cb, probes=probes, slow_roll=slow_roll)
     rep = res.recovery
     if rep is not None:
         last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
@@ -461,6 +501,14 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, quiet, 
     c = s["case"]
     click.echo(f"case: {c['name'] or 'unknown'} (rated {c['rated_speed_rpm'] or '?'} rpm); "
                f"stations: {', '.join(s['stations'])}")
+    if s.get("keyphasor"):
+        k = s["keyphasor"]
+        click.echo(f"keyphasor: {k['pulses']} pulses from {k['source']}; {k['missing']} missing, {k['extra']} extra, "
+                   f"{k['irregular']} irregular (tolerance {k['tolerance_rev']:g} rev)")
+    if doc.get("slow_roll"):
+        sr = doc["slow_roll"]
+        click.echo(f"slow-roll compensation: {sr['orders']} orders, {sr['from_rpm']:.0f}-{sr['to_rpm']:.0f} rpm "
+                   f"({'automatic' if sr['auto'] else 'given'}, {sr['windows']} windows)")
     if s.get("station_aliases"):
         click.echo("same station under two names (reviewed once): "
                    + ", ".join(f"{a} = {k}" for a, k in s["station_aliases"].items()))
@@ -564,8 +612,11 @@ def demo(case, out_dir, quick, as_json):
         t.add_row(c.name, f"{c.value:.3g} {c.unit}", f"{c.bound:g} {c.unit}", "[green]yes[/green]" if c.ok else "[red]NO[/red]")
     Console().print(t)
     crit = res.stages["campbell"]["critical_speeds"]
-    click.echo("critical speeds (improved model): " + ", ".join(
-        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit))
+    click.echo("critical speeds (improved model): " + (", ".join(
+        f"{c['speed_rpm']:.0f} rpm {c['whirl']} (SM {c['separation_margin_pct']:.0f} %)" for c in crit)
+        or f"none up to {res.stages['campbell']['to_rpm']:.0f} rpm"))
+    for name, what in res.stages["compare"].get("paths", {}).items():
+        click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
 def main(argv: list[str] | None = None):
