@@ -89,6 +89,32 @@ def _progress(description: str, quiet: bool):
 
 case_argument = click.argument("case", required=False, type=click.Path(dir_okay=False))
 json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout, nothing else.")
+force_option = click.option("--force", is_flag=True,
+                            help="Overwrite existing output files (an input file is never overwritten).")
+
+
+def _check_range(lo, hi, lo_name: str, hi_name: str):
+    """A speed/frequency range must increase (a reversed one would give descending axes)."""
+    if lo is not None and hi is not None and not lo < hi:
+        _err(f"{lo_name} {lo:g} must be below {hi_name} {hi:g}")
+
+
+def _check_outputs(force: bool = False, files=(), dirs=(), inputs=()):
+    """Check every output path before any work (rotormj.outputs: the one overwrite rule).
+
+    ``files`` and ``dirs`` are (option name, path or None) pairs; ``inputs`` the input paths.
+    """
+    from rotormj.outputs import check_output_dir, check_output_file
+
+    ins = [i for i in inputs if i]
+    for what, path in files:
+        if path:
+            check_output_file(path, overwrite=force, inputs=ins, what=what)
+    for what, path in dirs:
+        if path:
+            check_output_dir(path, inputs=ins, what=what)
+
+
 model_option = click.option("--model", default="auto", show_default=True,
                             type=click.Choice(["auto", "rotor", "improved", "full"]),
                             help="rotor: grounded bearings; improved: rotor + support chains; full: rotor + support FE model; "
@@ -188,10 +214,14 @@ def modal(case, speed_rpm, modes, model, as_json):
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
 @click.option("--plot", type=click.Path(dir_okay=False), help="Write the Campbell diagram PNG here.")
 @model_option
+@force_option
 @json_option
-def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
+def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_json):
     """Campbell diagram with tracked modes and 1x critical speeds."""
     from rotormj.api.campbell import campbell as run
+
+    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
+    _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     with _progress("Campbell", as_json) as cb:
         r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb)
@@ -209,10 +239,13 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, as_json):
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
 @model_option
+@force_option
 @json_option
-def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, as_json):
+def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, model, force, as_json):
     """Receptance between DOFs (labels <station>.<y|z|ry|rz> or x=<m>.<dir>)."""
     from rotormj.api.frf import frf as run
+
+    _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case])
 
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
@@ -236,10 +269,14 @@ def _report_frf(res, as_json):
 @click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
 @click.option("--plot", type=click.Path(dir_okay=False))
 @model_option
+@force_option
 @json_option
-def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
+def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as_json):
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
     from rotormj.api.unbalance import unbalance as run
+
+    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
+    _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)
     doc = r.to_dict()
@@ -267,14 +304,17 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
               help="Drop (and report) modes no chain can represent instead of failing.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Support vs chain FRFs (the paper's Figure 3).")
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
-              help='Write the case with [support] source = "chains" holding the fitted chains.')
+              help='Write the case with [support] source = "chains" holding the fitted chains '
+                   '(never over the input case).')
+@force_option
 @json_option
-def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, force, as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
     if not frf_files and (node_map or pairs):
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
+    _check_outputs(force, files=[("--plot", plot), ("--write-case", write_to)], inputs=[case, *frf_files])
     res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
               plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
     if as_json:
@@ -299,13 +339,16 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
 @_data_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
+@force_option
 @json_option
-def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, node_map, pairs, plot, csv_path, as_json):
+def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, node_map, pairs, plot, csv_path, force,
+           as_json):
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
 
     if not support_frf and (node_map or pairs):
         _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
+    _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case, *support_frf])
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
                     node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
@@ -320,6 +363,8 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
     """Full system, impedance coupling and the improved model side by side."""
     from rotormj.api.compare import compare as run
+
+    _check_outputs(dirs=[("--plot-dir", plot_dir)], inputs=[case])
 
     with _progress("compare", as_json) as cb:
         r = run(case, plot_dir=plot_dir, to_hz=to_hz, to_rpm=to_rpm, lines=lines, progress=cb)
@@ -345,10 +390,16 @@ def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
 @click.option("--segments", type=click.IntRange(2), help="Shaft segments (default: automatic).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="MJCF file (default mjcf/<case>.xml).")
 @click.option("--gravity/--no-gravity", default=None, help="Override [simulation] gravity.")
+@force_option
 @json_option
-def mjcf_cmd(case, segments, out, gravity, as_json):
+def mjcf_cmd(case, segments, out, gravity, force, as_json):
     """Write the MuJoCo model (flexible-joint shaft on the support chains) as MJCF."""
+    from rotormj.api._common import slug
     from rotormj.api.mjcf import mjcf as run
+
+    if out is None:
+        out = str(Path("mjcf") / (slug(_load(case).name) + ".xml"))
+    _check_outputs(force, files=[("-o", out)], inputs=[case])
 
     r = run(case, segments=segments, output=out, gravity=gravity, messages=None if as_json else _note)
     if as_json:
@@ -370,9 +421,10 @@ def mjcf_cmd(case, segments, out, gravity, as_json):
 @click.option("--record-rate-hz", type=click.FloatRange(min=0, min_open=True))
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="MCAP log (default logs/<case>-<time>.mcap).")
+@force_option
 @json_option
 def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_down, segments, timestep_s,
-           record_rate_hz, out, as_json):
+           record_rate_hz, out, force, as_json):
     """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log."""
     from rotormj.api.run_up import RunUpResult, default_log_path, run_up as run, speed_profile
     from rotormj.errors import SimulationError
@@ -382,6 +434,7 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
     profile = speed_profile(c, from_rpm=from_rpm, to_rpm=to_rpm, rate_rpm_per_s=rate_rpm_per_s, dwell_rpm=dwell_rpm,
                             duration_s=duration_s, coast_down=coast_down)
     path = Path(out) if out else default_log_path(c.name)
+    _check_outputs(force, files=[("-o", path)], inputs=[case])
     with _sim_progress(profile.duration_s, as_json) as cb:
         try:
             with graceful_signals():
@@ -449,15 +502,20 @@ def _sim_progress(duration_s: float, quiet: bool):
               help="Subtract the 1x and 2x vectors measured between these speeds (slow roll), e.g. 200 500.")
 @click.option("--slow-roll-auto", is_flag=True, help="Slow-roll compensation with the band found automatically.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
+@force_option
 @json_option
 def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes, slow_roll_rpm, slow_roll_auto,
-           quiet, as_json):
+           quiet, force, as_json):
     """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits, spectrogram.
 
     The MCAP channels a log needs are in docs/mcap-channels.md.
     """
     from rotormj.api.review import review as run
 
+    if broken and not fixed:
+        _err("--recover BROKEN.mcap needs -o FIXED.mcap")
+    _check_outputs(force, files=[("-o", fixed), ("--extract-case", extract_to)], dirs=[("--plot-dir", plot_dir)],
+                   inputs=[log, broken])
     if slow_roll_rpm and slow_roll_auto:
         _err("give --slow-roll-rpm LO HI or --slow-roll-auto, not both")
     slow_roll = "auto" if slow_roll_auto else (tuple(slow_roll_rpm) if slow_roll_rpm else None)
@@ -478,7 +536,8 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
         elif rep.damaged:
             click.echo("  no samples lost (the other state channel holds the dropped chunks' samples)", err=True)
         if rep.truncated:
-            click.echo(f"  the file was cut off (no footer): samples after t = {last} were not written", err=True)
+            click.echo(f"  the recording ended without its footer (killed?): nothing after t = {last} was in the file",
+                       err=True)
     if res.extracted is not None:
         click.echo(f"case written to {extract_to}", err=True)
     doc = res.to_dict()
@@ -555,6 +614,7 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
 
     from rotormj.api.sweep import sweep as run
 
+    _check_outputs(dirs=[("--out", out_dir or Path("logs") / Path(study).stem)], inputs=[study])
     try:
         with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
                       TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet or as_json) as p:
@@ -585,6 +645,7 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
 @json_option
 def demo(case, out_dir, quick, as_json):
     """The whole method on a case (default: the reference pump on its pedestal support)."""
+    _check_outputs(dirs=[("--out", out_dir)], inputs=[case])
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
