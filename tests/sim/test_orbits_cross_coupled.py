@@ -10,9 +10,11 @@ Case: :func:`rotormj.sim.cases.table4_cross_coupled_case` (illustrative fluid-fi
 k_yz = -k_zy up to 1e8 N/m, direct damping 6.4-8e5 N s/m).  Criticals (FE, no shear, 60
 elements): 5363 rpm (horizontal, 5.3 %), 6004 and 6060 rpm (vertical pair, 1.6 %).
 
-Budget for 1 % / 1 degree in the dwells: the 20-segment model's own linearisation is within
-0.41 % / 0.14 degrees of the coupled FRF at these speeds (measured, impeller and in-board
-bearing; python: rotormj.sim.linearize.unbalance_phasors against coupled_unbalance_response);
+Budget for 1 % / 1 degree in the dwells: the 24-segment model's own linearisation (shaft with
+shear, against the Timoshenko coupled FRF) is within 0.62 % / 0.14 degrees of the coupled FRF
+at these speeds (measured, impeller and in-board bearing; python:
+rotormj.sim.linearize.unbalance_phasors against coupled_unbalance_response; 20 segments:
+1.58 % at 5850 rpm, z, on the flank of the 1.6 % vertical mode);
 the dwell's start transient decays with the least-damped mode (1.6 % at 101 Hz: tau = 0.096 s,
 0.7 s = 7.3 tau leaves 0.07 %), the 1x fit over whole revolutions.
 """
@@ -28,7 +30,7 @@ from rotormj.sim.orders import fit_1x
 from rotormj.sim.profile import RPM, SpeedProfile
 from rotormj.sim.runup import run_profile
 
-N = 20
+N = 24
 DWELL_S = 0.7
 FIT_REVS = 10
 # two within 3 % of a critical: 5200 (3.0 % below 5363), 5850 (2.6 % below 6004); 6200 is
