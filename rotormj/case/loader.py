@@ -64,6 +64,8 @@ def load_case(path: str | Path | None = None) -> Case:
 
     p = Path(path)
     text = read_text_file(p, lambda m: CaseError("", m), what="case file", max_bytes=16 * 2**20)
+    if not text.strip():
+        raise CaseError("", f"case file {str(p)!r} is empty")
     return loads_case(text, source_path=str(p))
 
 

@@ -297,12 +297,53 @@ def _tasks(study: Study, points: list[Point], out: Path, write: bool) -> dict[st
     return tasks
 
 
-def _worker_init():
+#: How long a Ctrl-C waits for the running points to finish before ending their workers, s.
+INTERRUPT_GRACE_S = 2.0
+_WATCH_PERIOD_S = 0.5
+
+
+def _parent_alive(pid: int) -> bool:
+    try:
+        # a killed parent stays a zombie until its own parent reaps it: that counts as dead
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            if f.read().rsplit(b")", 1)[-1].split()[0] in (b"Z", b"X"):
+                return False
+    except FileNotFoundError:
+        return False
+    except OSError:
+        pass  # no /proc: signal 0 below
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # exists, owned by someone else (pid reused): treat as gone
+        return False
+    return True
+
+
+def _watch_parent(pid: int):
+    """Worker side: exit as soon as the process that started the sweep is gone (SIGKILLed
+    parents run no cleanup; without this the workers would finish the queue and then wait
+    forever on it, holding the parent's stdout and stderr)."""
+    import threading
+
+    def loop():
+        while True:
+            time.sleep(_WATCH_PERIOD_S)
+            if not _parent_alive(pid) or os.getppid() == 1:
+                os._exit(3)
+
+    threading.Thread(target=loop, name="rotormj-parent-watch", daemon=True).start()
+
+
+def _worker_init(parent_pid: int | None = None):
     import signal
 
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what happens on Ctrl-C
+    if parent_pid is not None:
+        _watch_parent(parent_pid)
 
 
 def default_workers() -> int:
@@ -404,17 +445,46 @@ def _run_pool(todo, finished, n):
         ctx.set_forkserver_preload(["rotormj.sweep.run", "rotormj.models", "rotormj.sim.runup", "rotormj.analysis.unbalance"])
     else:
         ctx = mp.get_context("spawn")
-    ex = ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_worker_init)
+    ex = ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_worker_init, initargs=(os.getpid(),))
+    queue = list(todo)
+    pending: set = set()
     try:
-        pending = {ex.submit(run_task, t) for t in todo}
-        while pending:
+        # Only as many points in flight as workers: the executor queues submitted calls ahead
+        # of the workers, and a queued call would still run after Ctrl-C.
+        while queue or pending:
+            while queue and len(pending) < n:
+                pending.add(ex.submit(run_task, queue.pop(0)))
             fin, pending = wait(pending, return_when=FIRST_COMPLETED)
             for f in fin:
                 finished(f.result())
     except BaseException:
-        ex.shutdown(wait=True, cancel_futures=True)  # running points finish and write their files
+        _stop_pool(ex, pending, finished)
         raise
     ex.shutdown(wait=True)
+
+
+def _stop_pool(ex, pending, finished):
+    """Ctrl-C (or an error): no new point starts; the running ones get `INTERRUPT_GRACE_S` to
+    finish (their files are kept), then their workers are ended (those points are computed
+    again when the sweep is resumed)."""
+    for f in pending:
+        f.cancel()
+    running = {f for f in pending if not f.cancelled()}
+    if running:
+        fin, running = wait(running, timeout=INTERRUPT_GRACE_S)
+        for f in fin:
+            try:
+                finished(f.result())
+            except BaseException:  # noqa: BLE001 - a point that failed while stopping is not kept
+                pass
+    procs = list(getattr(ex, "_processes", {}).values())
+    if running:
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+    ex.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        p.join(timeout=5)
 
 
 def _run_dask(todo, finished, scheduler, client):

@@ -203,6 +203,11 @@ class Parameter:
         return self.mode in MODES_RANDOM
 
 
+#: Most points a study may have (each point is at least a Campbell diagram: ~1 s).  Counted from
+#: the parameter sizes before any point is built (docs/sweeps.md).
+MAX_POINTS = 100_000
+
+
 def _seed_for(seed: int, name: str) -> np.random.Generator:
     # one stream per parameter name: adding a parameter leaves the others' draws unchanged
     return np.random.default_rng([int(seed), zlib.crc32(name.encode())])
@@ -235,6 +240,8 @@ def _parse_parameter(name: str, spec: Any, seed: int) -> Parameter:
     if mode in MODES_RANDOM:
         if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
             raise StudyError(f"{where}.samples", f"{mode} draws need samples = N (an integer >= 1), got {samples!r}")
+        if samples > MAX_POINTS:
+            raise StudyError(f"{where}.samples", f"{samples} draws; a study has at most {MAX_POINTS} points")
         if len(arg) != 2:
             raise StudyError(p, f"expected two numbers, got {len(arg)}")
         rng = _seed_for(seed, name)
@@ -257,6 +264,8 @@ def _parse_parameter(name: str, spec: Any, seed: int) -> Parameter:
             if len(arg) != 3 or not (isinstance(arg[2], int) or float(arg[2]).is_integer()) or arg[2] < 1:
                 raise StudyError(p, f"expected [start, stop, n] with an integer n >= 1, got {arg}")
             a, b, n = float(arg[0]), float(arg[1]), int(arg[2])
+            if n > MAX_POINTS:
+                raise StudyError(p, f"{n} values; a study has at most {MAX_POINTS} points")
             if mode == "logrange":
                 if not (a > 0 and b > 0):
                     raise StudyError(p, f"logrange needs start and stop > 0, got {arg}")
@@ -395,10 +404,33 @@ class Study:
     def base_case(self) -> Case:
         return _build(self.base_data, self.base_dir, self.base_text)
 
+    @property
+    def n_points(self) -> int:
+        """Number of points, counted without building them (grid: product of the sizes)."""
+        if self.combine == "zip":
+            return max((len(p.values) for p in self.parameters), default=1)
+        n = 1
+        for p in self.parameters:
+            if not p.random:
+                n *= len(p.values)
+        rnd = [len(p.values) for p in self.parameters if p.random]
+        return n * (max(rnd) if rnd else 1)
+
     def combinations(self) -> list[dict]:
-        """Parameter values of every point, in order (grid: the last parameter fastest)."""
+        """Parameter values of every point, in order (grid: the last parameter fastest).
+
+        Raises
+        ------
+        StudyError
+            Beyond `MAX_POINTS` points (checked before any is built).
+        """
         det = [p for p in self.parameters if not p.random]
         rnd = [p for p in self.parameters if p.random]
+        n_pts = self.n_points
+        if n_pts > MAX_POINTS:
+            sizes = " x ".join(f"{p.name}: {len(p.values)}" for p in self.parameters)
+            raise StudyError("vary", f"{n_pts:.3g} points ({sizes}); a study has at most {MAX_POINTS} points: "
+                             "use fewer values, or split the study")
         if self.combine == "zip":
             n = {len(p.values) for p in self.parameters}
             if len(n) > 1:
@@ -528,4 +560,6 @@ def load_study(path: str | Path) -> Study:
 
     p = Path(path)
     text = read_text_file(p, lambda m: StudyError("", m), what="study file", max_bytes=16 * 2**20)
+    if not text.strip():
+        raise StudyError("", f"study file {str(p)!r} is empty")
     return loads_study(text, source_path=str(p))
