@@ -98,7 +98,7 @@ def _check_keys(table: Any, path: str, allowed: tuple[str, ...], required: tuple
 # typo or a unit slip (e.g. MPa for Pa), and would overflow or silently remove every mode
 # (1e300 Pa).  Documented in README.md ("Case file", limits).  suffix -> (smallest nonzero, largest)
 MAGNITUDE_LIMITS = {
-    "_pa": (1e3, 1e13),
+    "_pa": (1e3, 1e17),  # up to 1e17: a "rigid shaft" is often modelled with E x 1e4
     "_kg_m3": (1e-3, 1e6),
     "_kg_m2": (1e-12, 1e10),
     "_kg_m": (0.0, 1e3),
