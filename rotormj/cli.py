@@ -325,20 +325,25 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
 @click.option("--drop-unrealizable", is_flag=True, default=None,
               help="Drop (and report) modes no chain can represent instead of failing.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Support vs chain FRFs (the paper's Figure 3).")
+@click.option("--plot-entries", type=click.Path(dir_okay=False),
+              help="One panel per FRF entry: data against its modal fit, with the entry's fit error.")
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
               help='Write the case with [support] source = "chains" holding the fitted chains '
                    '(never over the input case).')
 @force_option
 @json_option
-def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, force, as_json):
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, plot_entries, write_to, force,
+                as_json):
     """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
     if not frf_files and (node_map or pairs):
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
-    _check_outputs(force, files=[("--plot", plot), ("--write-case", write_to)], inputs=[case, *frf_files])
+    _check_outputs(force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_to)],
+                   inputs=[case, *frf_files])
     res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
-              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
+              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note,
+              plot_entries=plot_entries)
     if as_json:
         _emit(res.to_dict())
         return
@@ -347,6 +352,12 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
                    f"fit error vs the combined FRF max {e.get('max', float('nan')):.2f} dB, "
                    f"rms {e.get('rms', float('nan')):.2f} dB")
+    for lab, ms in res.fit.modes.items():
+        click.echo(f"{lab} modes: " + ", ".join(
+            f"{m['frequency_hz']:.2f} +- {m['frequency_std_hz']:.2g} Hz, zeta {m['damping_ratio']:.4f} +- "
+            f"{m['damping_ratio_std']:.2g}" for m in ms))
+    for name, e in res.fit.entry_error_db.items():
+        click.echo(f"entry {name}: modal fit error max {e['max']:.2f} dB, rms {e['rms']:.2f} dB")
     for m in res.dropped_modes:
         click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:

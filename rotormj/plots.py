@@ -131,3 +131,36 @@ def plot_support_fit(fit, path, title: str = "") -> Path:
     fig.suptitle(title)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_entry_fits(fit, path, title: str = "") -> Path:
+    """One panel per support FRF entry: |H| of the data against its modal fit, with the fit error.
+
+    ``fit.entry_fits`` (from :func:`rotormj.supports.fitting.entry_fits`): ``"o/i"`` ->
+    (freq_hz, h, h_model); the panel title carries ``fit.entry_error_db``.
+    """
+    items = list(fit.entry_fits.items())
+    if not items:
+        from rotormj.errors import RotormjError
+
+        raise RotormjError("plot_entry_fits: no FRF entries were fitted")
+    ncol = min(4, len(items))
+    nrow = -(-len(items) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 2.6 * nrow), squeeze=False, sharex=True)
+    for ax, (name, (f, h, hm)) in zip(axes.flat, items):
+        e = fit.entry_error_db.get(name, {})
+        ax.semilogy(f, np.abs(h), "-", lw=0.9, color="C0", label="data")
+        ax.semilogy(f, np.abs(hm), "--", lw=1.1, color="C3", label="modal fit")
+        ax.set_title(f"{name}: max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB",
+                     fontsize=8)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    for ax in list(axes.flat)[len(items):]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency (Hz)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("|H| (m/N)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, path)

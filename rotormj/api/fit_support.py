@@ -39,6 +39,7 @@ class SupportFitResult(CommandResult):
     plot_path: str | None = None
     case_file: str | None = None
     data: object = None   # rotormj.frf.assemble.SupportData of measured files, if any
+    entries_plot_path: str | None = None
 
     @property
     def chains(self) -> dict:
@@ -88,7 +89,10 @@ class SupportFitResult(CommandResult):
         doc = {"case": self.case,
                "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
                                 "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
-               "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
+               "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes,
+               "modes": fit.modes, "entry_fit_error_db": fit.entry_error_db}
+        if self.entries_plot_path is not None:
+            doc["entries_plot"] = self.entries_plot_path
         if self.data is not None:
             doc["data"] = self.data.summary()
         if self.plot_path is not None:
@@ -101,7 +105,7 @@ class SupportFitResult(CommandResult):
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
-                notes=None) -> SupportFitResult:
+                notes=None, plot_entries: PathLike | None = None) -> SupportFitResult:
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -121,6 +125,9 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         For files: unmeasured pairs (:mod:`rotormj.frf.assemble`); default the case's, else "fill".
     notes : callable(str), optional
         Receives what was done to the files' pairs (filled, skipped, averaged).
+    plot_entries : path, optional
+        Also write one panel per FRF entry, data against its modal fit (shared poles of its
+        direction, residues per entry), with the entry's fit error.
     dof : int, optional
         Chain size (default: one DOF per identified mode, plus one for the out-of-band residual).
     combine : {"coupled", "driving"}, optional
@@ -180,7 +187,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
             raise RotormjError('fit-support: the case\'s support is already chains (source = "chains")')
         # a stored fit has no plot data: fit afresh when a plot is asked for
         fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable,
-                               use_cache=plot is None)
+                               use_cache=plot is None and plot_entries is None)
     if sd is None and c.support is not None and c.support.source == "frf":
         from rotormj.supports.sources import support_data  # noqa: PLC0415
 
@@ -189,6 +196,11 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     if plot is not None:
         res.plot(plot)
         res = replace(res, plot_path=str(plot))
+    if plot_entries is not None:
+        from rotormj.plots import plot_entry_fits  # noqa: PLC0415
+
+        plot_entry_fits(fit, plot_entries, f"{c.name}: support FRF entries against their modal fit")
+        res = replace(res, entries_plot_path=str(plot_entries))
     if write_case is not None:
         res.write_case(write_case)
         res = replace(res, case_file=str(write_case))

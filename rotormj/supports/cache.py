@@ -148,7 +148,8 @@ def load(case: Case, **options):
                   for lab, v in doc["chains"].items()}
     except (OSError, ValueError, KeyError, TypeError):
         return None  # absent, or damaged / from another version: fit again
-    fit = SupportFit(chains, doc.get("fit_error_db", {}), doc.get("dropped_modes", []))
+    fit = SupportFit(chains, doc.get("fit_error_db", {}), doc.get("dropped_modes", []),
+                     modes=doc.get("modes", {}), entry_error_db=doc.get("entry_error_db", {}))
     _MEMO[key] = fit
     return fit
 
@@ -164,7 +165,8 @@ def store(case: Case, fit, **options) -> Path | None:
            "files": list(case.support.files) if case.support.source == "frf" else [],
            "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
-           "fit_error_db": _plain(fit.fit_error_db), "dropped_modes": _plain(fit.dropped_modes)}
+           "fit_error_db": _plain(fit.fit_error_db), "dropped_modes": _plain(fit.dropped_modes),
+           "modes": _plain(fit.modes), "entry_error_db": _plain(fit.entry_error_db)}
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
         tmp = p.with_suffix(".tmp")

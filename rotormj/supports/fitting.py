@@ -30,6 +30,12 @@ class SupportFit:
     data: dict = field(default_factory=dict, repr=False)   # label -> (freq_hz, h_target, h_fit)
     # every entry of the support's FRF matrix per direction: (out, in) -> (freq_hz, h)
     entries: dict = field(default_factory=dict, repr=False)
+    # identified modes per chain label: [{frequency_hz, frequency_std_hz, damping_ratio,
+    # damping_ratio_std, residue_per_kg, residue_std_per_kg}] (standard errors linearised)
+    modes: dict = field(default_factory=dict)
+    # every entry's modal fit (poles of its direction, residues per entry): "o/i" -> {max, rms} dB
+    entry_error_db: dict = field(default_factory=dict)
+    entry_fits: dict = field(default_factory=dict, repr=False)   # "o/i" -> (freq_hz, h, h_model)
 
 
 def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", n_dof: int | None = None,
@@ -46,6 +52,8 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
     from rotormj.supports.chains import chain_receptance, fit_chain
 
     chains, errs, dropped, data = {}, {}, [], {}
+    modes: dict = {}
+    poles_dir: dict = {}
     for d in ("y", "z"):
         bs = bearings if ports is None else [lab.rpartition(".")[0] for lab in ports[d]]
         if not bs:
@@ -67,6 +75,8 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
                          "rms": float(np.sqrt(np.mean(e**2))) if e.size else float("nan"),
                          "band_hz": ERROR_BAND_HZ, "full_band": dict(r.fit_error_db)}
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
+            modes[lab] = _mode_table(r.poles)
+            poles_dir.setdefault(d, []).append(r.poles)
             if combine == "coupled" and len(bs) > 1:
                 carried = [m["frequency_hz"] for m in r.dropped_modes] + list(r.poles.natural_freq_hz)
                 dropped += _modes_missing_from_combined(lab, f, frf.values(lab, lab), carried)
@@ -74,7 +84,49 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
     per_dir = {d: (bearings if ports is None else [lab.rpartition(".")[0] for lab in ports[d]]) for d in ("y", "z")}
     entries = {(o, i): (np.array(frf.freq_hz), frf.values(o, i)) for d in ("y", "z")
                for o in (f"{b}.{d}" for b in per_dir[d]) for i in (f"{b}.{d}" for b in per_dir[d])}
-    return SupportFit(chains, errs, dropped, data, entries)
+    efits, eerr = entry_fits(entries, poles_dir)
+    return SupportFit(chains, errs, dropped, data, entries, modes, eerr, efits)
+
+
+def _mode_table(pr) -> list[dict]:
+    return [{"frequency_hz": float(pr.natural_freq_hz[j]), "frequency_std_hz": float(pr.natural_freq_std_hz[j]),
+             "damping_ratio": float(pr.damping_ratio[j]), "damping_ratio_std": float(pr.damping_ratio_std[j]),
+             "residue_per_kg": float(pr.residues_per_kg[j]), "residue_std_per_kg": float(pr.residue_std_per_kg[j])}
+            for j in range(pr.n_modes)]
+
+
+def entry_fits(entries: dict, poles_by_direction: dict) -> tuple[dict, dict]:
+    """A modal fit of every FRF entry and its error (the per-entry check of the identification).
+
+    For each direction the poles identified in its chain fits (merged within 0.2 % in
+    frequency) are shared by all the entries of that direction; each entry gets its own real
+    residues and residual terms by weighted linear least squares (relative error, as the pole
+    fit). An entry the poles do not explain (a mode seen in a transfer term only, a sign error
+    in a file) shows as a large error. Returns ``({"o/i": (freq_hz, h, h_model)},
+    {"o/i": {"max": dB, "rms": dB}})``; entries that are zero (uncoupled) are left out.
+    """
+    from rotormj.supports.polefit import _Problem
+
+    fits, errs = {}, {}
+    for (o, i), (f, h) in entries.items():
+        d = o.rpartition(".")[2]
+        prs = poles_by_direction.get(d, [])
+        if not prs or not np.all(np.abs(h) > 0):
+            continue
+        wn, zeta = [], []
+        for pr in prs:
+            for fj, zj in zip(pr.natural_freq_hz, pr.damping_ratio):
+                if all(abs(fj - x) > 2e-3 * fj for x in wn):
+                    wn.append(float(fj))
+                    zeta.append(float(zj))
+        f = np.asarray(f)
+        prob = _Problem(2 * np.pi * f, np.asarray(h), bool(f[0] > 0))
+        x, _, _ = prob.linear(2 * np.pi * np.array(wn), np.array(zeta))
+        hm = prob.basis(2 * np.pi * np.array(wn), np.array(zeta)) @ x
+        e = 20 * np.log10(np.abs(hm) / np.abs(h))
+        fits[f"{o}/{i}"] = (f, np.asarray(h), hm)
+        errs[f"{o}/{i}"] = {"max": float(np.max(np.abs(e))), "rms": float(np.sqrt(np.mean(e**2)))}
+    return fits, errs
 
 
 def _modes_missing_from_combined(lab: str, f: np.ndarray, h_driving: np.ndarray, carried) -> list[dict]:

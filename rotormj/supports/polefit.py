@@ -75,6 +75,11 @@ class PoleResidueFit:
         RMS over the lines of ``|H_fit - H| / |H|``.
     freq_hz : array, shape (nf,)
         The lines used.
+    natural_freq_std_hz, damping_ratio_std : arrays, shape (n,)
+        Standard errors of ``f_j`` (Hz) and ``zeta_j``: linearised, from the Jacobian of the
+        weighted residual at the solution and the residual variance (or the given noise
+        level), like ``residue_std_per_kg``. With 1 % noise they are what the data allow,
+        not a bound on model error (a missing mode is not in them).
     """
 
     natural_freq_hz: np.ndarray
@@ -87,10 +92,16 @@ class PoleResidueFit:
     noise_level: float
     rms_relative_error: float
     freq_hz: np.ndarray
+    natural_freq_std_hz: np.ndarray | None = None
+    damping_ratio_std: np.ndarray | None = None
 
     def __post_init__(self):
+        n = np.asarray(self.natural_freq_hz).size
+        for name in ("natural_freq_std_hz", "damping_ratio_std"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.full(n, np.nan))
         for name in ("natural_freq_hz", "damping_ratio", "residues_per_kg", "residue_std_per_kg",
-                     "peak_fraction", "freq_hz"):
+                     "peak_fraction", "freq_hz", "natural_freq_std_hz", "damping_ratio_std"):
             object.__setattr__(self, name, _readonly(getattr(self, name)))
 
     @property
@@ -336,9 +347,10 @@ def _summarise(prob, f, wn, zeta, x, sse, noise_given, dof_lines):
     s[s == 0] = 1.0
     try:
         cov = np.linalg.pinv((J / s).T @ (J / s)) / np.outer(s, s) * sigma2
-        std = np.sqrt(np.maximum(np.diag(cov)[2 * n: 3 * n], 0.0))
+        dg = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        std, w_std, z_std = dg[2 * n: 3 * n], dg[:n], dg[n: 2 * n]
     except np.linalg.LinAlgError:
-        std = np.full(n, np.inf)
+        std = w_std = z_std = np.full(n, np.inf)
     model = prob.basis(wn, zeta) @ x_sorted
     rel = np.abs(model - prob.h) / np.abs(prob.h)
     # |H| at each resonance from the model (noise-free there).
@@ -352,7 +364,8 @@ def _summarise(prob, f, wn, zeta, x, sse, noise_given, dof_lines):
         natural_freq_hz=wn / (2 * np.pi), damping_ratio=zeta, residues_per_kg=r, residue_std_per_kg=std,
         peak_fraction=peak_fraction, residual_compliance_m_per_n=float(res[0]),
         residual_inertance_per_kg=float(res[1]) if prob.n_res > 1 else 0.0, noise_level=noise,
-        rms_relative_error=float(np.sqrt(np.mean(rel**2))), freq_hz=f)
+        rms_relative_error=float(np.sqrt(np.mean(rel**2))), freq_hz=f,
+        natural_freq_std_hz=w_std / (2 * np.pi), damping_ratio_std=z_std)
 
 
 def _coalesced(fit: PoleResidueFit) -> bool:
