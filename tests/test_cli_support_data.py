@@ -81,3 +81,65 @@ def test_couple_from_own_and_test_system_uff_equals_the_case_support(tmp_path):
     # without the map the stations are n11/n12 and the coupling says what it lacks
     r = run("couple", *common, "--support-frf", tmp_path / "ts.uff")
     assert r.exit_code == 2 and "no FRF for ib.y" in r.output and "--node-map" in r.output
+
+
+# ------------------------------------------------------------------ impact test, 1 % noise
+FREQ_HZ = [110.0, 230.0, 420.0, 150.0, 300.0, 520.0]
+SHAPES = [[0.05, 0.04, 0, 0], [0.06, -0.015, 0, 0], [0.03, 0.05, 0, 0],
+          [0, 0, 0.04, 0.035], [0, 0, 0.05, -0.01], [0, 0, 0.02, 0.045]]
+
+
+def test_impact_test_files_through_the_cli(tmp_path):
+    """A 2-bearing support (modal model: 3 y and 3 z modes, 2 % damping, mass-normalised shapes)
+    measured as an impact test: same-direction pairs both ways with independent 1 % noise,
+    written by pyuff as a test system does (nodes 11/12, ob.z reversed, accelerance in mm/s^2/N
+    with a dataset 164, lines from 2 Hz, a coherence per FRF), and the same noisy receptances as
+    a named SI CSV. Through the CLI only:
+    - the UFF gives the chains and couplings of the CSV (same numbers after conversion: 1e-6);
+    - the identified modes match the model within 5 of their standard errors;
+    - the coupling matches the exact modal support within the noise (rms 2.5 %, noise 1 %);
+    - the reported reciprocity error is the noise's sqrt(2) x 1 % (20 % tolerance, 700 lines)."""
+    from rotormj.case.loader import loads_case, reference_rotor_case_text
+    from rotormj.supports.sources import support_frf
+    from tests.impact_files import noisy
+
+    text = reference_rotor_case_text() + (
+        f'\n[support]\nsource = "modal"\ndrop_unrealizable = true\n[support.modal]\nfrequency_hz = {FREQ_HZ}\n'
+        f'damping_ratio = 0.02\ndofs = ["ib.y", "ob.y", "ib.z", "ob.z"]\nshapes = {SHAPES}\n')
+    (tmp_path / "modal.toml").write_text(text)
+    f = 2.0 + 1.0 * np.arange(699)
+    exact = support_frf(loads_case(text), f)
+    nz = FRF(f, noisy(np.array(exact.h), 0.01, np.random.default_rng(7)), exact.outputs, exact.inputs)
+    write_csv(nz, tmp_path / "imp.csv")
+    same = [(o, i) for o in nz.outputs for i in nz.inputs if o[-1] == i[-1]]
+    write_test_system_uff(tmp_path / "imp.uff", nz, {"ib": 11, "ob": 12}, pairs=same, negative=("ob.z",))
+    uff = ("--frf", tmp_path / "imp.uff", "--node-map", "11=ib,12=ob")
+    a = json.loads(run("fit-support", *uff, "--drop-unrealizable", "--json").stdout)
+    b = json.loads(run("fit-support", "--frf", tmp_path / "imp.csv", "--drop-unrealizable", "--json").stdout)
+    assert set(a["chains"]) == {"ib.y", "ob.y", "ib.z", "ob.z"} == set(b["chains"])
+    for lab in a["chains"]:
+        for key in ("mass_kg", "stiffness_n_per_m"):
+            np.testing.assert_allclose(a["chains"][lab][key], b["chains"][lab][key], rtol=1e-6)
+    rec = a["data"]["reciprocity_error"]["ib.y/ob.y"]["rms"]
+    np.testing.assert_allclose(rec, np.sqrt(2) * 0.01, rtol=0.2)
+    assert a["data"]["uncoupled_yz"] and a["data"]["skipped_records"]
+    # every model mode is identified in the driving-point-plus-transfer FRF of some bearing,
+    # within 5 standard errors in frequency and damping
+    for lab, fr in (("y", FREQ_HZ[:3]), ("z", FREQ_HZ[3:])):
+        found = [m for k, ms in a["modes"].items() if k.endswith("." + lab) for m in ms]
+        for f0 in fr:
+            m = min(found, key=lambda m: abs(m["frequency_hz"] - f0))
+            assert abs(m["frequency_hz"] - f0) < 5 * m["frequency_std_hz"] + 1e-9 * f0, (lab, f0, m)
+            assert abs(m["damping_ratio"] - 0.02) < 5 * m["damping_ratio_std"], (lab, f0, m)
+    assert set(a["entry_fit_error_db"]) >= {"ib.y/ob.y", "ob.z/ob.z"}
+    assert all(e["rms"] < 0.2 for e in a["entry_fit_error_db"].values())   # 1 % noise is 0.09 dB
+    # couplings: on the data's lines (no interpolation), impeller driving point
+    common = (tmp_path / "modal.toml", "--to-hz", 300, "--lines", 150, "--json")
+    ref = json.loads(run("couple", *common).stdout)["pairs"][0]
+    hu = json.loads(run("couple", *common, "--support-frf", tmp_path / "imp.uff", "--node-map", "11=ib,12=ob")
+                    .stdout)["pairs"][0]
+    hc = json.loads(run("couple", *common, "--support-frf", tmp_path / "imp.csv").stdout)["pairs"][0]
+    z = {k: np.array(p["real"]) + 1j * np.array(p["imag"]) for k, p in (("ref", ref), ("uff", hu), ("csv", hc))}
+    np.testing.assert_allclose(z["uff"], z["csv"], rtol=1e-9)
+    rel = np.abs(z["uff"] - z["ref"]) / np.abs(z["ref"])
+    assert np.sqrt(np.mean(rel**2)) < 0.025

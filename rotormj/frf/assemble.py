@@ -64,9 +64,9 @@ class SupportData:
         What was done, in words (filled pairs, zero cross terms, skipped records,
         reciprocity errors, conversions).
     reciprocity_error : dict
-        ``"<a>/<b>"`` -> ``{"rms": ..., "max": ...}`` over the lines of |H_ab - H_ba| divided
-        by the rms of |(H_ab + H_ba) / 2|, for pairs measured both ways (pairs zero both ways
-        are left out).
+        ``"<a>/<b>"`` -> ``{"rms": ..., "max": ...}`` over the lines of
+        |H_ab - H_ba| / |(H_ab + H_ba) / 2|, for pairs measured both ways (lines where both
+        are zero are left out; pairs zero both ways too).
     uncoupled_yz : bool
         True when the y-z cross terms were set to zero (no y-z pair in the files).
     skipped : tuple of dict
@@ -310,11 +310,11 @@ def read_support_frf(paths: str | PathLike | Iterable[str | PathLike], node_map:
             if ab and ba:
                 x, y = h[:, a, b], h[:, b, a]
                 sym = 0.5 * (x + y)
-                scale = np.sqrt(np.mean(np.abs(sym) ** 2))
-                if scale > 0:
-                    # relative to the pair's rms level: lines near an anti-resonance of H_ab
-                    # (|H| ~ noise) would otherwise dominate a per-line ratio
-                    d = np.abs(x - y) / scale
+                nz = np.abs(sym) > 0
+                if np.any(nz):
+                    # per line, relative: for proportional noise this is the noise itself
+                    # (sqrt(2) x its level for two independent measurements)
+                    d = np.abs(x - y)[nz] / np.abs(sym)[nz]
                     recip[f"{la}/{lb}"] = {"rms": float(np.sqrt(np.mean(d**2))), "max": float(np.max(d))}
                 if pairs == "fill":
                     h[:, a, b] = h[:, b, a] = sym
