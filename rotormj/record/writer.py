@@ -25,7 +25,7 @@ import struct
 import threading
 import time
 import zlib
-from collections import defaultdict
+from collections import defaultdict, deque
 from pathlib import Path
 from typing import Iterator, Mapping, Sequence
 
@@ -168,6 +168,65 @@ def graceful_signals(*, raise_interrupt: bool = True) -> Iterator[SignalFlag]:
 # --------------------------------------------------------------------------------------------
 # MCAP container
 # --------------------------------------------------------------------------------------------
+def _lane_records(lane) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(channel ids, log times, offsets, record lengths) of a lane's messages, in file order."""
+    chans, times, offs = [], [], []
+    for cid, pairs in lane.index.items():
+        for t, o in pairs:
+            chans.append(np.full(len(t), cid, np.uint16))
+            times.append(np.asarray(t, np.uint64))
+            offs.append(np.asarray(o, np.uint64))
+    ch, t, o = np.concatenate(chans), np.concatenate(times), np.concatenate(offs)
+    k = np.argsort(o, kind="stable")
+    return ch[k], t[k], o[k], None
+
+
+def _time_order(lane) -> None:
+    """Reorder a lane's message records by log time (stable), so that a reader streaming the
+    file sees every channel's messages in time order.  Events, scene frames and log entries are
+    appended after the samples they fall between; most chunks need no reordering."""
+    if len(lane.index) < 2 and all(np.all(np.diff(np.concatenate([p[0] for p in pairs]).astype(np.int64)) >= 0)
+                                   for pairs in lane.index.values()):
+        return
+    ch, t, o, _ = _lane_records(lane)
+    if np.all(np.diff(t.astype(np.int64)) >= 0):
+        return
+    raw = np.frombuffer(b"".join(lane.parts), np.uint8)
+    lengths = raw[o.astype(np.intp)[:, None] + np.arange(1, 9)].copy().view("<u8").ravel() + 9
+    order = np.argsort(t, kind="stable")
+    starts, lens = o[order].astype(np.int64), lengths[order].astype(np.int64)
+    new_off = np.concatenate([[0], np.cumsum(lens)[:-1]])
+    gather = np.repeat(starts - new_off, lens) + np.arange(int(lens.sum()))
+    lane.parts = [raw[gather].tobytes()]
+    lane.index = defaultdict(list)
+    ch_o, t_o = ch[order], t[order]
+    for cid in np.unique(ch_o):
+        sel = ch_o == cid
+        lane.index[int(cid)].append((t_o[sel], new_off[sel].astype(np.uint64)))
+
+
+def _not_before(lane, t_ns: int) -> None:
+    """Move the log (and publish) times of a lane's messages up to ``t_ns`` where earlier.
+
+    The batched channel's chunk follows the per-sample chunk of the same time range: its
+    messages are logged at that chunk's end (their samples carry their own times), so that the
+    file stays in log-time order across channels."""
+    raw = bytearray(b"".join(lane.parts))
+    view = np.frombuffer(raw, np.uint8)
+    for cid, pairs in list(lane.index.items()):
+        new = []
+        for t, o in pairs:
+            t2 = np.maximum(np.asarray(t, np.uint64), np.uint64(t_ns))
+            for k in (15, 23):  # log_time, publish_time
+                idx = o.astype(np.intp)[:, None] + (k + np.arange(8))
+                view[idx] = t2.astype("<u8").view(np.uint8).reshape(-1, 8)
+            new.append((t2, o))
+        lane.index[cid] = new
+    lane.parts = [bytes(raw)]
+    lane.t0 = max(lane.t0, t_ns) if lane.t0 is not None else t_ns
+    lane.t1 = max(lane.t1, t_ns)
+
+
 class _Lane:
     """An open chunk: its records, message index entries and time range."""
 
@@ -339,9 +398,14 @@ class _McapFile:
         if not self.chunk_bytes:
             return
         with _critical():  # both lanes or neither, and never one twice
-            for lane in self._lanes:
-                if lane.parts:
-                    self._write_chunk(lane)
+            main, batch = self._lanes
+            if main.parts:
+                _time_order(main)
+                self._write_chunk(main)
+                if batch.parts:
+                    _not_before(batch, main.t1)
+            if batch.parts:
+                self._write_chunk(batch)
             self._reset_chunk()
         self._f.flush()
         if sync and self._fsync:
@@ -538,6 +602,8 @@ class Recorder:
         compression_level: int = 1,
         fsync: bool = True,
         flush_wall_s: float | None = 2.0,
+        scene=None,
+        scene_fps: float = 10.0,
     ):
         if not (batched or per_sample):
             raise RecordError("Recorder: batched and per_sample cannot both be off")
@@ -594,6 +660,10 @@ class Recorder:
             self._file.add_metadata(name, md)
         for name, data in attachments.items():
             self.add_attachment(name, data)
+        self._file.add_metadata("recording", _recording_metadata())
+        self._scene = None
+        if scene is not None:
+            self._setup_scene(scene, scene_fps)
         # Header, schemas, channels, metadata and attachments reach the disk now, so that even
         # a file killed before its first chunk can be recovered (with no samples).
         self._file.flush_stream()
@@ -651,8 +721,53 @@ class Recorder:
             return np.zeros(np.shape(t_s), np.int64)
         return np.floor(np.asarray(t_s) / self._flush_interval).astype(np.int64)
 
-    def write_block(self, t_s, values):
-        """Write a block of samples.
+    def _setup_scene(self, geometry, fps: float):
+        from .scene import ORBIT_SCHEMA, SCENE_SCHEMA, SceneWriter, orbit_file_descriptor_set, scene_file_descriptor_set
+
+        if not fps > 0:
+            raise RecordError(f"scene_fps: {fps} must be > 0")
+        try:
+            writer = SceneWriter(geometry, self.layout.fields)
+        except ValueError as exc:
+            raise RecordError(str(exc)) from None
+        sid = self._file.add_schema(SCENE_SCHEMA, SchemaEncoding.Protobuf, scene_file_descriptor_set())
+        self._scene_ch = self._file.add_channel("/rotor/scene", MessageEncoding.Protobuf, sid,
+                                                {"rotormj.role": "scene", "deflection_scale": f"{geometry.scale:g}"})
+        sid = self._file.add_schema(ORBIT_SCHEMA, SchemaEncoding.Protobuf, orbit_file_descriptor_set())
+        self._orbit_ch = self._file.add_channel("/rotor/orbit", MessageEncoding.Protobuf, sid,
+                                                {"rotormj.role": "orbit", "units": "um"})
+        self._scene = writer
+        self._scene_dt = 1.0 / fps
+        self._scene_next = 0.0
+        self._recent: deque = deque()  # (t, values) of the last second: the orbits' revolutions
+
+    def _scene_frames(self, t, v):
+        """Scene and orbit messages at the frame times that fall in this piece."""
+        sw = self._scene
+        self._recent.append((t, v))
+        while len(self._recent) > 1 and self._recent[1][0][0] < t[-1] - ORBIT_KEEP_S:
+            self._recent.popleft()
+        if t[-1] < self._scene_next:
+            return
+        self._scene_next = max(self._scene_next, float(t[0]))
+        rows = None
+        while self._scene_next <= t[-1]:
+            j = int(np.searchsorted(t, self._scene_next))
+            tf = float(t[j])
+            ns = int(_to_ns(np.array([tf]), "scene")[0])
+            self._file.add_message(self._scene_ch, ns, sw.scene(tf, v[j]), self._seq[self._scene_ch])
+            self._seq[self._scene_ch] += 1
+            if rows is None:
+                rows = np.concatenate([p[1] for p in self._recent]) if len(self._recent) > 1 else v
+                t_rows = np.concatenate([p[0] for p in self._recent]) if len(self._recent) > 1 else t
+            k = int(np.searchsorted(t_rows, tf, side="right"))
+            self._file.add_message(self._orbit_ch, ns, sw.orbit(tf, sw.last_revolution(rows[:k])),
+                                   self._seq[self._orbit_ch])
+            self._seq[self._orbit_ch] += 1
+            self._scene_next += self._scene_dt
+
+    def write_block(self, t_s, values, events=()):
+        """Write a block of samples (and the events that fall in it).
 
         Parameters
         ----------
@@ -661,6 +776,11 @@ class Recorder:
             blocks.
         values : array_like, shape (n, n_fields)
             Signal values in the order of `fields` (converted to float64).
+        events : sequence of (t_s, name, fields), optional
+            Events of the block (e.g. keyphasor pulses), written with the samples they fall
+            between, so that the file stays in log-time order across channels (an event
+            written by `write_event` after samples later than it cannot be: the chunk that
+            holds those may already be on disk).
 
         Raises
         ------
@@ -685,6 +805,9 @@ class Recorder:
                 f"write_block: times must be non-decreasing (block starts at {t[0]} s, "
                 f"previous sample at {self._t_last} s)"
             )
+        events = sorted(((float(e[0]), str(e[1]), dict(e[2]) if len(e) > 2 and e[2] else {}) for e in events),
+                        key=lambda e: e[0])
+        ev = 0
         epochs = self._epoch_of(t)
         # Split at flush-period boundaries, then into batches of at most batch_size.
         cuts = np.flatnonzero(np.diff(epochs)) + 1
@@ -694,6 +817,12 @@ class Recorder:
             for lo in range(a, b, self._batch_size):
                 hi = min(lo + self._batch_size, b)
                 self._write_piece(t[lo:hi], ns[lo:hi], v[lo:hi])
+                last = hi == n
+                while ev < len(events) and (events[ev][0] <= t[hi - 1] or last):
+                    self.write_event(*events[ev])
+                    ev += 1
+                if self._scene is not None:
+                    self._scene_frames(t[lo:hi], v[lo:hi])
                 if self._file.chunk_bytes >= self._file._chunk_size:
                     self._file.close_chunk()
         first = self._t_last == -np.inf
@@ -840,6 +969,20 @@ class Recorder:
     def finish(self):
         """Write the last chunk, the index and the footer, and close the file (idempotent)."""
         self._file.finish()
+
+
+ORBIT_KEEP_S = 1.0  # samples kept for the orbit channel's last revolution (60 rpm and up)
+
+
+def _recording_metadata() -> dict:
+    """When the recording was made (wall clock): log times are simulated time from 0."""
+    import datetime
+
+    now = datetime.datetime.now(datetime.timezone.utc)
+    return {"start_time_utc": now.isoformat(timespec="milliseconds"),
+            "start_time_unix_ns": str(time.time_ns()),
+            "log_time": "simulated time, ns from the start of the run (add start_time_unix_ns for wall-clock time)",
+            "writer": "rotormj.record.Recorder"}
 
 
 def _guess_media_type(name: str) -> str:

@@ -269,7 +269,10 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         if case.source_text:
             att["case.toml"] = case.source_text.encode()
         path = str(out)
-        rec = Recorder(path, sig.fields, metadata=meta, attachments=att)
+        from rotormj.record.scene import scene_geometry
+
+        # the 3D view: scene frames 10 times per simulated second (rotormj.record.scene)
+        rec = Recorder(path, sig.fields, metadata=meta, attachments=att, scene=scene_geometry(case))
 
     kept_t, kept_v, kp_all = [], [], []
     sd_buf = np.empty((BLOCK_SAMPLES, model.nsensordata))
@@ -353,9 +356,8 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
                 ang_prev, t_prev = float(ang[-1]), float(tt[-1])
                 kp_all += [t for t, _ in kp]
                 if rec is not None:
-                    rec.write_block(tb, vb)
-                    for t, r in kp:
-                        rec.write_event(float(t), "keyphasor", {"revolution": int(r)})
+                    # events go with their block: the log stays in time order across channels
+                    rec.write_block(tb, vb, events=[(float(t), "keyphasor", {"revolution": int(r)}) for t, r in kp])
                 if keep_arrays:
                     kept_t.append(tb)
                     kept_v.append(vb)

@@ -83,7 +83,8 @@ def test_round_trip_bit_for_bit(tmp_path, data, batched, batch_size):
         np.testing.assert_array_equal(bits(log.t_s), bits(t))
         for j, name in enumerate(names):
             np.testing.assert_array_equal(bits(log[name]), bits(v[:, j]))
-        assert log.metadata == md
+        # plus the recorder's own record of when the run was made
+        assert dict(log.metadata) == {**md, "recording": log.metadata["recording"]}
         assert log.attachments == att
 
 
@@ -214,9 +215,10 @@ def test_chunks_close_at_flush_interval_boundaries(tmp_path):
             if channel_id in c.message_index_offsets
         ]
         assert [(np.floor(a), np.floor(b)) for a, b in ranges] == [(0, 0), (0, 0), (1, 1), (2, 2)]
-        assert [a for a, _ in ranges] == [0.0, 0.3333, 1.0, 2.0]
         if channel_id == 1:
             assert ranges == [(0.0, 0.3332), (0.3333, 0.9999), (1.0, 1.9999), (2.0, 2.4999)]
+        else:  # batches are logged at the end of their per-sample chunk: the file stays in time order
+            assert ranges == [(0.3332, 0.3332), (0.9999, 0.9999), (1.9999, 1.9999), (2.4999, 2.4999)]
 
 
 def test_recover_of_a_complete_file_keeps_everything(tmp_path):

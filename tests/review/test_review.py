@@ -287,3 +287,59 @@ def test_sim_run_through_a_critical_lists_one_resonance(crit_review, sim_case):
     assert {a[0] for a in g.amplitudes_m} == set(r.track.stations)
     d = r.to_dict()["criticals"]
     assert len(d["critical_speeds"]) == 1 and d["rejected_peaks"]["count"] >= 5
+
+
+def test_sim_log_opens_in_the_shipped_foxglove_layout(sim_log):
+    """The project's own log has what docs/foxglove/rotormj.json shows: the 3D view's
+    /rotor/scene (decoded with the Foxglove SDK's schema: the machine, 10 frames per simulated
+    second), the orbit and 1x paths of /rotor/orbit for the stations it names, /rotor/state and
+    /rotor/log; and the shipped layout is what docs/foxglove/make_layout.py writes."""
+    import json
+    import re
+    import runpy
+    from pathlib import Path
+
+    fm = pytest.importorskip("foxglove.messages")
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+    from mcap.reader import make_reader
+
+    from rotormj.record.scene import _classes, orbit_file_descriptor_set
+
+    root = Path(__file__).resolve().parents[2]
+    shipped = (root / "docs/foxglove/rotormj.json").read_text()
+    layout = json.loads(shipped)
+
+    def strings(o):
+        if isinstance(o, dict):
+            return [x for v in o.values() for x in strings(v)] + [k for k in o if k.startswith("/")]
+        if isinstance(o, list):
+            return [x for v in o for x in strings(v)]
+        return [o] if isinstance(o, str) else []
+
+    values = strings(layout)
+    topics = {m for v in values for m in re.findall(r"^(/rotor/[a-z_]+)", v)}
+    assert {"/rotor/scene", "/rotor/orbit", "/rotor/state", "/rotor/log"} <= topics
+    names = {m for v in values for m in re.findall(r'name=="([a-z_.]+)"', v)}
+    assert {"impeller", "ib", "ob"} <= names
+    fds = descriptor_pb2.FileDescriptorSet.FromString(fm.SceneUpdate.get_schema().data)
+    pool = descriptor_pool.DescriptorPool()
+    for f in fds.file:
+        pool.Add(f)
+    Scene = message_factory.GetMessageClass(pool.FindMessageTypeByName("foxglove.SceneUpdate"))
+    (Orbit,) = _classes(orbit_file_descriptor_set(), "rotormj.Orbit")
+    with open(sim_log, "rb") as f:
+        r = make_reader(f)
+        in_log = {c.topic for c in r.get_summary().channels.values()}
+        assert topics - {"/rotor/log"} <= in_log  # the log channel appears with the first entry
+        scenes = [Scene.FromString(m.data) for _, _, m in r.iter_messages(topics=["/rotor/scene"])]
+        orbit = [Orbit.FromString(m.data) for _, _, m in r.iter_messages(topics=["/rotor/orbit"])]
+    assert len(scenes) == pytest.approx(10 * 2.5, abs=1)
+    e = scenes[-1].entities[0]
+    assert len(e.lines[1].points) > 40 and len(e.cylinders) == 1 and len(e.cubes) == 2  # shaft, impeller, supports
+    assert names <= {s.name for s in orbit[-1].stations} and orbit[-1].stations[0].y_1x_um > 0
+    r0, _, rate = SIM_RAMP
+    assert orbit[-1].speed_rpm == pytest.approx(r0 + rate * orbit[-1].t_s, rel=0.005)
+    regenerated = root / "docs/foxglove/rotormj.json"
+    before = shipped
+    runpy.run_path(str(root / "docs/foxglove/make_layout.py"))
+    assert regenerated.read_text() == before

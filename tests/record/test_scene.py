@@ -1,0 +1,158 @@
+"""Scene (foxglove.SceneUpdate) and orbit channels, log-time order across channels, wall-clock
+start time: decoded with the Foxglove SDK's own schema and checked with a doctor-style pass of
+mcap's non-seeking stream reader (tests/record/doctor.py)."""
+
+import datetime
+import math
+
+import numpy as np
+import pytest
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+from mcap.reader import make_reader
+
+from rotormj.record import Recorder, read_log
+from rotormj.record.scene import SceneGeometry, scene_file_descriptor_set
+from tests.record.doctor import doctor
+
+foxglove_messages = pytest.importorskip("foxglove.messages")  # test extra: foxglove-sdk
+
+FS, DUR, F_SPIN = 2000.0, 3.0, 25.0  # Hz, s, Hz
+STATIONS = (("a", 0.0), ("disk", 0.5), ("b", 1.0))
+AMP = {"a": 10e-6, "disk": 40e-6, "b": 12e-6}
+GEOM = SceneGeometry(1.2, 0.05, STATIONS, (("disk", 0.5, 0.4, 0.05),), (("b.support", 1.0, 0.1),), scale=1000.0)
+FIELDS = ["speed_rpm", "spin_angle_rad", "a.y", "a.z", "disk.y", "disk.z", "b.y", "b.z", "b.support.y", "b.support.z"]
+
+
+def _signals():
+    t = np.arange(int(DUR * FS)) / FS
+    th = 2 * np.pi * F_SPIN * t
+    cols = [np.full_like(t, 60 * F_SPIN), th]
+    for s, _ in STATIONS:  # forward circular whirl, y = A cos(theta), z = A sin(theta)
+        cols += [AMP[s] * np.cos(th), AMP[s] * np.sin(th)]
+    cols += [2e-6 * np.cos(th), 1e-6 * np.sin(th)]
+    return t, np.column_stack(cols)
+
+
+def _sdk_class(name):
+    fds = descriptor_pb2.FileDescriptorSet.FromString(getattr(foxglove_messages, name.split(".")[-1]).get_schema().data)
+    pool = descriptor_pool.DescriptorPool()
+    for f in fds.file:
+        pool.Add(f)
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName(name))
+
+
+@pytest.fixture(scope="module")
+def scene_log(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scene") / "scene.mcap"
+    t, v = _signals()
+    rev_t = np.arange(1, int(DUR * F_SPIN)) / F_SPIN
+    with Recorder(path, FIELDS, scene=GEOM, chunk_size=60_000) as rec:
+        for lo in range(0, t.size, 700):  # blocks of 700, chunks closed by size mid-block
+            tb = t[lo:lo + 700]
+            ev = [(float(x), "keyphasor", {"revolution": int(round(x * F_SPIN))}) for x in rev_t
+                  if tb[0] <= x <= tb[-1]]
+            rec.write_block(tb, v[lo:lo + 700], events=ev)
+        rec.write_error(float(t[-1]), "done", level="INFO")
+    return path, t, v
+
+
+def test_our_scene_schema_is_foxglove_s():
+    """Every message of our schema has the fields (name, number, type, repeated, type name) of the
+    Foxglove SDK's published definition."""
+    ours = descriptor_pb2.FileDescriptorSet.FromString(scene_file_descriptor_set())
+    theirs = descriptor_pb2.FileDescriptorSet.FromString(foxglove_messages.SceneUpdate.get_schema().data)
+
+    def table(fds):
+        return {f"{f.package}.{m.name}": sorted((x.name, x.number, x.type, x.label, x.type_name) for x in m.field)
+                for f in fds.file for m in f.message_type}
+
+    t_ours, t_theirs = table(ours), table(theirs)
+    assert set(t_ours) == set(t_theirs)
+    for name in t_ours:
+        assert t_ours[name] == t_theirs[name], name
+
+
+def test_scene_messages_decode_with_the_foxglove_schema(scene_log):
+    path, t, v = scene_log
+    Scene = _sdk_class("foxglove.SceneUpdate")
+    frames = []
+    with open(path, "rb") as f:
+        r = make_reader(f)
+        for schema, channel, msg in r.iter_messages(topics=["/rotor/scene"]):
+            assert schema.name == "foxglove.SceneUpdate" and channel.message_encoding == "protobuf"
+            frames.append((msg.log_time, Scene.FromString(msg.data)))
+    assert len(frames) == int(DUR * 10)  # 10 frames per simulated second
+    col = {f: j for j, f in enumerate(FIELDS)}
+    for log_time, upd in frames:
+        (e,) = upd.entities
+        assert e.frame_id == "rotor" and e.id == "rotor"
+        assert e.timestamp.seconds * 10**9 + e.timestamp.nanos == log_time
+        i = int(np.argmin(np.abs(t * 1e9 - log_time)))
+        axis, line = e.lines
+        pts = {round(p.x, 9): (p.y, p.z) for p in line.points}
+        for s, x in STATIONS:  # the line passes through every station, deflection x 1000
+            np.testing.assert_allclose(pts[x], (1000 * v[i, col[f"{s}.y"]], 1000 * v[i, col[f"{s}.z"]]), atol=1e-12)
+        assert min(pts) == 0.0 and max(pts) == pytest.approx(1.2)
+        (cyl,) = e.cylinders
+        np.testing.assert_allclose([cyl.pose.position.x, cyl.pose.position.y, cyl.pose.position.z],
+                                   [0.5, 1000 * v[i, col["disk.y"]], 1000 * v[i, col["disk.z"]]], atol=1e-12)
+        assert cyl.size.x == pytest.approx(0.4) and cyl.size.z == pytest.approx(0.05)
+        (cube,) = e.cubes
+        assert cube.pose.position.y == pytest.approx(1000 * v[i, col["b.support.y"]], abs=1e-12)
+        (txt,) = e.texts
+        assert "deflection x 1000" in txt.text and "1500 rpm" in txt.text
+
+
+def test_orbit_channel_holds_the_last_revolution_and_its_1x(scene_log):
+    path, t, v = scene_log
+    from rotormj.record.scene import _classes, orbit_file_descriptor_set
+
+    (Orbit,) = _classes(orbit_file_descriptor_set(), "rotormj.Orbit")
+    n = 0
+    with open(path, "rb") as f:
+        for _, _, msg in make_reader(f).iter_messages(topics=["/rotor/orbit"]):
+            o = Orbit.FromString(msg.data)
+            if o.t_s < 1.0 / F_SPIN:
+                continue
+            n += 1
+            by = {s.name: s for s in o.stations}
+            assert set(by) == {"a", "disk", "b"}
+            d = by["disk"]
+            assert len(d.y_um) == pytest.approx(FS / F_SPIN, abs=1)  # one revolution of samples
+            # y = A cos(theta): 1x phasor A at 0 deg; z = A sin(theta): A at -90 deg
+            assert d.y_1x_um == pytest.approx(40.0, rel=1e-6) and d.z_1x_um == pytest.approx(40.0, rel=1e-6)
+            assert d.y_1x_phase_deg == pytest.approx(0.0, abs=1e-4) and d.z_1x_phase_deg == pytest.approx(-90.0, abs=1e-4)
+            assert np.hypot(d.y_um[-1], d.z_um[-1]) == pytest.approx(40.0, rel=1e-9)
+    assert n >= 25
+
+
+def test_log_is_in_time_order_across_channels_and_passes_the_doctor(scene_log):
+    path, t, _ = scene_log
+    problems, facts = doctor(path)
+    assert problems == []
+    m = facts["messages"]
+    assert m["/rotor/state"] == t.size and m["/rotor/scene"] == 30 and m["/rotor/keyphasor"] == int(DUR * F_SPIN) - 1
+    assert m["/rotor/state_batch"] > 0 and m["/rotor/log"] == 1
+    log = read_log(path)  # batches logged at their chunk's end: the samples keep their own times
+    np.testing.assert_array_equal(log.t_s, t)
+    assert log.keyphasor_t_s.size == int(DUR * F_SPIN) - 1
+
+
+def test_the_old_order_is_what_the_doctor_flags(tmp_path):
+    """Events written after the samples they fall between, past a chunk boundary (what the
+    run-up did): the doctor check sees them out of time order."""
+    path = tmp_path / "late.mcap"
+    t, v = _signals()
+    with Recorder(path, FIELDS, chunk_size=20_000, flush_interval_s=None, flush_wall_s=None) as rec:
+        rec.write_block(t[:1000], v[:1000])
+        rec.write_event(float(t[10]), "keyphasor")
+    problems, _ = doctor(path)
+    assert any("less than the latest log time" in p for p in problems)
+
+
+def test_metadata_holds_the_wall_clock_start(scene_log):
+    md = read_log(scene_log[0]).metadata["recording"]
+    start = datetime.datetime.fromisoformat(md["start_time_utc"])
+    assert abs((datetime.datetime.now(datetime.timezone.utc) - start).total_seconds()) < 3600
+    assert abs(int(md["start_time_unix_ns"]) / 1e9 - start.timestamp()) < 1.0
+    assert math.isfinite(float(md["start_time_unix_ns"]))
