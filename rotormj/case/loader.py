@@ -46,7 +46,7 @@ def reference_rotor_case_text() -> str:
 
 
 def load_reference_case() -> Case:
-    """The built-in reference pump (../shared/reference/README.md) on its default support,
+    """The built-in reference pump (the seed paper's double-suction pump) on its default support,
     the built-in pedestal model."""
     return loads_case(reference_case_text(), source_path=f"<built-in {REFERENCE_CASE}>")
 
@@ -60,10 +60,11 @@ def load_case(path: str | Path | None = None) -> Case:
     """Load a case file; ``None`` gives the built-in reference case."""
     if path is None:
         return load_reference_case()
+    from rotormj.inputs import read_text_file
+
     p = Path(path)
-    if not p.is_file():
-        raise CaseError("", f"case file {str(p)!r} not found")
-    return loads_case(p.read_text(), source_path=str(p))
+    text = read_text_file(p, lambda m: CaseError("", m), what="case file", max_bytes=16 * 2**20)
+    return loads_case(text, source_path=str(p))
 
 
 def loads_case(text: str, source_path: str | None = None) -> Case:
@@ -91,6 +92,53 @@ def _check_keys(table: Any, path: str, allowed: tuple[str, ...], required: tuple
     return table
 
 
+# Plausibility bounds by unit suffix of the key (absolute values): a value beyond them is a
+# typo or a unit slip (e.g. MPa for Pa), and would overflow or silently remove every mode
+# (1e300 Pa).  Documented in README.md ("Case file", limits).  suffix -> (smallest nonzero, largest)
+MAGNITUDE_LIMITS = {
+    "_pa": (1e3, 1e13),
+    "_kg_m3": (1e-3, 1e6),
+    "_kg_m2": (1e-12, 1e10),
+    "_kg_m": (0.0, 1e3),
+    "_kg": (1e-9, 1e10),
+    "_n_s_per_m": (0.0, 1e13),
+    "_n_per_m": (0.0, 1e16),
+    "_m_per_n": (0.0, 1.0),
+    "_m": (1e-7, 1e3),
+    "_rpm": (0.0, 1e7),
+    "_rpm_per_s": (1e-9, 1e8),
+    "_hz": (1e-9, 1e8),
+    "_1_per_s": (0.0, 1e6),
+    "_s": (0.0, 1e6),
+    "_deg": (0.0, 1e6),
+}
+_UNIT_NAMES = {"_pa": "Pa", "_kg_m3": "kg/m^3", "_kg_m2": "kg m^2", "_kg_m": "kg m", "_kg": "kg",
+               "_n_s_per_m": "N s/m", "_n_per_m": "N/m", "_m_per_n": "m/N", "_m": "m", "_rpm": "rpm",
+               "_rpm_per_s": "rpm/s", "_hz": "Hz", "_1_per_s": "1/s", "_s": "s", "_deg": "deg"}
+#: Largest number of [[shaft]] sections and of elements asked for one section.
+MAX_SECTIONS = 1000
+MAX_ELEMENTS_PER_SECTION = 1000
+
+
+def _limits(key: str):
+    for suffix in sorted(MAGNITUDE_LIMITS, key=len, reverse=True):
+        if key.endswith(suffix):
+            return suffix, MAGNITUDE_LIMITS[suffix]
+    return None, None
+
+
+def _check_magnitude(full: str, key: str, v: float):
+    suffix, lim = _limits(key)
+    if lim is None or v == 0:
+        return
+    lo, hi = lim
+    unit = _UNIT_NAMES.get(suffix, suffix[1:])
+    if abs(v) > hi:
+        raise CaseError(full, f"{v:g} is beyond the plausible {hi:g} {unit} (a typo or a unit slip?)")
+    if abs(v) < lo:
+        raise CaseError(full, f"{v:g} is below the plausible {lo:g} {unit} (a typo or a unit slip?)")
+
+
 def _num(table: dict, key: str, path: str, *, default=None, positive=False, nonneg=False, required=False) -> float:
     full = f"{path}.{key}"
     if key not in table:
@@ -107,10 +155,11 @@ def _num(table: dict, key: str, path: str, *, default=None, positive=False, nonn
         raise CaseError(full, f"must be > 0, got {v:g}")
     if nonneg and v < 0:
         raise CaseError(full, f"must be >= 0, got {v:g}")
+    _check_magnitude(full, key, v)
     return v
 
 
-def _int(table: dict, key: str, path: str, *, default=None, minimum=1) -> int | None:
+def _int(table: dict, key: str, path: str, *, default=None, minimum=1, maximum=None) -> int | None:
     full = f"{path}.{key}"
     if key not in table:
         return default
@@ -119,6 +168,8 @@ def _int(table: dict, key: str, path: str, *, default=None, minimum=1) -> int | 
         raise CaseError(full, f"expected an integer, got {type(v).__name__} {v!r}")
     if v < minimum:
         raise CaseError(full, f"must be >= {minimum}, got {v}")
+    if maximum is not None and v > maximum:
+        raise CaseError(full, f"must be <= {maximum}, got {v}")
     return v
 
 
@@ -158,6 +209,7 @@ def _array(table: dict, key: str, path: str, *, n=None, positive=False, nonneg=F
             raise CaseError(f"{full}[{i}]", f"must be > 0, got {x:g}")
         if nonneg and x < 0:
             raise CaseError(f"{full}[{i}]", f"must be >= 0, got {x:g}")
+        _check_magnitude(f"{full}[{i}]", key, float(x))
     if n is not None and len(v) != n:
         raise CaseError(full, f"expected {n} values (one per mass), got {len(v)}")
     return np.array(v, dtype=float)
@@ -189,13 +241,26 @@ def _list_of_tables(data: dict, key: str) -> list:
     return v
 
 
+def _default_stop_rpm(rated: float, mcs: float | None) -> float:
+    """[runup] stop_rpm default: 1.25 x the maximum continuous speed (API 684's range of the
+    critical speeds of interest), else 6000 rpm when the case gives no speed."""
+    from rotormj.case.defaults import API684_SPEED_FACTOR, FALLBACK_TOP_RPM
+
+    top = mcs or rated
+    return API684_SPEED_FACTOR * top if top > 0 else FALLBACK_TOP_RPM
+
+
 # ----------------------------------------------------------------------------- parse
 def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
     """Validate a parsed TOML document and build the :class:`Case`."""
     _check_keys(data, "", _TOP_KEYS, required=("case", "materials", "shaft"))
-    c = _check_keys(data["case"], "case", ("name", "rated_speed_rpm", "description"), required=("name",))
+    c = _check_keys(data["case"], "case", ("name", "rated_speed_rpm", "max_continuous_speed_rpm", "description"),
+                    required=("name",))
     name = _str(c, "name", "case", required=True)
     rated = _num(c, "rated_speed_rpm", "case", default=0.0, nonneg=True)
+    mcs = _num(c, "max_continuous_speed_rpm", "case", positive=True)
+    if mcs is not None and mcs < rated:
+        raise CaseError("case.max_continuous_speed_rpm", f"{mcs:g} rpm is below the rated speed {rated:g} rpm")
 
     mats_t = data["materials"]
     if not isinstance(mats_t, dict) or not mats_t:
@@ -229,6 +294,8 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
     shaft_t = _list_of_tables(data, "shaft")
     if not shaft_t:
         raise CaseError("shaft", "at least one [[shaft]] section is required")
+    if len(shaft_t) > MAX_SECTIONS:
+        raise CaseError("shaft", f"{len(shaft_t)} sections; at most {MAX_SECTIONS} are accepted")
     for i, st in enumerate(shaft_t):
         p = f"shaft[{i}]"
         _check_keys(st, p, ("length_m", "outer_diameter_m", "inner_diameter_m", "material", "name", "elements"),
@@ -244,7 +311,7 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
             hint = f"; did you mean {close[0]!r}?" if close else f"; defined: {', '.join(materials)}"
             raise CaseError(f"{p}.material", f"no material {mat!r}{hint}")
         sections.append(ShaftSection(i, _str(st, "name", p, default=f"section {i}"), x, length, do, di,
-                                     materials[mat], _int(st, "elements", p)))
+                                     materials[mat], _int(st, "elements", p, maximum=MAX_ELEMENTS_PER_SECTION)))
         x += length
     length_total = x
 
@@ -337,32 +404,34 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
         damping = ProportionalDamping(_num(t, "alpha_1_per_s", "damping", default=0.0, nonneg=True),
                                       _num(t, "beta_s", "damping", default=0.0, nonneg=True))
 
+    if "support" in data and not bearings:
+        raise CaseError("support", "a [support] needs at least one [[bearing]] to carry the rotor on it")
     support = _parse_support(data["support"], bearings, base_dir) if "support" in data else None
 
-    runup = RunupSpec()
+    runup = RunupSpec(stop_rpm=_default_stop_rpm(rated, mcs))
     if "runup" in data:
         t = _check_keys(data["runup"], "runup", ("start_rpm", "stop_rpm", "rate_rpm_per_s", "dwell_s"))
         runup = RunupSpec(_num(t, "start_rpm", "runup", default=runup.start_rpm, nonneg=True),
-                          _num(t, "stop_rpm", "runup", default=runup.stop_rpm, nonneg=True),
+                          _num(t, "stop_rpm", "runup", default=_default_stop_rpm(rated, mcs), nonneg=True),
                           _num(t, "rate_rpm_per_s", "runup", default=runup.rate_rpm_per_s, positive=True),
                           _num(t, "dwell_s", "runup", default=0.0, nonneg=True))
     sim = SimulationSpec()
     if "simulation" in data:
-        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity",
+        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity", "shear",
                                                            "omit_shaft_damping"))
         flags = {}
-        for key in ("gravity", "omit_shaft_damping"):
-            flags[key] = t.get(key, False)
+        for key, default in (("gravity", False), ("shear", True), ("omit_shaft_damping", False)):
+            flags[key] = t.get(key, default)
             if not isinstance(flags[key], bool):
                 raise CaseError(f"simulation.{key}", f"expected true or false, got {flags[key]!r}")
         sim = SimulationSpec(_int(t, "segments", "simulation", minimum=2),
                              _num(t, "timestep_s", "simulation", positive=True),
                              _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
-                             flags["gravity"], flags["omit_shaft_damping"])
+                             gravity=flags["gravity"], shear=flags["shear"], omit_shaft_damping=flags["omit_shaft_damping"])
 
     return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,
-                support=support, runup=runup, simulation=sim)
+                support=support, runup=runup, simulation=sim, max_continuous_speed_rpm=mcs)
 
 
 _SOURCES = ("chains", "modal", "frf", "pedestal")
@@ -451,6 +520,11 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
         if resid is not None:
             if not isinstance(resid, list) or len(resid) != len(dofs) or any(not isinstance(r, list) or len(r) != len(dofs) for r in resid):
                 raise CaseError(f"{p}.modal.residual_flexibility_m_per_n", f"expected a {len(dofs)}x{len(dofs)} matrix")
+            for i, row in enumerate(resid):
+                for j, v in enumerate(row):
+                    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                        raise CaseError(f"{p}.modal.residual_flexibility_m_per_n[{i}][{j}]",
+                                        f"expected a finite number (m/N), got {type(v).__name__}")
         modal = {"frequency_hz": freqs, "damping_ratio": zeta, "shapes": np.array(shapes, float), "dofs": tuple(dofs),
                  "residual_flexibility_m_per_n": None if resid is None else np.array(resid, float)}
         return SupportSpec(src, modal=modal, combine=combine, n_dof=n_dof, drop_unrealizable=drop)

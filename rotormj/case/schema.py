@@ -299,6 +299,7 @@ class SimulationSpec:
     timestep_s: float | None = None
     record_rate_hz: float = 10000.0
     gravity: bool = False
+    shear: bool = True  # shear compliance (kappa G A) in the MuJoCo shaft; False: the no-shear hinge chain
     # The MuJoCo model cannot carry [damping] (stationary shaft damping): simulate without it
     # only when the user says so (rotormj.mjcf.generator.check_shaft_damping).
     omit_shaft_damping: bool = False
@@ -320,6 +321,8 @@ class Case:
     support: SupportSpec | None = None
     runup: RunupSpec = RunupSpec()
     simulation: SimulationSpec = SimulationSpec()
+    # API 684's maximum continuous speed (rpm); None: the rated speed
+    max_continuous_speed_rpm: float | None = None
     source_path: str | None = field(default=None, compare=False)
     source_text: str | None = field(default=None, compare=False, repr=False)
 
