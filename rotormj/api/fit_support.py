@@ -187,7 +187,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
             raise RotormjError('fit-support: the case\'s support is already chains (source = "chains")')
         # a stored fit has no plot data: fit afresh when a plot is asked for
         fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable,
-                               use_cache=plot is None and plot_entries is None)
+                               use_cache=plot is None and plot_entries is None)  # stored fits have no plot data
     if sd is None and c.support is not None and c.support.source == "frf":
         from rotormj.supports.sources import support_data  # noqa: PLC0415
 

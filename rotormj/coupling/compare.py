@@ -43,7 +43,7 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
         else:
             from rotormj.supports.fitting import fit_case_support
 
-            fit = fit_case_support(case)
+            fit = fit_case_support(case, use_cache=True)  # chains only: a stored fit will do
             chains = fit.chains
     imp = improved_system(case, chains=chains, **mesh)
     rigid = rotor_system(case, **mesh)

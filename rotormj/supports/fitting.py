@@ -316,18 +316,19 @@ def support_chains(case: Case, **kw) -> dict[str, Chain]:
         raise CaseError("support", "the case has no [support]")
     if case.support.source == "chains":
         return case_chains(case)
-    return fit_case_support(case, **kw).chains
+    return fit_case_support(case, use_cache=True, **kw).chains
 
 
 def fit_case_support(case: Case, n_dof: int | None = None, combine: str | None = None,
-                     drop_unrealizable: bool | None = None, *, use_cache: bool = True) -> SupportFit:
+                     drop_unrealizable: bool | None = None, *, use_cache: bool = False) -> SupportFit:
     """Chains of the case's support: exact from its modes when it has a structural model,
     else fitted to its FRF over :data:`FIT_BAND_HZ`.  ``drop_unrealizable`` defaults to the
     case's ``[support] drop_unrealizable``.
 
-    Fits are cached (:mod:`rotormj.supports.cache`), keyed by the support files' content and
-    the fit options: a stored fit comes back without its plot data (``SupportFit.data`` and
-    ``entries`` empty); ``use_cache=False`` fits (and stores) afresh.
+    Every fit is stored (:mod:`rotormj.supports.cache`), keyed by the support files' content
+    and the fit options; with ``use_cache=True`` a stored fit is returned instead of fitting,
+    without its plot data (``SupportFit.data``, ``entries``, ``entry_fits`` empty).
+    :func:`support_chains` (every model build) uses it.
     """
     from rotormj.supports import cache
 

@@ -69,7 +69,7 @@ def test_second_command_uses_the_stored_fit_and_refit_forces_one(tmp_path, monke
     assert r3.exit_code == 0 and len(counting) == 2
     # the chains the stored fit returns are the ones fitted (exact data: the chains themselves)
     c = load_case(p)
-    got = fitting.fit_case_support(c).chains
+    got = fitting.support_chains(c)
     for lab, ch in CHAINS.items():
         np.testing.assert_allclose(got[lab].mass_kg, ch.mass_kg, rtol=1e-6)
 
@@ -84,8 +84,8 @@ def test_key_follows_content_and_options_not_names(tmp_path, monkeypatch, counti
     assert cache.cache_key(load_case(p), combine="driving") != k0
     support_file(tmp_path / "support.csv")                    # content back: key back
     assert cache.cache_key(load_case(p), combine="driving") == k0
-    fitting.fit_case_support(c)
-    fitting.fit_case_support(c)
+    fitting.support_chains(c)
+    fitting.support_chains(c)
     assert len(counting) == 1 and list((tmp_path / "c").glob("*.json"))
 
 
