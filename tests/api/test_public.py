@@ -98,3 +98,22 @@ def test_errors_are_the_named_exceptions_with_the_cli_messages():
         rotormj.campbell(from_rpm=3000, to_rpm=2000)
     with pytest.raises(rotormj.RotormjError, match="modes: expected an integer >= 1, got 0"):
         rotormj.modal(modes=0)
+
+
+def test_the_defaults_in_docs_python_api_are_the_functions():
+    import ast
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "python-api.md").read_text()
+    checked = 0
+    for name, args in re.findall(r"^\| `([a-z_]+)\((.*?)\)` \|", doc, re.M):
+        sig = inspect.signature(getattr(rotormj, name))
+        for k, v in re.findall(r"([a-z_]+)=([^,]+)", args):
+            try:
+                value = ast.literal_eval(v.strip())
+            except (ValueError, SyntaxError):
+                continue
+            assert k in sig.parameters, f"{name}: no parameter {k}"
+            assert sig.parameters[k].default == value, f"{name}({k}=...): docs say {value!r}"
+            checked += 1
+    assert checked >= 30
