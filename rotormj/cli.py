@@ -440,8 +440,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
                           output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
-        except KeyboardInterrupt:
-            res = RunUpResult(c.name, str(path), "interrupted", None, profile)
+        except KeyboardInterrupt as e:
+            res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
             res = e.result
     if as_json:

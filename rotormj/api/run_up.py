@@ -184,7 +184,8 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
     ------
     SimulationError
         The run diverged; ``error.result`` is the :class:`RunUpResult` (status ``"diverged"``,
-        the log written up to then).  KeyboardInterrupt propagates after the log is closed.
+        the log written up to then).  KeyboardInterrupt propagates after the log is closed,
+        with the :class:`RunUpResult` (status ``"interrupted"``) as ``.result``.
     """
     from rotormj.sim.runup import run_profile  # noqa: PLC0415
 
@@ -208,6 +209,10 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
     try:
         res = run_profile(c, profile, out=path, segments=segments, timestep_s=timestep_s,
                           record_rate_hz=record_rate_hz, keep_arrays=keep_arrays, progress=progress)
+    except KeyboardInterrupt as e:
+        # the log is closed by now; the caller decides what an interrupt means
+        e.result = RunUpResult(c.name, log, "interrupted", None, profile, None, why)
+        raise
     except SimulationError as e:
         run = getattr(e, "result", None)
         err = SimulationError(str(e))
