@@ -315,8 +315,9 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
     if not frf_files and (node_map or pairs):
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--write-case", write_to)], inputs=[case, *frf_files])
-    res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
-              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
+    with _progress("fitting chains", as_json) as cb:
+        res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
+                  plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, progress=cb)
     if as_json:
         _emit(res.to_dict())
         return

@@ -101,7 +101,7 @@ class SupportFitResult(CommandResult):
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
-                notes=None) -> SupportFitResult:
+                notes=None, progress=None) -> SupportFitResult:
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -121,6 +121,9 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         For files: unmeasured pairs (:mod:`rotormj.frf.assemble`); default the case's, else "fill".
     notes : callable(str), optional
         Receives what was done to the files' pairs (filled, skipped, averaged).
+    progress : callable(done, total), optional
+        Called before and after each chain fit (long FRFs are fitted on at most about
+        2000 lines, every peak at full resolution: :func:`rotormj.frf.decimate.fit_lines`).
     dof : int, optional
         Chain size (default: one DOF per identified mode, plus one for the out-of-band residual).
     combine : {"coupled", "driving"}, optional
@@ -158,7 +161,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     if isinstance(frf, FRF):
         keep = frf.freq_hz > 0  # a 0 Hz line carries no modal information
         data = FRF(frf.freq_hz[keep], frf.h[keep], frf.outputs, frf.inputs)
-        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable))
+        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable),
+                                 progress=progress)
     elif frf is not None:
         from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
         from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
@@ -172,13 +176,14 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
             if notes is not None:
                 notes(n)
         # the bearings are the case's; without a case, the file's own stations (not the pump's)
-        fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof, bool(drop_unrealizable))
+        fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof,
+                               bool(drop_unrealizable), progress=progress)
     else:
         if c.support is None:
             raise RotormjError("fit-support: the case has no [support]; give --frf FILE")
         if c.support.source == "chains":
             raise RotormjError('fit-support: the case\'s support is already chains (source = "chains")')
-        fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable)
+        fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable, progress=progress)
     if sd is None and c.support is not None and c.support.source == "frf":
         from rotormj.supports.sources import support_data  # noqa: PLC0415
 

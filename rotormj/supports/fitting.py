@@ -33,7 +33,8 @@ class SupportFit:
 
 
 def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", n_dof: int | None = None,
-                       drop_unrealizable: bool = False, *, ports: dict | None = None) -> SupportFit:
+                       drop_unrealizable: bool = False, *, ports: dict | None = None, progress=None,
+                       max_lines: int | None = None) -> SupportFit:
     """Fit one chain per bearing and direction to the support FRF (eq. 12 with m = 1 or 0).
 
     The FRF-data path (no structural model): :func:`~rotormj.supports.chains.fit_chain` on
@@ -41,18 +42,31 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
     frequency (``drop_unrealizable``), the modes above the data's top line become one
     residual DOF. ``fit_error_db[label]``: max / rms dB over 0-:data:`ERROR_BAND_HZ` Hz
     (like :func:`structure_chains`), and fit_chain's full-band figures under ``"full_band"``.
+
+    Long data are fitted on at most about ``max_lines`` lines (default
+    :data:`rotormj.frf.decimate.MAX_FIT_LINES`): every resonance at full resolution and an even
+    spread of the rest (:func:`rotormj.frf.decimate.fit_lines`); the errors are computed on
+    every line.  ``progress(done, total)`` is called before and after each chain.
     """
     from rotormj.errors import FitError
+    from rotormj.frf.decimate import MAX_FIT_LINES, fit_lines
     from rotormj.supports.chains import chain_receptance, fit_chain
 
+    max_lines = MAX_FIT_LINES if max_lines is None else int(max_lines)
     chains, errs, dropped, data = {}, {}, [], {}
+    todo = []
     for d in ("y", "z"):
         bs = bearings if ports is None else [lab.rpartition(".")[0] for lab in ports[d]]
-        if not bs:
-            continue
-        for lab, h in combined_frf(frf, bs, d, combine).items():
+        if bs:
+            todo += [(d, bs, lab, h) for lab, h in combined_frf(frf, bs, d, combine).items()]
+    if progress is not None:
+        progress(0, len(todo))
+    for k, (d, bs, lab, h) in enumerate(todo):
+        if True:  # (keeps the block of the former per-direction loop)
+            f_all = np.array(frf.freq_hz)
+            sel_fit = fit_lines(f_all, h, max_lines)
             try:
-                r = fit_chain((np.array(frf.freq_hz), h), n_dof=n_dof, drop_unrealizable=drop_unrealizable)
+                r = fit_chain((f_all[sel_fit], h[sel_fit]), n_dof=n_dof, drop_unrealizable=drop_unrealizable)
             except FitError as e:
                 raise FitError(f"{lab} ({combine} FRF): {e}") from None
             chains[lab] = r.chain
@@ -69,8 +83,12 @@ def fit_support_chains(frf: FRF, bearings: list[str], combine: str = "coupled", 
             dropped += [{"dof": lab, **m} for m in r.dropped_modes]
             if combine == "coupled" and len(bs) > 1:
                 carried = [m["frequency_hz"] for m in r.dropped_modes] + list(r.poles.natural_freq_hz)
-                dropped += _modes_missing_from_combined(lab, f, frf.values(lab, lab), carried)
+                hd = frf.values(lab, lab)
+                sd = fit_lines(f, hd, max_lines)
+                dropped += _modes_missing_from_combined(lab, f[sd], hd[sd], carried)
             data[lab] = (f, h, hf)
+            if progress is not None:
+                progress(k + 1, len(todo))
     per_dir = {d: (bearings if ports is None else [lab.rpartition(".")[0] for lab in ports[d]]) for d in ("y", "z")}
     entries = {(o, i): (np.array(frf.freq_hz), frf.values(o, i)) for d in ("y", "z")
                for o in (f"{b}.{d}" for b in per_dir[d]) for i in (f"{b}.{d}" for b in per_dir[d])}
@@ -122,7 +140,7 @@ def chain_ports(data, bearings: list[str] | None = None) -> dict[str, list[str]]
 
 
 def fit_support_data(data, bearings: list[str] | None = None, combine: str = "coupled", n_dof: int | None = None,
-                     drop_unrealizable: bool = False) -> SupportFit:
+                     drop_unrealizable: bool = False, progress=None) -> SupportFit:
     """One chain per measured driving point of ``data`` (a :class:`~rotormj.frf.assemble.SupportData`).
 
     ``combine = "coupled"`` adds the transfer terms to the other driving points of the same
@@ -152,7 +170,7 @@ def fit_support_data(data, bearings: list[str] | None = None, combine: str = "co
     labs = ports["y"] + ports["z"]
     sub = frf.select(labs, labs)
     stations = sorted({lab.rpartition(".")[0] for lab in labs}, key=lambda st: [x.rpartition(".")[0] for x in labs].index(st))
-    return fit_support_chains(sub, stations, combine, n_dof, drop_unrealizable, ports=ports)
+    return fit_support_chains(sub, stations, combine, n_dof, drop_unrealizable, ports=ports, progress=progress)
 
 
 def _measured_pairs(data):
@@ -268,7 +286,7 @@ def support_chains(case: Case, **kw) -> dict[str, Chain]:
 
 
 def fit_case_support(case: Case, n_dof: int | None = None, combine: str | None = None,
-                     drop_unrealizable: bool | None = None) -> SupportFit:
+                     drop_unrealizable: bool | None = None, progress=None) -> SupportFit:
     """Chains of the case's support: exact from its modes when it has a structural model,
     else fitted to its FRF over :data:`FIT_BAND_HZ`.  ``drop_unrealizable`` defaults to the
     case's ``[support] drop_unrealizable``."""
@@ -294,7 +312,8 @@ def fit_case_support(case: Case, n_dof: int | None = None, combine: str | None =
             raise CaseError("support.file", f"{', '.join(data.sources)}: no driving-point FRF for {', '.join(lack)} "
                             f"(the data hold driving points {', '.join(data.driving_points()) or 'none'}; name "
                             "stations with [support] nodes = {11 = \"de\", ...})")
-        return fit_support_data(data, bnames, comb, n_dof if n_dof is not None else spec.n_dof, drop_unrealizable)
+        return fit_support_data(data, bnames, comb, n_dof if n_dof is not None else spec.n_dof, drop_unrealizable,
+                                progress=progress)
     frf = support_frf(case, freq)
     return fit_support_chains(frf, [b.name for b in case.bearings], combine or spec.combine,
-                              n_dof if n_dof is not None else spec.n_dof, drop_unrealizable)
+                              n_dof if n_dof is not None else spec.n_dof, drop_unrealizable, progress=progress)
