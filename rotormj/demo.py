@@ -211,6 +211,7 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     from rotormj.mjcf.generator import write_mjcf
 
     prog("5 MJCF", 0, 1)
+    st.segments = feasible_segments(case, st.segments)
     mjcf_dir.mkdir(parents=True, exist_ok=True)
     xml = write_mjcf(case, mjcf_dir / f"{_slug(case.name)}_improved.xml", segments=st.segments, chains=chains)
     res.stages["mjcf"] = {"path": str(xml), "segments": st.segments}
@@ -233,13 +234,14 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
         why = f"no critical speed below {top:.0f} rpm: from 0.5 x rated to 1.25 x the maximum continuous speed"
     if to_rpm <= 1.05 * from_rpm:
         from_rpm = 0.5 * to_rpm   # never a downward or empty ramp
-    profile = SpeedProfile.ramp(from_rpm, to_rpm, st.ramp_rpm_per_s)
+    rate = ramp_rate_rpm_per_s(cb, first_two, st.ramp_rpm_per_s)
+    profile = SpeedProfile.ramp(from_rpm, to_rpm, rate)
     log = out_dir / f"{_slug(case.name)}_runup.mcap"
     run_case, added_c = runup_case(case)
     prog("6 MuJoCo run-up", 0, 1)
     run = run_profile(run_case, profile, out=log, segments=st.segments, record_rate_hz=st.record_rate_hz, chains=chains,
                       keep_arrays=False, progress=lambda t, rpm, frac: prog("6 MuJoCo run-up", frac, 1))
-    res.stages["runup"] = {"log": log.name, "from_rpm": from_rpm, "to_rpm": to_rpm, "rate_rpm_per_s": st.ramp_rpm_per_s,
+    res.stages["runup"] = {"log": log.name, "from_rpm": from_rpm, "to_rpm": to_rpm, "rate_rpm_per_s": rate,
                            "why": why, "added_bearing_damping_n_s_per_m": added_c,
                            "omitted_shaft_damping": bool(run_case.simulation.omit_shaft_damping and (
                                case.damping.alpha_1_per_s or case.damping.beta_s)),
@@ -257,6 +259,38 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     (out_dir / "summary.json").write_text(json.dumps(res.to_dict(), indent=1, default=_json_default))
     (out_dir / "report.md").write_text(_report(case, res))
     return res
+
+
+def ramp_rate_rpm_per_s(cb, criticals_rpm, base_rpm_per_s: float) -> float:
+    """The run-up rate: quasi-steady through the criticals it crosses, not slower than needed.
+
+    A ramp follows the steady-state curve when its rate alpha (rad/s^2) is small against
+    (zeta w)^2 of the modes it crosses; ``base_rpm_per_s`` (200 rpm/s, 0.3 (zeta w)^2 for the
+    pump's 1.5 % modes at 85-100 Hz) is kept for lightly damped modes, and raised up to 5x
+    where the crossed modes are damped more (fluid-film bearings), at 0.15 (zeta w)^2.
+    """
+    zw = []
+    for c in cb.critical_speeds:
+        if any(abs(c.speed_rpm - x) < 1e-6 * x for x in criticals_rpm) and np.isfinite(c.damping_ratio):
+            zw.append(c.damping_ratio * 2 * np.pi * c.frequency_hz)
+    if not zw:
+        return base_rpm_per_s
+    alpha = 0.15 * min(zw) ** 2 / RPM
+    return float(np.clip(alpha, base_rpm_per_s, 5 * base_rpm_per_s))
+
+
+def feasible_segments(case, n: int) -> int:
+    """``n``, or the fewest segments above it that centre every disk and bearing on one."""
+    from rotormj.errors import CaseError
+    from rotormj.mjcf.generator import segment_boundaries
+
+    for m in range(n, 4 * n + 40):
+        try:
+            segment_boundaries(case, m)
+            return m
+        except CaseError:
+            continue
+    return n
 
 
 # Bearing dashpots the run-up adds when the case's bearings have none.  The paper's ball
@@ -280,7 +314,8 @@ def runup_case(case):
         # it (and says so), checked against the FE model without it (sim.reference.fe_system)
         case = replace(case, simulation=replace(case.simulation, omit_shaft_damping=True))
     if any(np.any(b.c_n_s_per_m) for b in case.bearings) or any(b.speed_dependent for b in case.bearings):
-        return case, 0.0
+        # re-written: the log attaches this text, and its support file paths are absolute here
+        return loads_case(case_to_toml(case)), 0.0
     c = RUNUP_BEARING_DAMPING_N_S_PER_M
     bearings = tuple(replace(b, c_n_s_per_m=np.diag([c, c])) for b in case.bearings)
     return loads_case(case_to_toml(replace(case, bearings=bearings))), c
@@ -306,7 +341,9 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
     orbit = tuple(dict.fromkeys(round(x) for x in wanted if lo <= x <= hi)) or (round(0.5 * (lo + hi)),)
     rv = review_log(log, plot_dir=out_dir / "review", orbit_rpm=orbit, predict=True)
     d = rv.to_dict()
-    station = run_case.disks[0].name if run_case.disks else run_case.unbalances[0].name
+    from rotormj.coupling.compare import compare_station
+
+    station = compare_station(run_case)
     res.stages["review"] = {"summary": d["summary"], "criticals": d["criticals"]["peaks"],
                             "critical_speeds": d["criticals"]["critical_speeds"],
                             "plots": {k: str(Path(v).relative_to(out_dir)) for k, v in d["plots"].items()}}

@@ -54,7 +54,7 @@ class CompareResult(CommandResult):
         return dict(self.document)
 
 
-def compare(case: CaseLike = None, *, plot_dir: PathLike | None = None, to_hz: float = 300.0, to_rpm: float = 6000.0,
+def compare(case: CaseLike = None, *, plot_dir: PathLike | None = None, to_hz: float = 300.0, to_rpm: float | None = None,
             lines: int = 1200, progress: Callable[[int, int], None] | None = None) -> CompareResult:
     """Full system, impedance coupling and the improved model side by side (``rotormj compare``).
 
@@ -81,7 +81,8 @@ def compare(case: CaseLike = None, *, plot_dir: PathLike | None = None, to_hz: f
     from rotormj.coupling.compare import compare_paths  # noqa: PLC0415
 
     to_hz = check_number("to_hz", to_hz, minimum=0.0, open_min=True)
-    to_rpm = check_number("to_rpm", to_rpm, minimum=0.0, open_min=True)
+    if to_rpm is not None:
+        to_rpm = check_number("to_rpm", to_rpm, minimum=0.0, open_min=True)
     lines = check_int("lines", lines, 10)
     c = as_case(case)
     if c.support is None:

@@ -24,6 +24,8 @@ from rotormj.case.schema import (
 from rotormj.errors import CaseError
 
 REFERENCE_CASE = "reference_pump.toml"
+# Built-in example cases: CASE arguments by name (``rotormj demo compressor``).
+BUILTIN_CASES = {"reference_pump": REFERENCE_CASE, "compressor": "compressor.toml"}
 # Two positions closer than this are "the same place" (m): far below any shaft feature.
 POSITION_TOL_M = 1e-9
 
@@ -56,13 +58,26 @@ def load_reference_rotor_case() -> Case:
     return loads_case(reference_rotor_case_text(), source_path=f"<built-in {REFERENCE_CASE}, rigid supports>")
 
 
+def builtin_case_path(name: str) -> Path:
+    """The packaged file of built-in case ``name`` (:data:`BUILTIN_CASES`), next to its data."""
+    if name not in BUILTIN_CASES:
+        raise CaseError("", f"no built-in case {name!r}; built-in: {', '.join(BUILTIN_CASES)}")
+    return Path(str(resources.files("rotormj.case").joinpath("data", BUILTIN_CASES[name])))
+
+
 def load_case(path: str | Path | None = None) -> Case:
-    """Load a case file; ``None`` gives the built-in reference case."""
+    """Load a case file; ``None`` gives the built-in reference case.
+
+    A name of :data:`BUILTIN_CASES` (``"compressor"``, ``"reference_pump"``) that is not a
+    file in the current directory loads that built-in case.
+    """
     if path is None:
         return load_reference_case()
     p = Path(path)
+    if not p.is_file() and str(path) in BUILTIN_CASES:
+        p = builtin_case_path(str(path))
     if not p.is_file():
-        raise CaseError("", f"case file {str(p)!r} not found")
+        raise CaseError("", f"case file {str(p)!r} not found (built-in cases: {', '.join(BUILTIN_CASES)})")
     return loads_case(p.read_text(), source_path=str(p))
 
 

@@ -19,7 +19,7 @@ RPM = np.pi / 30
 
 def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = None, lines: int = 1200,
                   plot_dir: str | Path | None = None, progress=None, chains=None, **mesh) -> dict:
-    """Run every path available for ``case`` and compare them at the first disk.
+    """Run every path available for ``case`` and compare them at :func:`compare_station`.
 
     Returns a JSON-ready dict: ``reference`` (``"full"`` if the support has a structural
     model, else ``"coupled"``), ``frf`` (per DOF: peaks, dB errors, resonance shifts of each
@@ -33,7 +33,7 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
 
         to_rpm = top_speed_rpm(case)
     freq = np.linspace(to_hz / lines, to_hz, lines)
-    station = case.disks[0].name if case.disks else case.unbalances[0].name
+    station = compare_station(case)
     dofs = [f"{station}.y", f"{station}.z"]
     has_full = case.support.source == "chains" or support_structure(case) is not None
     fit = None
@@ -89,7 +89,13 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
     step(3)
 
     # Figure 7: unbalance responses, improved model against coupling
-    speeds = np.linspace(to_rpm / 600, to_rpm, 600) * RPM
+    lo_rpm = to_rpm / 600
+    if case.support.source == "frf":
+        # FRF data cannot be extrapolated below their first line
+        from rotormj.supports.sources import support_data
+
+        lo_rpm = max(lo_rpm, 60.0 * float(support_data(case).frf.freq_hz[0]) * (1 + 1e-9))
+    speeds = np.linspace(lo_rpm, to_rpm, 600) * RPM
     ui = unbalance_response(imp, case.unbalances, speeds, [station])
     uc = coupled_unbalance_response(case, speeds, [station], **mesh)
     ub = {}
@@ -99,7 +105,10 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
         pb = resonance_peaks(speeds * 30 / np.pi, b)
         rpm = speeds * 30 / np.pi
         off = np.ones(rpm.size, dtype=bool)
-        for p in pa + pb:  # away from resonances (+/- 5 %), where damping decides the amplitude
+        # away from resonances and anti-resonances (+/- 5 %), where damping decides the
+        # amplitude (at a trough the relative difference of two near-zero responses means little)
+        troughs = resonance_peaks(rpm, 1 / a) + resonance_peaks(rpm, 1 / b)
+        for p in pa + pb + troughs:
             off &= np.abs(rpm / p["frequency_hz"] - 1) > 0.05
         rel = np.abs(a - b) / np.abs(b)
         ub[d] = {"improved_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pa],
@@ -113,6 +122,15 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
         out["plots"] = _plots(Path(plot_dir), case, freq, comps, fig3, speeds, ui, uc, station)
     step(5)
     return out
+
+
+def compare_station(case: Case) -> str:
+    """Where the paths are compared: the disk carrying the (first) unbalance, else the first
+    disk, else the unbalance itself (the excitation point is where the response is largest)."""
+    if case.disks and case.unbalances:
+        x = case.unbalances[0].position_m
+        return min(case.disks, key=lambda d: abs(d.position_m - x)).name
+    return case.disks[0].name if case.disks else case.unbalances[0].name
 
 
 def _paths_available(case: Case, has_full: bool, improved_is_full: bool) -> dict:
