@@ -23,6 +23,9 @@ class MJCFResult(CommandResult):
         segments of the compiled model.
     segments_reason : str or None
         Why this segment count, when it was chosen automatically.
+    shear : bool
+        Whether the shaft carries shear (``[simulation] shear``); with it, ``ntendon`` also
+        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge).
     """
 
     case: str
@@ -33,6 +36,7 @@ class MJCFResult(CommandResult):
     ntendon: int
     segments: int
     segments_reason: str | None = None
+    shear: bool = True
 
     def model(self):
         """The compiled ``mujoco.MjModel`` (read from the file again)."""
@@ -42,7 +46,7 @@ class MJCFResult(CommandResult):
 
     def _doc(self) -> dict:
         return {"case": self.case, "mjcf": self.path, "nbody": self.nbody, "njnt": self.njnt, "nq": self.nq,
-                "ntendon": self.ntendon, "segments": self.segments,
+                "ntendon": self.ntendon, "segments": self.segments, "shear": self.shear,
                 **({"segments_reason": self.segments_reason} if self.segments_reason else {})}
 
 
@@ -53,7 +57,7 @@ def auto_segments(case, segments: int | None,
     ``messages`` is called with the reason."""
     if segments is not None or case.simulation.segments is not None:
         return segments, None
-    from rotormj.mjcf.generator import segment_choice  # noqa: PLC0415
+    from rotormj.sim.segments import segment_choice  # noqa: PLC0415
 
     n, why = segment_choice(case)
     if messages is not None:
@@ -94,4 +98,4 @@ def mjcf(case: CaseLike = None, *, segments: int | None = None, output: PathLike
     write_mjcf(c, path, segments=segments, gravity=gravity)
     m = mujoco.MjModel.from_xml_path(str(path))
     return MJCFResult(c.name, str(path), m.nbody, m.njnt, m.nq, m.ntendon,
-                      sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg")), why)
+                      sum(1 for i in range(m.nbody) if m.body(i).name.startswith("seg")), why, bool(c.simulation.shear))
