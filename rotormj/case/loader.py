@@ -24,6 +24,8 @@ from rotormj.case.schema import (
 from rotormj.errors import CaseError
 
 REFERENCE_CASE = "reference_pump.toml"
+# Built-in example cases: CASE arguments by name (``rotormj demo compressor``).
+BUILTIN_CASES = {"reference_pump": REFERENCE_CASE, "compressor": "compressor.toml"}
 # Two positions closer than this are "the same place" (m): far below any shaft feature.
 POSITION_TOL_M = 1e-9
 
@@ -56,14 +58,29 @@ def load_reference_rotor_case() -> Case:
     return loads_case(reference_rotor_case_text(), source_path=f"<built-in {REFERENCE_CASE}, rigid supports>")
 
 
+def builtin_case_path(name: str) -> Path:
+    """The packaged file of built-in case ``name`` (:data:`BUILTIN_CASES`), next to its data."""
+    if name not in BUILTIN_CASES:
+        raise CaseError("", f"no built-in case {name!r}; built-in: {', '.join(BUILTIN_CASES)}")
+    return Path(str(resources.files("rotormj.case").joinpath("data", BUILTIN_CASES[name])))
+
+
 def load_case(path: str | Path | None = None) -> Case:
-    """Load a case file; ``None`` gives the built-in reference case."""
+    """Load a case file; ``None`` gives the built-in reference case.
+
+    A name of :data:`BUILTIN_CASES` (``"compressor"``, ``"reference_pump"``) that is not a
+    file in the current directory loads that built-in case.
+    """
     if path is None:
         return load_reference_case()
     from rotormj.inputs import read_text_file
 
     p = Path(path)
+    if not p.is_file() and str(path) in BUILTIN_CASES:
+        p = builtin_case_path(str(path))
     text = read_text_file(p, lambda m: CaseError("", m), what="case file", max_bytes=16 * 2**20)
+    if not text.strip():
+        raise CaseError("", f"case file {str(p)!r} is empty")
     return loads_case(text, source_path=str(p))
 
 
@@ -96,7 +113,7 @@ def _check_keys(table: Any, path: str, allowed: tuple[str, ...], required: tuple
 # typo or a unit slip (e.g. MPa for Pa), and would overflow or silently remove every mode
 # (1e300 Pa).  Documented in README.md ("Case file", limits).  suffix -> (smallest nonzero, largest)
 MAGNITUDE_LIMITS = {
-    "_pa": (1e3, 1e13),
+    "_pa": (1e3, 1e17),  # up to 1e17: a "rigid shaft" is often modelled with E x 1e4
     "_kg_m3": (1e-3, 1e6),
     "_kg_m2": (1e-12, 1e10),
     "_kg_m": (0.0, 1e3),
@@ -417,17 +434,17 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
                           _num(t, "dwell_s", "runup", default=0.0, nonneg=True))
     sim = SimulationSpec()
     if "simulation" in data:
-        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity",
+        t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity", "shear",
                                                            "omit_shaft_damping"))
         flags = {}
-        for key in ("gravity", "omit_shaft_damping"):
-            flags[key] = t.get(key, False)
+        for key, default in (("gravity", False), ("shear", True), ("omit_shaft_damping", False)):
+            flags[key] = t.get(key, default)
             if not isinstance(flags[key], bool):
                 raise CaseError(f"simulation.{key}", f"expected true or false, got {flags[key]!r}")
         sim = SimulationSpec(_int(t, "segments", "simulation", minimum=2),
                              _num(t, "timestep_s", "simulation", positive=True),
                              _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
-                             flags["gravity"], flags["omit_shaft_damping"])
+                             gravity=flags["gravity"], shear=flags["shear"], omit_shaft_damping=flags["omit_shaft_damping"])
 
     return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,

@@ -299,6 +299,7 @@ class SimulationSpec:
     timestep_s: float | None = None
     record_rate_hz: float = 10000.0
     gravity: bool = False
+    shear: bool = True  # shear compliance (kappa G A) in the MuJoCo shaft; False: the no-shear hinge chain
     # The MuJoCo model cannot carry [damping] (stationary shaft damping): simulate without it
     # only when the user says so (rotormj.mjcf.generator.check_shaft_damping).
     omit_shaft_damping: bool = False
