@@ -114,11 +114,6 @@
       <joint joint="seg5_ry" coef="-0.004430141269036446"/>
       <joint joint="seg6_ry" coef="0.00074253650176372"/>
       <joint joint="seg7_ry" coef="-6.660169087922932e-05"/>
-      <joint joint="seg8_ry" coef="5.801307152465619e-06"/>
-      <joint joint="seg9_ry" coef="-8.18404679405842e-07"/>
-      <joint joint="seg10_ry" coef="1.2002008925183165e-07"/>
-      <joint joint="seg11_ry" coef="-3.5444071003611096e-08"/>
-      <joint joint="seg12_ry" coef="7.695025489338693e-09"/>
     </fixed>
     <fixed name="bend2.ry" stiffness="4833712.632247942" springlength="0">
       <joint joint="seg2_ry" coef="1"/>
@@ -128,10 +123,6 @@
       <joint joint="seg6_ry" coef="-0.001966926598198391"/>
       <joint joint="seg7_ry" coef="0.00017642316164145775"/>
       <joint joint="seg8_ry" coef="-1.5367251731597925e-05"/>
-      <joint joint="seg9_ry" coef="2.1678960269156005e-06"/>
-      <joint joint="seg10_ry" coef="-3.179247152252344e-07"/>
-      <joint joint="seg11_ry" coef="9.388883353187536e-08"/>
-      <joint joint="seg12_ry" coef="-2.0383577471065654e-08"/>
     </fixed>
     <fixed name="bend3.ry" stiffness="7101213.596500877" springlength="0">
       <joint joint="seg3_ry" coef="1"/>
@@ -140,10 +131,6 @@
       <joint joint="seg6_ry" coef="0.008206419328489355"/>
       <joint joint="seg7_ry" coef="-0.000736073448299381"/>
       <joint joint="seg8_ry" coef="6.411531154820797e-05"/>
-      <joint joint="seg9_ry" coef="-9.044904814308193e-06"/>
-      <joint joint="seg10_ry" coef="1.326446818309629e-06"/>
-      <joint joint="seg11_ry" coef="-3.9172338150850866e-07"/>
-      <joint joint="seg12_ry" coef="8.504444664866001e-08"/>
     </fixed>
     <fixed name="bend4.ry" stiffness="7684826.573081934" springlength="0">
       <joint joint="seg4_ry" coef="1"/>
@@ -152,9 +139,6 @@
       <joint joint="seg7_ry" coef="0.00419252547861203"/>
       <joint joint="seg8_ry" coef="-0.0003651878462075429"/>
       <joint joint="seg9_ry" coef="5.151794834227497e-05"/>
-      <joint joint="seg10_ry" coef="-7.55517278151447e-06"/>
-      <joint joint="seg11_ry" coef="2.2311771486077453e-06"/>
-      <joint joint="seg12_ry" coef="-4.843959664796244e-07"/>
     </fixed>
     <fixed name="bend5.ry" stiffness="9770944.016321622" springlength="0">
       <joint joint="seg5_ry" coef="1"/>
@@ -164,7 +148,6 @@
       <joint joint="seg9_ry" coef="-0.00034449339779049474"/>
       <joint joint="seg10_ry" coef="5.052039582605884e-05"/>
       <joint joint="seg11_ry" coef="-1.4919573114398762e-05"/>
-      <joint joint="seg12_ry" coef="3.2390888561772186e-06"/>
     </fixed>
     <fixed name="bend6.ry" stiffness="13126750.11710939" springlength="0">
       <joint joint="seg6_ry" coef="1"/>
@@ -216,11 +199,6 @@
       <joint joint="seg5_rz" coef="-0.004430141269036446"/>
       <joint joint="seg6_rz" coef="0.00074253650176372"/>
       <joint joint="seg7_rz" coef="-6.660169087922932e-05"/>
-      <joint joint="seg8_rz" coef="5.801307152465619e-06"/>
-      <joint joint="seg9_rz" coef="-8.18404679405842e-07"/>
-      <joint joint="seg10_rz" coef="1.2002008925183165e-07"/>
-      <joint joint="seg11_rz" coef="-3.5444071003611096e-08"/>
-      <joint joint="seg12_rz" coef="7.695025489338693e-09"/>
     </fixed>
     <fixed name="bend2.rz" stiffness="4833712.632247942" springlength="0">
       <joint joint="seg2_rz" coef="1"/>
@@ -230,10 +208,6 @@
       <joint joint="seg6_rz" coef="-0.001966926598198391"/>
       <joint joint="seg7_rz" coef="0.00017642316164145775"/>
       <joint joint="seg8_rz" coef="-1.5367251731597925e-05"/>
-      <joint joint="seg9_rz" coef="2.1678960269156005e-06"/>
-      <joint joint="seg10_rz" coef="-3.179247152252344e-07"/>
-      <joint joint="seg11_rz" coef="9.388883353187536e-08"/>
-      <joint joint="seg12_rz" coef="-2.0383577471065654e-08"/>
     </fixed>
     <fixed name="bend3.rz" stiffness="7101213.596500877" springlength="0">
       <joint joint="seg3_rz" coef="1"/>
@@ -242,10 +216,6 @@
       <joint joint="seg6_rz" coef="0.008206419328489355"/>
       <joint joint="seg7_rz" coef="-0.000736073448299381"/>
       <joint joint="seg8_rz" coef="6.411531154820797e-05"/>
-      <joint joint="seg9_rz" coef="-9.044904814308193e-06"/>
-      <joint joint="seg10_rz" coef="1.326446818309629e-06"/>
-      <joint joint="seg11_rz" coef="-3.9172338150850866e-07"/>
-      <joint joint="seg12_rz" coef="8.504444664866001e-08"/>
     </fixed>
     <fixed name="bend4.rz" stiffness="7684826.573081934" springlength="0">
       <joint joint="seg4_rz" coef="1"/>
@@ -254,9 +224,6 @@
       <joint joint="seg7_rz" coef="0.00419252547861203"/>
       <joint joint="seg8_rz" coef="-0.0003651878462075429"/>
       <joint joint="seg9_rz" coef="5.151794834227497e-05"/>
-      <joint joint="seg10_rz" coef="-7.55517278151447e-06"/>
-      <joint joint="seg11_rz" coef="2.2311771486077453e-06"/>
-      <joint joint="seg12_rz" coef="-4.843959664796244e-07"/>
     </fixed>
     <fixed name="bend5.rz" stiffness="9770944.016321622" springlength="0">
       <joint joint="seg5_rz" coef="1"/>
@@ -266,7 +233,6 @@
       <joint joint="seg9_rz" coef="-0.00034449339779049474"/>
       <joint joint="seg10_rz" coef="5.052039582605884e-05"/>
       <joint joint="seg11_rz" coef="-1.4919573114398762e-05"/>
-      <joint joint="seg12_rz" coef="3.2390888561772186e-06"/>
     </fixed>
     <fixed name="bend6.rz" stiffness="13126750.11710939" springlength="0">
       <joint joint="seg6_rz" coef="1"/>

@@ -281,9 +281,12 @@ def _arr(v):
     return [float(v), 0.0, 0.0]
 
 
-# coefficients of a bending tendon below this fraction of its leading one are dropped (the
-# condensed stiffness decays by about exp(-l / sqrt(EI / kappa G A)) per segment)
-TENDON_COEF_TOL = 1e-10
+# Coefficients of a bending tendon below this fraction of its leading one are dropped: the
+# condensed stiffness decays by about exp(-l / sqrt(EI / kappa G A)) per segment, and the step
+# cost grows with the coefficient count (measured, reference pump on the Table 4 chains, 20
+# segments, CPU time per RK4 step: no shear 63 us; shear with 1e-10 81.5 us, 1e-6 75.4 us,
+# 1e-5 73.3 us).  1e-5 moves the natural frequencies by < 3e-6 relative (acceptance cases).
+TENDON_COEF_TOL = 1e-5
 
 
 def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float) -> None:

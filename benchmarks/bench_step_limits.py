@@ -1,0 +1,55 @@
+"""What sets the MuJoCo step and its cost (issue 17, analysis): for the reference pump on the
+Table 4 chains at the rated speed, per segment count, with and without shear: degrees of
+freedom, the fastest eigenvalue of the linearised model and the joints that carry its mode,
+the automatic RK4 step (0.8 x 2.78 / max |lambda|), the CPU cost per step and the realtime
+factor that follows (CPU time, so the figures hold on a shared machine).
+
+Run: python benchmarks/bench_step_limits.py
+"""
+
+import time
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+import scipy.linalg as sl
+
+from rotormj.mjcf.generator import build_spec
+from rotormj.sim.cases import table4_case
+from rotormj.sim.linearize import DEFAULT_SAFETY, RK4_LIMIT, linearize
+
+RATED_RAD_S = 1800 * np.pi / 30
+
+
+def _cpu_us_per_step(model, h, n=1000, reps=3):
+    d = mujoco.MjData(model)
+    d.qvel[model.joint("spin").dofadr[0]] = RATED_RAD_S
+    model.opt.timestep = h
+    best = np.inf
+    for _ in range(reps):
+        t = time.process_time()
+        mujoco.mj_step(model, d, nstep=n)
+        best = min(best, time.process_time() - t)
+    return 1e6 * best / n
+
+
+def main():
+    case = table4_case(3e-4, bearing_c_n_s_per_m=3e5)
+    for shear in (False, True):
+        c = case if shear else replace(case, simulation=replace(case.simulation, shear=False))
+        for n in (10, 20, 30, 40):
+            m = build_spec(c, n, unbalance=False).compile()
+            lin = linearize(m, RATED_RAD_S)
+            lam, vec = sl.eig(lin.A)
+            k = int(np.argmax(np.abs(lam)))
+            q = np.abs(vec[:lin.n, k])
+            top = [lin.dofs[i] for i in np.argsort(q)[::-1][:4]]
+            h = DEFAULT_SAFETY * RK4_LIMIT / np.abs(lam[k])
+            us = _cpu_us_per_step(m, h)
+            print(f"shear {str(shear):5} N {n:2d}: nv {m.nv:3d}, ntendon {m.ntendon:3d}, max |lambda| {np.abs(lam[k]):8.3g} 1/s "
+                  f"({np.abs(lam[k].imag) / 2 / np.pi / 1e3:5.1f} kHz), mode on {', '.join(top)}; step {h * 1e6:5.1f} us, "
+                  f"{us:6.1f} us/step (CPU), realtime factor {h / (us * 1e-6):5.3f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
