@@ -83,16 +83,16 @@
     </body>
     <body name="ib.chain4.y" pos="0.25 -1 0">
       <inertial pos="0 0 0" mass="1399267.7875691545" diaginertia="1399.2677875691545 1399.2677875691545 1399.2677875691545"/>
-      <joint name="ib.chain4.y" type="slide" stiffness="1729071599921.0925" damping="58816062.97224398" axis="0 1 0"/>
+      <joint name="ib.chain4.y" type="slide" stiffness="1729071599921.0925" damping="58816057.48799059" axis="0 1 0"/>
       <body name="ib.chain3.y">
         <inertial pos="0 0 0" mass="2613.338719090465" diaginertia="2.613338719090465 2.613338719090465 2.613338719090465"/>
-        <joint name="ib.chain3.y" type="slide" stiffness="2729888997.2495522" damping="94112.9673997726" axis="0 1 0"/>
+        <joint name="ib.chain3.y" type="slide" stiffness="2729888997.2495522" damping="94112.92276996614" axis="0 1 0"/>
         <body name="ib.chain2.y">
           <inertial pos="0 0 0" mass="437.3713059336692" diaginertia="0.4373713059336692 0.4373713059336692 0.4373713059336692"/>
-          <joint name="ib.chain2.y" type="slide" stiffness="284536765.4343786" damping="18853.096852945593" axis="0 1 0"/>
+          <joint name="ib.chain2.y" type="slide" stiffness="284536765.4343786" damping="18853.1154689078" axis="0 1 0"/>
           <body name="ib.chain1.y">
             <inertial pos="0 0 0" mass="155.14417075237628" diaginertia="0.1551441707523763 0.1551441707523763 0.1551441707523763"/>
-            <joint name="ib.chain1.y" type="slide" stiffness="4501312548.588393" damping="15236.054104918347" axis="0 1 0"/>
+            <joint name="ib.chain1.y" type="slide" stiffness="4501312548.588393" damping="15236.023025432653" axis="0 1 0"/>
             <geom name="ib.chain1.y.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
             <site name="ib.lever.y" size="0.01 0 0"/>
             <site name="ib.chain1.y" size="0.01 0 0"/>
@@ -102,13 +102,13 @@
     </body>
     <body name="ib.chain3.z" pos="0.25 0 -1">
       <inertial pos="0 0 0" mass="6682.427103047093" diaginertia="6.682427103047093 6.682427103047093 6.682427103047093"/>
-      <joint name="ib.chain3.z" type="slide" stiffness="28082094357.48682" damping="520451.8212794553"/>
+      <joint name="ib.chain3.z" type="slide" stiffness="28082094357.48682" damping="520451.8211166944"/>
       <body name="ib.chain2.z">
         <inertial pos="0 0 0" mass="608.5516327786448" diaginertia="0.6085516327786449 0.6085516327786449 0.6085516327786449"/>
-        <joint name="ib.chain2.z" type="slide" stiffness="1480191893.230897" damping="45516.75916300978"/>
+        <joint name="ib.chain2.z" type="slide" stiffness="1480191893.230897" damping="45516.75927390654"/>
         <body name="ib.chain1.z">
           <inertial pos="0 0 0" mass="147.1481688166829" diaginertia="0.1471481688166829 0.1471481688166829 0.1471481688166829"/>
-          <joint name="ib.chain1.z" type="slide" stiffness="4618582951.374694" damping="8278.803346827151"/>
+          <joint name="ib.chain1.z" type="slide" stiffness="4618582951.374694" damping="8278.803210386757"/>
           <geom name="ib.chain1.z.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
           <site name="ib.lever.z" size="0.01 0 0"/>
           <site name="ib.chain1.z" size="0.01 0 0"/>
@@ -117,13 +117,13 @@
     </body>
     <body name="ob.chain3.y" pos="1.45 -1 0">
       <inertial pos="0 0 0" mass="26567.309147950557" diaginertia="26.567309147950557 26.567309147950557 26.567309147950557"/>
-      <joint name="ob.chain3.y" type="slide" stiffness="33475008741.20473" damping="1202458.2238752127" axis="0 1 0"/>
+      <joint name="ob.chain3.y" type="slide" stiffness="33475008741.20473" damping="1202458.2147058218" axis="0 1 0"/>
       <body name="ob.chain2.y">
         <inertial pos="0 0 0" mass="440.77001067746903" diaginertia="0.440770010677469 0.440770010677469 0.440770010677469"/>
-        <joint name="ob.chain2.y" type="slide" stiffness="253458979.98000717" damping="15996.199414117655" axis="0 1 0"/>
+        <joint name="ob.chain2.y" type="slide" stiffness="253458979.98000717" damping="15996.199438828386" axis="0 1 0"/>
         <body name="ob.chain1.y">
           <inertial pos="0 0 0" mass="170.63316608454753" diaginertia="0.17063316608454754 0.17063316608454754 0.17063316608454754"/>
-          <joint name="ob.chain1.y" type="slide" stiffness="4836366657.270038" damping="20597.99870721743" axis="0 1 0"/>
+          <joint name="ob.chain1.y" type="slide" stiffness="4836366657.270038" damping="20597.998650313315" axis="0 1 0"/>
           <geom name="ob.chain1.y.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
           <site name="ob.lever.y" size="0.01 0 0"/>
           <site name="ob.chain1.y" size="0.01 0 0"/>
@@ -132,13 +132,13 @@
     </body>
     <body name="ob.chain3.z" pos="1.45 0 -1">
       <inertial pos="0 0 0" mass="15149737.125928719" diaginertia="15149.73712592872 15149.73712592872 15149.73712592872"/>
-      <joint name="ob.chain3.z" type="slide" stiffness="9564472898880.69" damping="511132565.2479072"/>
+      <joint name="ob.chain3.z" type="slide" stiffness="9564472898880.69" damping="511129608.4239525"/>
       <body name="ob.chain2.z">
         <inertial pos="0 0 0" mass="581.0467702359865" diaginertia="0.5810467702359865 0.5810467702359865 0.5810467702359865"/>
-        <joint name="ob.chain2.z" type="slide" stiffness="1339583527.0433922" damping="40551.58972745789"/>
+        <joint name="ob.chain2.z" type="slide" stiffness="1339583527.0433922" damping="40551.606240299996"/>
         <body name="ob.chain1.z">
           <inertial pos="0 0 0" mass="163.85837152656566" diaginertia="0.16385837152656565 0.16385837152656565 0.16385837152656565"/>
-          <joint name="ob.chain1.z" type="slide" stiffness="4977985106.854019" damping="13820.161839916078"/>
+          <joint name="ob.chain1.z" type="slide" stiffness="4977985106.854019" damping="13820.127821889655"/>
           <geom name="ob.chain1.z.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
           <site name="ob.lever.z" size="0.01 0 0"/>
           <site name="ob.chain1.z" size="0.01 0 0"/>
