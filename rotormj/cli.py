@@ -341,9 +341,10 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_to)],
                    inputs=[case, *frf_files])
-    res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
-              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note,
-              plot_entries=plot_entries)
+    with _progress("fitting chains", as_json) as cb:
+        res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
+                  plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, progress=cb,
+                  plot_entries=plot_entries)
     if as_json:
         _emit(res.to_dict())
         return
@@ -476,8 +477,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
                           output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
-        except KeyboardInterrupt:
-            res = RunUpResult(c.name, str(path), "interrupted", None, profile)
+        except KeyboardInterrupt as e:
+            res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
             res = e.result
     if as_json:

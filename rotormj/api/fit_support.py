@@ -105,7 +105,7 @@ class SupportFitResult(CommandResult):
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
-                notes=None, plot_entries: PathLike | None = None) -> SupportFitResult:
+                notes=None, plot_entries: PathLike | None = None, progress=None) -> SupportFitResult:
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -128,6 +128,9 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     plot_entries : path, optional
         Also write one panel per FRF entry, data against its modal fit (shared poles of its
         direction, residues per entry), with the entry's fit error.
+    progress : callable(done, total), optional
+        Called before and after each chain fit (long FRFs are fitted on at most about
+        2000 lines, every peak at full resolution: :func:`rotormj.frf.decimate.fit_lines`).
     dof : int, optional
         Chain size (default: one DOF per identified mode, plus one for the out-of-band residual).
     combine : {"coupled", "driving"}, optional
@@ -165,7 +168,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     if isinstance(frf, FRF):
         keep = frf.freq_hz > 0  # a 0 Hz line carries no modal information
         data = FRF(frf.freq_hz[keep], frf.h[keep], frf.outputs, frf.inputs)
-        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable))
+        fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable),
+                                 progress=progress)
     elif frf is not None:
         from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
         from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
@@ -179,7 +183,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
             if notes is not None:
                 notes(n)
         # the bearings are the case's; without a case, the file's own stations (not the pump's)
-        fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof, bool(drop_unrealizable))
+        fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof,
+                               bool(drop_unrealizable), progress=progress)
     else:
         if c.support is None:
             raise RotormjError("fit-support: the case has no [support]; give --frf FILE")
@@ -187,7 +192,8 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
             raise RotormjError('fit-support: the case\'s support is already chains (source = "chains")')
         # a stored fit has no plot data: fit afresh when a plot is asked for
         fit = fit_case_support(c, n_dof=dof, combine=combine, drop_unrealizable=drop_unrealizable,
-                               use_cache=plot is None and plot_entries is None)  # stored fits have no plot data
+                               use_cache=plot is None and plot_entries is None,  # stored fits have no plot data
+                               progress=progress)
     if sd is None and c.support is not None and c.support.source == "frf":
         from rotormj.supports.sources import support_data  # noqa: PLC0415
 
