@@ -705,7 +705,22 @@ def demo(case, out_dir, quick, as_json):
         click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Plausibility warnings as one line on stderr (not a Python warning with a source line)."""
+    from rotormj.errors import PlausibilityWarning
+
+    if issubclass(category, PlausibilityWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        _default_showwarning(message, category, filename, lineno, file, line)
+
+
 def main(argv: list[str] | None = None):
+    import warnings
+
+    global _default_showwarning
+    _default_showwarning = warnings.showwarning
+    warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
     cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
 

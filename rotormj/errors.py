@@ -31,3 +31,7 @@ class FitError(RotormjError, ValueError):
 
 class SimulationError(RotormjError, RuntimeError):
     """A simulation that diverged or could not run."""
+
+
+class PlausibilityWarning(UserWarning):
+    """A value far outside machine practice, most likely a unit slip (warned, not refused)."""

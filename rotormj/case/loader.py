@@ -94,6 +94,17 @@ def loads_case(text: str, source_path: str | None = None) -> Case:
     return case.replace(source_path=source_path, source_text=text)
 
 
+def warn_implausible(case: Case) -> None:
+    """:class:`~rotormj.errors.PlausibilityWarning` for each likely unit slip (the CLI prints them)."""
+    import warnings
+
+    from rotormj.case.plausibility import plausibility_warnings
+    from rotormj.errors import PlausibilityWarning
+
+    for msg in plausibility_warnings(case):
+        warnings.warn(msg, PlausibilityWarning, stacklevel=3)
+
+
 # ----------------------------------------------------------------------------- helpers
 def _check_keys(table: Any, path: str, allowed: tuple[str, ...], required: tuple[str, ...] = ()) -> dict:
     if not isinstance(table, dict):
@@ -446,9 +457,11 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
                              _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
                              gravity=flags["gravity"], shear=flags["shear"], omit_shaft_damping=flags["omit_shaft_damping"])
 
-    return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
+    case = Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,
                 support=support, runup=runup, simulation=sim, max_continuous_speed_rpm=mcs)
+    warn_implausible(case)
+    return case
 
 
 _SOURCES = ("chains", "modal", "frf", "pedestal")

@@ -547,6 +547,7 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
 
     f, h, label = _as_driving_point(frf_or_arrays, dof)
     pr = fit_poles_residues(f, h, None, noise_level=noise_level, min_significance=min_significance)
+    forced = ""   # the FitError's preamble when n_dof forces modes the data do not show
     if n_dof is not None:
         if n_dof < 1:
             raise FitError(f"fit_chain: n_dof must be >= 1, got {n_dof}")
@@ -556,6 +557,11 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
                            f"({', '.join(f'{x:.1f}' for x in fin)} Hz); "
                            f"n_dof = {n_dof} cannot represent them")
         if n_dof > fin.size + 1:
+            # more DOFs than the data show modes: the extra ones are forced into the fit
+            forced = (f"n_dof = {n_dof} asks for {n_dof - 1} in-band modes (+ 1 residual DOF), but the data show "
+                      f"{fin.size} resonance{'s' if fin.size != 1 else ''}"
+                      + (f" ({', '.join(f'{x:.1f}' for x in fin)} Hz)" if fin.size else "")
+                      + f"; use n_dof <= {fin.size + 1}. ")
             pr = fit_poles_residues(f, h, n_dof - 1, noise_level=noise_level)
 
     dropped = []
@@ -576,7 +582,7 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
                       f"{pr.noise_level:.2g}; {sig[j]:.2g} standard errors)")
         if reason:
             if not drop_unrealizable:
-                raise FitError(f"mode {j + 1} at {fj:.6g} Hz (residue {rj:.4g} 1/kg): {reason}")
+                raise FitError(f"{forced}mode {j + 1} at {fj:.6g} Hz (residue {rj:.4g} 1/kg): {reason}")
             keep[j] = False
             dropped.append({"frequency_hz": fj, "residue_per_kg": rj, "reason": reason})
     fk, zk, rk = pr.natural_freq_hz[keep], pr.damping_ratio[keep], pr.residues_per_kg[keep]

@@ -194,3 +194,16 @@ def test_synthesis_rejects_unrealizable():
         synthesize_chain([10.0, 10.0], [1e-3, 1e-3])
     with pytest.raises(FitError, match="mode 1 natural frequency"):
         synthesize_chain([0.0, 10.0], [1e-3, 1e-3])
+
+
+def test_more_dofs_than_modes_says_so():
+    """Issue 16, item 9: --dof 3 on a one-mode FRF used to say only "residue lost in noise";
+    the message says how many DOFs were asked for and how many resonances the data show."""
+    from rotormj.errors import FitError
+    from rotormj.supports.chains import Chain, chain_receptance, fit_chain
+
+    f = np.linspace(0.5, 300.0, 600)
+    h = chain_receptance(Chain([100.0], [1.6e7], [50.0]), f)   # one mode at 63.7 Hz
+    with pytest.raises(FitError, match=r"n_dof = 3 asks for 2 in-band modes .* data show 1 resonance \(63\.\d Hz\); "
+                                       r"use n_dof <= 2"):
+        fit_chain((f, h), n_dof=3)
