@@ -277,8 +277,11 @@ def _report_frf(res, as_json):
         _emit(doc)
         return
     for p in doc["pairs"]:
-        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} m/N)" for q in p["peaks"]) or "none"
-        click.echo(f"{p['output']} / {p['input']}: static {p['magnitude_m_per_n'][0]:.4g} m/N; peaks: {pk}")
+        # receptance units follow the DOFs: rotations are rad, moments N m
+        u = ("rad" if p["output"].endswith((".ry", ".rz")) else "m") + "/" + (
+            "(N m)" if p["input"].endswith((".ry", ".rz")) else "N")
+        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} {u})" for q in p["peaks"]) or "none"
+        click.echo(f"{p['output']} / {p['input']}: static {p['magnitude_m_per_n'][0]:.4g} {u}; peaks: {pk}")
 
 # --------------------------------------------------------------------------- unbalance
 @cli.command()

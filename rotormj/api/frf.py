@@ -126,6 +126,9 @@ def _grid(to_hz, lines, speed_rpm, synchronous):
     speed = check_number("speed_rpm", speed_rpm)
     if not isinstance(synchronous, bool):
         raise RotormjError(f"synchronous: expected True or False, got {synchronous!r}")
+    if synchronous and speed:
+        raise RotormjError(f"--speed-rpm {speed:g} and --synchronous exclude each other: synchronous means the spin "
+                           "speed follows the excitation frequency")
     return freq_grid(to_hz, lines), speed
 
 

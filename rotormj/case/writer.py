@@ -19,7 +19,11 @@ def _v(x) -> str:
     if isinstance(x, (int, np.integer)):
         return str(int(x))
     if isinstance(x, (float, np.floating)):
-        return repr(float(x))
+        x = float(x)
+        if x != 0 and math.isfinite(x) and not 1e-3 <= abs(x) < 1e5:
+            # 2.07e11, not 207000000000.0: shortest round-trip digits in scientific form
+            return np.format_float_scientific(x, unique=True, trim="0", exp_digits=1).replace("e+", "e")
+        return repr(x)
     if isinstance(x, str):
         return '"' + x.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(x, dict):
