@@ -174,12 +174,23 @@ def _echo_note(text: str):
     click.echo(f"note: {text}", err=True)
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings reach the user as one ``warning:`` line each, without the library's source
+    file and line (numpy's RuntimeWarnings name a numpy file, which tells a user nothing)."""
+    click.echo(f"warning: {message}", err=True)
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
-        try:
-            return super().invoke(ctx)
-        except RotormjError as e:
-            _err(str(e))
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("once")  # the same warning once, not once per call site
+            warnings.showwarning = _show_warning
+            try:
+                return super().invoke(ctx)
+            except RotormjError as e:
+                _err(str(e))
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="rotormj")

@@ -406,3 +406,23 @@ def test_killed_and_interrupted_sweeps_leave_nothing_running(tmp_path, how):
         assert len(after) <= len(before) + 2, (len(before), len(after))
         assert (out / "results.csv").exists()
     print(f"\nsweep {how}: stopped in {stop_s:.2f} s, points {len(before)} -> {len(after)}, no process left")
+
+
+# ----------------------------------------------------------------------------- messages
+def test_messages_name_the_file_and_key(tmp_path):
+    from rotormj.frf.core import FRF
+    from rotormj.frf.io import write_csv
+
+    labs = ("ib.y", "ob.y", "ib.z", "ob.z")
+    narrow = tmp_path / "narrow.csv"
+    write_csv(FRF(np.linspace(1, 100, 50), np.full((50, 4, 4), 1e-9, complex), labs, labs), narrow)
+    # a support FRF that does not cover the asked band names the file and both bands
+    assert_clean_error(invoke("couple", "--support-frf", narrow, "--to-hz", "300", "--lines", "20"),
+                       narrow, "1..100 Hz", "15..300 Hz")
+    # NaN in [support.modal] is named as such, not as a non-finite FRF value later
+    case = tmp_path / "modal.toml"
+    case.write_text(reference_rotor_case_text() + '\n[support]\nsource = "modal"\n[support.modal]\n'
+                    'frequency_hz = [100.0]\ndofs = ["ib.y", "ob.y", "ib.z", "ob.z"]\nshapes = [[nan, 0.01, 0.01, 0.01]]\n')
+    assert_clean_error(invoke("modal", case), "support.modal.shapes[0][0]", "finite")
+    # reversed ranges
+    assert_clean_error(invoke("campbell", "--from-rpm", "6000", "--to-rpm", "100"), "--from-rpm", "--to-rpm")

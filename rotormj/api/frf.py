@@ -11,7 +11,7 @@ import numpy as np
 from rotormj.api._common import (
     RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
 )
-from rotormj.errors import RotormjError
+from rotormj.errors import FRFError, RotormjError
 from rotormj.frf.core import FRF
 
 
@@ -231,7 +231,15 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
                 if notes is not None:
                     notes(n)
             data = sd.require(ports, "couple: support_frf")
-        sup = data.select(ports, ports).interpolate(freq)
+            try:
+                sup = data.select(ports, ports).interpolate(freq)
+            except FRFError as e:
+                msg = str(e).removeprefix("interpolate: ")
+                if not any(str(x) in msg for x in files):
+                    msg = f"{', '.join(str(x) for x in files)}: {msg}"
+                raise FRFError(msg) from None
+        else:
+            sup = data.select(ports, ports).interpolate(freq)
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous, support=sup)
     return _finish(FRFResult(c.name, "impedance coupling", "synchronous" if synchronous else speed, r,
                              f"{c.name}: coupled receptance"), csv, plot)

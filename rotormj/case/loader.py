@@ -529,6 +529,9 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
         for i, row in enumerate(shapes):
             if not isinstance(row, list) or len(row) != len(dofs) or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in row):
                 raise CaseError(f"{p}.modal.shapes[{i}]", f"expected {len(dofs)} numbers (one per DOF in modal.dofs)")
+            for j, v in enumerate(row):
+                if not math.isfinite(v):
+                    raise CaseError(f"{p}.modal.shapes[{i}][{j}]", f"must be finite, got {v}")
         zeta = mt.get("damping_ratio", 0.0)
         if isinstance(zeta, (int, float)) and not isinstance(zeta, bool):
             zeta = [float(zeta)] * freqs.size

@@ -156,7 +156,11 @@ class FRF:
         f = np.asarray(freq_hz, dtype=float)
         lo, hi = self.freq_hz[0], self.freq_hz[-1]
         if f.size and (f.min() < lo - 1e-12 * max(1.0, hi) or f.max() > hi * (1 + 1e-12)):
-            raise FRFError(f"interpolate: requested {f.min():g}..{f.max():g} Hz outside the data {lo:g}..{hi:g} Hz")
+            src = self.meta.get("source")
+            where = f"{src}: " if src else "interpolate: "
+            raise FRFError(f"{where}requested {float(f.min()):g}..{float(f.max()):g} Hz, outside the data "
+                           f"{float(lo):g}..{float(hi):g} Hz; FRF data cannot be extrapolated (lower --to-hz, or "
+                           "measure a wider band)")
         flat = self.h.reshape(self.nf, -1)
         out = np.empty((f.size, flat.shape[1]), dtype=complex)
         for c in range(flat.shape[1]):  # loop over DOF pairs (few), not frequencies

@@ -607,7 +607,7 @@ def read_uff(path: str | PathLike, node_labels: Mapping[int, str] | None = None,
             if off.size:
                 j = int(off[0])
                 raise FRFError(f"{where}: frequency axis does not match record {f0_rec} (sample {j}: "
-                               f"{x[j]!r} Hz vs {f0[j]!r} Hz)")
+                               f"{float(x[j]):.9g} Hz vs {float(f0[j]):.9g} Hz)")
         if (out, inp) in pairs:
             raise FRFError(f"{where}: duplicate DOF pair {out}/{inp} (also record {pair_rec[(out, inp)]})")
         in_g = str(d.get("ordinate_axis_units_lab", "")).strip().lower() in _G_LABELS
@@ -711,7 +711,7 @@ def write_uff(frf: FRF, path: str | PathLike, node_labels: Mapping[int, str] | N
         fr = np.array([float("%13.5e" % x) for x in frf.freq_hz])
         if fr.size > 1 and np.any(np.diff(fr) <= 0):
             j = int(np.flatnonzero(np.diff(fr) <= 0)[0]) + 1
-            raise FRFError(f"{p}: frequencies {frf.freq_hz[j - 1]!r} and {frf.freq_hz[j]!r} Hz coincide at "
+            raise FRFError(f"{p}: frequencies {float(frf.freq_hz[j - 1]):.9g} and {float(frf.freq_hz[j]):.9g} Hz coincide at "
                            f"the 6 significant digits of an ASCII UFF abscissa; use binary=True")
     if frf.nf < 2:
         raise FRFError(f"{p}: a UFF dataset 58 record needs at least 2 frequency lines (pyuff)")
