@@ -24,6 +24,7 @@ Bode plots against ``/rotor/orbit.speed_rpm``.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -34,6 +35,8 @@ from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 SCENE_SCHEMA = "foxglove.SceneUpdate"
 ORBIT_SCHEMA = "rotormj.Orbit"
 FRAME_ID = "rotor"
+ORBIT_POINTS = 128
+LINE_POINTS = 40
 
 _D, _S, _B, _E, _M, _I64, _I32, _F32, _BY = "double", "string", "bool", "enum", "message", "int64", "int32", "fixed32", "bytes"
 # message -> [(field, number, type, repeated, type name)], from the published foxglove .proto files
@@ -96,6 +99,7 @@ def _add_fields(msg, fields):
             fd.type_name = f[4]
 
 
+@functools.lru_cache(maxsize=None)
 def scene_file_descriptor_set() -> bytes:
     """The ``foxglove.SceneUpdate`` schema: a serialized FileDescriptorSet (MCAP schema data)."""
     g = descriptor_pb2.FileDescriptorProto(name="google/protobuf/timestamp.proto", package="google.protobuf",
@@ -115,6 +119,7 @@ def scene_file_descriptor_set() -> bytes:
     return descriptor_pb2.FileDescriptorSet(file=[g, f]).SerializeToString()
 
 
+@functools.lru_cache(maxsize=None)
 def orbit_file_descriptor_set() -> bytes:
     """The ``rotormj.Orbit`` schema: t_s, speed_rpm, stations[] = {name, y_um[], z_um[], and the 1x
     of that revolution: y_1x_um, y_1x_phase_deg, z_1x_um, z_1x_phase_deg}."""
@@ -127,11 +132,12 @@ def orbit_file_descriptor_set() -> bytes:
     return descriptor_pb2.FileDescriptorSet(file=[f]).SerializeToString()
 
 
+@functools.lru_cache(maxsize=None)
 def _classes(fds: bytes, *names):
     pool = descriptor_pool.DescriptorPool()
     for fdp in descriptor_pb2.FileDescriptorSet.FromString(fds).file:
         pool.Add(fdp)
-    return [message_factory.GetMessageClass(pool.FindMessageTypeByName(n)) for n in names]
+    return tuple(message_factory.GetMessageClass(pool.FindMessageTypeByName(n)) for n in names)
 
 
 @dataclass(frozen=True)
@@ -214,8 +220,7 @@ class SceneWriter:
         (self.Orbit,) = _classes(orbit_file_descriptor_set(), "rotormj.Orbit")
         xs = np.array([x for _, x, _, _ in self.st])
         self._xs = xs
-        n_line = 60
-        self.x_line = np.unique(np.concatenate([np.linspace(0.0, geometry.shaft_length_m, n_line), xs]))
+        self.x_line = np.unique(np.concatenate([np.linspace(0.0, geometry.shaft_length_m, LINE_POINTS), xs]))
         self._basis = self._spline_basis(xs, self.x_line)
         self._disk_basis = self._spline_basis(xs, np.array([x for _, x, _, _ in geometry.disks])) \
             if geometry.disks else None
@@ -290,6 +295,9 @@ class SceneWriter:
     def orbit(self, t_s: float, rows: np.ndarray) -> bytes:
         """The last revolution (``rows``: samples, oldest first) of every station, um, and its 1x.
 
+        The revolution is drawn with at most ``ORBIT_POINTS`` of its samples (evenly picked, the
+        last one included).
+
         The 1x is the least-squares fit y = c + Re(Y e^{j theta}) over the revolution (theta the
         spin angle), Y in um and degrees: the convention of the review (rotormj.review.orders).
         """
@@ -299,13 +307,18 @@ class SceneWriter:
             th = rows[:, self.angle_col]
             B = np.column_stack([np.ones_like(th), np.cos(th), np.sin(th)])
             cols = [c for _, iy, iz in self.orbit_cols for c in (iy, iz)]
-            coef, *_ = np.linalg.lstsq(B, rows[:, cols], rcond=None)
+            try:  # normal equations of the 3-term fit (well conditioned over a whole revolution)
+                coef = np.linalg.solve(B.T @ B, B.T @ rows[:, cols])
+            except np.linalg.LinAlgError:
+                coef = np.linalg.lstsq(B, rows[:, cols], rcond=None)[0]
             ph = (coef[1] - 1j * coef[2]) * 1e6
             fit = {c: ph[k] for k, c in enumerate(cols)}
+        # at most ORBIT_POINTS points drawn per revolution (the 1x above uses every sample)
+        pick = rows if rows.shape[0] <= ORBIT_POINTS else rows[np.linspace(0, rows.shape[0] - 1, ORBIT_POINTS).astype(int)]
         for name, iy, iz in self.orbit_cols:
             st = o.stations.add(name=name)
-            st.y_um.extend((rows[:, iy] * 1e6).tolist())
-            st.z_um.extend((rows[:, iz] * 1e6).tolist())
+            st.y_um.extend((pick[:, iy] * 1e6).tolist())
+            st.z_um.extend((pick[:, iz] * 1e6).tolist())
             if fit is not None:
                 st.y_1x_um, st.y_1x_phase_deg = float(abs(fit[iy])), float(np.degrees(np.angle(fit[iy])))
                 st.z_1x_um, st.z_1x_phase_deg = float(abs(fit[iz])), float(np.degrees(np.angle(fit[iz])))

@@ -143,19 +143,31 @@ class _ProtoDecoder:
         if any("." in f for f in fields):
             return None
         o = offsets.astype(np.intp)
-        lengths = buf[o[:, None] + np.arange(1, 9)].copy().view("<u8").ravel()
-        if np.any(lengths != lengths[0]):
-            return None
-        n = int(lengths[0]) - 22
-        first = bytes(buf[o[0] + 31: o[0] + 31 + n])
+        step = int(o[1] - o[0]) if o.size > 1 else 0
+        if o.size > 1 and step > 31 and np.all(np.diff(o) == step) and o[0] + o.size * step <= buf.size:
+            # equally spaced records (the usual case): strided 2D views, no gathers
+            recs = buf[o[0]: o[0] + o.size * step].reshape(o.size, step)
+            lengths = np.ascontiguousarray(recs[:, 1:9]).view("<u8").ravel()
+            if np.any(lengths != step - 9):
+                return None
+            n = step - 31
+            body = recs[:, 31:]
+            t = np.ascontiguousarray(recs[:, 15:23]).view("<u8").ravel()
+        else:
+            lengths = buf[o[:, None] + np.arange(1, 9)].copy().view("<u8").ravel()
+            if np.any(lengths != lengths[0]):
+                return None
+            n = int(lengths[0]) - 22
+            body = buf[(o + 31)[:, None] + np.arange(n)]
+            t = buf[o[:, None] + np.arange(15, 23)].copy().view("<u8").ravel()
+        first = bytes(body[0])
         lay = _layout(first)
         if lay is None:
             return None
-        starts = o + 31
         # every tag of the first message must sit at the same place in every message
         for num, (t0, v0, wt) in lay.items():
             tag = np.frombuffer(first[t0:v0], np.uint8)
-            if np.any(buf[starts[:, None] + np.arange(t0, v0)] != tag):
+            if np.any(body[:, t0:v0] != tag):
                 return None
         vals = {}
         for f in fields:
@@ -165,9 +177,7 @@ class _ProtoDecoder:
                 return None
             dt = np.dtype(spec[0])
             v0 = lay[fd.number][1]
-            raw = buf[starts[:, None] + np.arange(v0, v0 + dt.itemsize)].copy()
-            vals[f] = raw.view(dt).ravel().astype(np.float64)
-        t = buf[o[:, None] + np.arange(15, 23)].copy().view("<u8").ravel()
+            vals[f] = np.ascontiguousarray(body[:, v0:v0 + dt.itemsize]).view(dt).ravel().astype(np.float64)
         return t, vals
 
 
@@ -223,6 +233,8 @@ def _concat(times, cols, fields):
     if not times:
         return np.empty(0), {f: np.empty(0) for f in fields}
     t = np.concatenate(times)
+    if np.all(t[1:] >= t[:-1]):
+        return t.astype(np.float64) / 1e9, {f: np.concatenate(cols[f]) for f in fields}
     order = np.argsort(t, kind="stable")
     return t[order].astype(np.float64) / 1e9, {f: np.concatenate(cols[f])[order] for f in fields}
 

@@ -263,6 +263,7 @@ class _McapFile:
         self._n_messages = 0
         self._t_min: int | None = None
         self._t_max = 0
+        self._written_t = 0  # latest log time on disk: what is written next must not be earlier
         self._reset_chunk()
         self._f.write(_MAGIC)
         Header(profile="", library="rotormj").write(self._rb)
@@ -402,10 +403,11 @@ class _McapFile:
             if main.parts:
                 _time_order(main)
                 self._write_chunk(main)
-                if batch.parts:
-                    _not_before(batch, main.t1)
+                self._written_t = max(self._written_t, main.t1)
             if batch.parts:
+                _not_before(batch, self._written_t)
                 self._write_chunk(batch)
+                self._written_t = max(self._written_t, batch.t1)
             self._reset_chunk()
         self._f.flush()
         if sync and self._fsync:
@@ -578,6 +580,14 @@ class Recorder:
         since the last flush, s, so that a slow simulation loses at most that much wall time of
         work to a SIGKILL.  The first block written is always flushed at once (a run killed
         early still leaves samples on disk).  ``None``: no wall-clock flushes.
+    scene : rotormj.record.scene.SceneGeometry, optional
+        Also write ``foxglove.SceneUpdate`` frames on ``/rotor/scene`` and the stations' last
+        revolution and 1x on ``/rotor/orbit`` (`rotormj.record.scene`), ``scene_fps`` times per
+        simulated second (default 5), each after the samples up to its time.
+
+    Messages are stored in log-time order across channels: events given to `write_block` and
+    scene frames go between the samples they fall between, every chunk is time-sorted at close,
+    and the batched channel's messages are logged at the end of the per-sample chunk they copy.
 
     Examples
     --------
@@ -603,7 +613,7 @@ class Recorder:
         fsync: bool = True,
         flush_wall_s: float | None = 2.0,
         scene=None,
-        scene_fps: float = 10.0,
+        scene_fps: float = 5.0,
     ):
         if not (batched or per_sample):
             raise RecordError("Recorder: batched and per_sample cannot both be off")
@@ -741,30 +751,40 @@ class Recorder:
         self._scene_next = 0.0
         self._recent: deque = deque()  # (t, values) of the last second: the orbits' revolutions
 
-    def _scene_frames(self, t, v):
-        """Scene and orbit messages at the frame times that fall in this piece."""
-        sw = self._scene
-        self._recent.append((t, v))
-        while len(self._recent) > 1 and self._recent[1][0][0] < t[-1] - ORBIT_KEEP_S:
-            self._recent.popleft()
+    def _frame_indices(self, t) -> list[int]:
+        """For each frame time in this piece: the number of its samples up to the frame's sample
+        (the first at or after the frame time)."""
+        out = []
         if t[-1] < self._scene_next:
-            return
+            return out
         self._scene_next = max(self._scene_next, float(t[0]))
-        rows = None
         while self._scene_next <= t[-1]:
-            j = int(np.searchsorted(t, self._scene_next))
-            tf = float(t[j])
-            ns = int(_to_ns(np.array([tf]), "scene")[0])
-            self._file.add_message(self._scene_ch, ns, sw.scene(tf, v[j]), self._seq[self._scene_ch])
-            self._seq[self._scene_ch] += 1
-            if rows is None:
-                rows = np.concatenate([p[1] for p in self._recent]) if len(self._recent) > 1 else v
-                t_rows = np.concatenate([p[0] for p in self._recent]) if len(self._recent) > 1 else t
-            k = int(np.searchsorted(t_rows, tf, side="right"))
-            self._file.add_message(self._orbit_ch, ns, sw.orbit(tf, sw.last_revolution(rows[:k])),
-                                   self._seq[self._orbit_ch])
-            self._seq[self._orbit_ch] += 1
+            out.append(int(np.searchsorted(t, self._scene_next)) + 1)
             self._scene_next += self._scene_dt
+        return sorted(set(out))
+
+    def _write_frame(self, tf: float, row):
+        """Scene and orbit messages at the sample of time ``tf`` (its row of values)."""
+        sw = self._scene
+        ns = int(_to_ns(np.array([tf]), "scene")[0])
+        self._file.add_message(self._scene_ch, ns, sw.scene(tf, row), self._seq[self._scene_ch])
+        self._seq[self._scene_ch] += 1
+        # the last revolution before tf: as few recent pieces as cover it
+        parts, span = [], 0.0
+        for pt, pv in reversed(self._recent):
+            k = int(np.searchsorted(pt, tf, side="right"))
+            if k == 0:
+                continue
+            parts.append(pv[:k])
+            if sw.angle_col is not None:
+                span = float(row[sw.angle_col] - pv[0, sw.angle_col])
+                if span >= 2 * np.pi:
+                    break
+            elif sum(len(p) for p in parts) > 2000:
+                break
+        rows = np.concatenate(parts[::-1]) if len(parts) > 1 else parts[0]
+        self._file.add_message(self._orbit_ch, ns, sw.orbit(tf, sw.last_revolution(rows)), self._seq[self._orbit_ch])
+        self._seq[self._orbit_ch] += 1
 
     def write_block(self, t_s, values, events=()):
         """Write a block of samples (and the events that fall in it).
@@ -816,13 +836,16 @@ class Recorder:
             self._advance(int(epochs[a]))
             for lo in range(a, b, self._batch_size):
                 hi = min(lo + self._batch_size, b)
-                self._write_piece(t[lo:hi], ns[lo:hi], v[lo:hi])
+                # the piece's events and scene frames, each after the samples up to its time,
+                # so that the chunk is in time order as written (no reordering at close)
+                inserts = []
                 last = hi == n
                 while ev < len(events) and (events[ev][0] <= t[hi - 1] or last):
-                    self.write_event(*events[ev])
+                    inserts.append((int(np.searchsorted(t[lo:hi], events[ev][0], side="right")), 0, events[ev]))
                     ev += 1
                 if self._scene is not None:
-                    self._scene_frames(t[lo:hi], v[lo:hi])
+                    inserts += [(j, 1, None) for j in self._frame_indices(t[lo:hi])]
+                self._write_piece(t[lo:hi], ns[lo:hi], v[lo:hi], sorted(inserts, key=lambda x: (x[0], x[1])))
                 if self._file.chunk_bytes >= self._file._chunk_size:
                     self._file.close_chunk()
         first = self._t_last == -np.inf
@@ -833,17 +856,28 @@ class Recorder:
             self._file.close_chunk(sync=True)
             self._wall_flushed = now
 
-    def _write_piece(self, t, ns, v):
+    def _write_piece(self, t, ns, v, inserts=()):
         # Both channels get the piece, or neither (a SIGTERM waits until both are done).
         with _critical():
-            self._write_piece_unguarded(t, ns, v)
+            self._write_piece_unguarded(t, ns, v, inserts)
 
-    def _write_piece_unguarded(self, t, ns, v):
+    def _write_piece_unguarded(self, t, ns, v, inserts=()):
         n = len(t)
-        if self._state_ch is not None:
-            payloads = self.layout.encode_samples(t, v)
-            self._file.add_fixed_messages(self._state_ch, ns, self._seq[self._state_ch], payloads)
-            self._seq[self._state_ch] += n
+        if self._scene is not None:
+            self._recent.append((t, v))
+            while len(self._recent) > 1 and self._recent[1][0][0] < t[-1] - ORBIT_KEEP_S:
+                self._recent.popleft()
+        payloads = self.layout.encode_samples(t, v) if self._state_ch is not None else None
+        done = 0
+        for j, kind, item in (*inserts, (n, -1, None)):
+            if j > done and payloads is not None:
+                self._file.add_fixed_messages(self._state_ch, ns[done:j], self._seq[self._state_ch], payloads[done:j])
+                self._seq[self._state_ch] += j - done
+            done = max(done, j)
+            if kind == 0:
+                self.write_event(*item)
+            elif kind == 1:  # frame at sample j - 1
+                self._write_frame(float(t[j - 1]), v[j - 1])
         if self._batch_ch is not None:
             data = self.layout.encode_batch(t, np.ascontiguousarray(v.T))
             self._file.add_message(self._batch_ch, int(ns[0]), data, self._seq[self._batch_ch])

@@ -46,7 +46,7 @@ def scene_log(tmp_path_factory):
     path = tmp_path_factory.mktemp("scene") / "scene.mcap"
     t, v = _signals()
     rev_t = np.arange(1, int(DUR * F_SPIN)) / F_SPIN
-    with Recorder(path, FIELDS, scene=GEOM, chunk_size=60_000) as rec:
+    with Recorder(path, FIELDS, scene=GEOM, scene_fps=10.0, chunk_size=60_000) as rec:
         for lo in range(0, t.size, 700):  # blocks of 700, chunks closed by size mid-block
             tb = t[lo:lo + 700]
             ev = [(float(x), "keyphasor", {"revolution": int(round(x * F_SPIN))}) for x in rev_t
@@ -118,7 +118,7 @@ def test_orbit_channel_holds_the_last_revolution_and_its_1x(scene_log):
             by = {s.name: s for s in o.stations}
             assert set(by) == {"a", "disk", "b"}
             d = by["disk"]
-            assert len(d.y_um) == pytest.approx(FS / F_SPIN, abs=1)  # one revolution of samples
+            assert len(d.y_um) == pytest.approx(min(128, FS / F_SPIN), abs=1)  # one revolution, <= 128 points
             # y = A cos(theta): 1x phasor A at 0 deg; z = A sin(theta): A at -90 deg
             assert d.y_1x_um == pytest.approx(40.0, rel=1e-6) and d.z_1x_um == pytest.approx(40.0, rel=1e-6)
             assert d.y_1x_phase_deg == pytest.approx(0.0, abs=1e-4) and d.z_1x_phase_deg == pytest.approx(-90.0, abs=1e-4)
