@@ -280,7 +280,7 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         path = str(out)
         from rotormj.record.scene import scene_geometry
 
-        # the 3D view: scene frames 10 times per simulated second (rotormj.record.scene)
+        # the 3D view: scene frames 5 times per simulated second (rotormj.record.scene)
         rec = Recorder(path, sig.fields, metadata=meta, attachments=att, scene=scene_geometry(case))
 
     kept_t, kept_v, kp_all = [], [], []

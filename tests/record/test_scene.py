@@ -81,7 +81,7 @@ def test_scene_messages_decode_with_the_foxglove_schema(scene_log):
         for schema, channel, msg in r.iter_messages(topics=["/rotor/scene"]):
             assert schema.name == "foxglove.SceneUpdate" and channel.message_encoding == "protobuf"
             frames.append((msg.log_time, Scene.FromString(msg.data)))
-    assert len(frames) == int(DUR * 10)  # 10 frames per simulated second
+    assert len(frames) == int(DUR * 10)  # scene_fps=10 here
     col = {f: j for j, f in enumerate(FIELDS)}
     for log_time, upd in frames:
         (e,) = upd.entities

@@ -291,7 +291,7 @@ def test_sim_run_through_a_critical_lists_one_resonance(crit_review, sim_case):
 
 def test_sim_log_opens_in_the_shipped_foxglove_layout(sim_log):
     """The project's own log has what docs/foxglove/rotormj.json shows: the 3D view's
-    /rotor/scene (decoded with the Foxglove SDK's schema: the machine, 10 frames per simulated
+    /rotor/scene (decoded with the Foxglove SDK's schema: the machine, 5 frames per simulated
     second), the orbit and 1x paths of /rotor/orbit for the stations it names, /rotor/state and
     /rotor/log; and the shipped layout is what docs/foxglove/make_layout.py writes."""
     import json
@@ -333,7 +333,7 @@ def test_sim_log_opens_in_the_shipped_foxglove_layout(sim_log):
         assert topics - {"/rotor/log"} <= in_log  # the log channel appears with the first entry
         scenes = [Scene.FromString(m.data) for _, _, m in r.iter_messages(topics=["/rotor/scene"])]
         orbit = [Orbit.FromString(m.data) for _, _, m in r.iter_messages(topics=["/rotor/orbit"])]
-    assert len(scenes) == pytest.approx(10 * 2.5, abs=1)
+    assert len(scenes) == pytest.approx(5 * 2.5, abs=1)
     e = scenes[-1].entities[0]
     assert len(e.lines[1].points) > 40 and len(e.cylinders) == 1 and len(e.cubes) == 2  # shaft, impeller, supports
     assert names <= {s.name for s in orbit[-1].stations} and orbit[-1].stations[0].y_1x_um > 0
