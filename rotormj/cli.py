@@ -466,8 +466,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
                           output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
-        except KeyboardInterrupt:
-            res = RunUpResult(c.name, str(path), "interrupted", None, profile)
+        except KeyboardInterrupt as e:
+            res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
             res = e.result
     if as_json:
@@ -706,7 +706,22 @@ def demo(case, out_dir, quick, as_json):
         click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Plausibility warnings as one line on stderr (not a Python warning with a source line)."""
+    from rotormj.errors import PlausibilityWarning
+
+    if issubclass(category, PlausibilityWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        _default_showwarning(message, category, filename, lineno, file, line)
+
+
 def main(argv: list[str] | None = None):
+    import warnings
+
+    global _default_showwarning
+    _default_showwarning = warnings.showwarning
+    warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
     cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
 
