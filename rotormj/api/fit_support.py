@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_choice, check_optional_int
 from rotormj.case.schema import Case
@@ -38,7 +38,7 @@ class SupportFitResult(CommandResult):
     base_case: Case
     plot_path: str | None = None
     case_file: str | None = None
-    data: object = None   # rotormj.frf.assemble.SupportData of measured files, if any
+    data: Any = None   # rotormj.frf.assemble.SupportData of measured files, if any
 
     @property
     def chains(self) -> dict:

@@ -178,7 +178,8 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
 
 def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
            inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
-           speed_rpm: float = 0.0, synchronous: bool = False, support_frf: PathLike | FRF | None = None,
+           speed_rpm: float = 0.0, synchronous: bool = False,
+           support_frf: PathLike | Sequence[PathLike] | FRF | None = None,
            plot: PathLike | None = None, csv: PathLike | None = None, node_map=None, pairs: str | None = None,
            notes=None) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
@@ -222,7 +223,7 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
             from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
             from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
 
-            files = [support_frf] if isinstance(support_frf, (str, Path)) else list(support_frf)
+            files = [data] if isinstance(data, (str, Path)) else list(data)
             sp = c.support if c.support is not None and c.support.source == "frf" else None
             nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
                 else (dict(sp.nodes) if sp else {})

@@ -89,8 +89,8 @@ def modal(case: CaseLike = None, *, speed_rpm: float | Sequence[float] = 0.0, mo
     from rotormj.analysis.modal import modal_analysis  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
-    speeds = [speed_rpm] if np.ndim(speed_rpm) == 0 else list(speed_rpm)
-    speeds = [check_number("speed_rpm", s) for s in speeds] or [0.0]
+    given = [speed_rpm] if isinstance(speed_rpm, (int, float, np.integer, np.floating)) else list(speed_rpm)
+    speeds = [check_number("speed_rpm", s) for s in given] or [0.0]
     modes = check_int("modes", modes, 1)
     c = as_case(case)
     sys_ = build_system(c, model)

@@ -39,7 +39,7 @@ class ReviewResult(CommandResult):
     @property
     def recovered(self) -> dict | None:
         """With ``recover=``: the document's ``recovered`` entry (input, output and the report)."""
-        if self.recovery is None:
+        if self.recovery is None or self.recover_paths is None:
             return None
         src, dst = self.recover_paths
         return {"input": str(src), "output": str(dst), **self.recovery.to_dict()}
@@ -118,8 +118,8 @@ def review(log: PathLike | None = None, *, plot_dir: PathLike | None = None, orb
     """
     from rotormj.review import extract_case as _extract, review_log  # noqa: PLC0415
 
-    rpms = [orbit_rpm] if np.ndim(orbit_rpm) == 0 else list(orbit_rpm)
-    rpms = tuple(check_number("orbit_rpm", r, minimum=0.0, open_min=True) for r in rpms)
+    given = [orbit_rpm] if isinstance(orbit_rpm, (int, float, np.integer, np.floating)) else list(orbit_rpm)
+    rpms = tuple(check_number("orbit_rpm", r, minimum=0.0, open_min=True) for r in given)
     rep = None
     if recover is not None:
         if output is None:

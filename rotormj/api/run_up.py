@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING, Any, Callable, Literal
 
 import numpy as np
 
@@ -52,28 +52,34 @@ class RunUpResult(CommandResult):
     error: str | None = None
     segments_reason: str | None = None
 
+    def _run(self) -> RunResult:
+        if self.run is None:
+            raise RotormjError(f"the run-up was {self.status} before it produced samples")
+        return self.run
+
     @property
     def duration_s(self) -> float:
         """Simulated time, s."""
-        return self.run.duration_s
+        return self._run().duration_s
 
     @property
     def t_s(self) -> np.ndarray:
         """Sample times, s, shape (n,) (empty unless run with ``keep_arrays=True``)."""
-        return self.run.t_s
+        return self._run().t_s
 
     @property
     def signals(self) -> tuple:
         """Names of the recorded signals (``"speed_rpm"``, ``"impeller.y"`` in m, ...)."""
-        return self.run.fields
+        return self._run().fields
 
     def signal(self, name: str) -> np.ndarray:
         """One recorded signal over ``t_s`` (SI; ``speed_rpm`` in rpm)."""
-        if self.run.t_s.size == 0 and self.run.steps > 0:
+        run = self._run()
+        if run.t_s.size == 0 and run.steps > 0:
             raise RotormjError(f"signal {name!r}: the samples were not kept (keep_arrays=False); "
                                f"read them from the log with rotormj.read_log({self.log!r})")
         try:
-            return self.run[name]
+            return run[name]
         except KeyError as e:
             raise RotormjError(str(e.args[0])) from None
 
@@ -86,7 +92,7 @@ class RunUpResult(CommandResult):
         return read_log(self.log)
 
     def _doc(self) -> dict:
-        doc = {"case": self.case, "log": self.log, "status": self.status}
+        doc: dict[str, Any] = {"case": self.case, "log": self.log, "status": self.status}
         if self.segments_reason:
             doc["segments_reason"] = self.segments_reason
         r = self.run
@@ -135,7 +141,8 @@ def default_log_path(case_name: str) -> Path:
 def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: float | None = None,
            rate_rpm_per_s: float | None = None, dwell_rpm: float | None = None, duration_s: float = 2.0,
            coast_down: bool = False, profile: SpeedProfile | None = None, segments: int | None = None,
-           timestep_s: float | None = None, record_rate_hz: float | None = None, output: PathLike | None | bool = None,
+           timestep_s: float | None = None, record_rate_hz: float | None = None,
+           output: PathLike | Literal[False] | None = None,
            keep_arrays: bool = True,
            progress: Callable[[float, float, float], None] | None = None,
            messages: Callable[[str], None] | None = None) -> RunUpResult:
@@ -211,11 +218,11 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
                           record_rate_hz=record_rate_hz, keep_arrays=keep_arrays, progress=progress)
     except KeyboardInterrupt as e:
         # the log is closed by now; the caller decides what an interrupt means
-        e.result = RunUpResult(c.name, log, "interrupted", None, profile, None, why)
+        setattr(e, "result", RunUpResult(c.name, log, "interrupted", None, profile, None, why))  # noqa: B010
         raise
     except SimulationError as e:
         run = getattr(e, "result", None)
         err = SimulationError(str(e))
-        err.result = RunUpResult(c.name, log, "diverged", run, profile, str(e), why)
+        setattr(err, "result", RunUpResult(c.name, log, "diverged", run, profile, str(e), why))  # noqa: B010
         raise err from e
     return RunUpResult(c.name, log, res.status, res, profile, None, why)
