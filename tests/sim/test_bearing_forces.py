@@ -121,6 +121,7 @@ def _max_errors(case, rpm, n=20, f_max_hz=300.0):
 def test_linearised_mjcf_matches_fe_eigenvalues_on_chains(cross, rpm):
     # 12 modes below 300 Hz (rotor on the Table 4 chains, cross-coupled bearing tables)
     ef, ez, nmodes, _ = _max_errors(cross, rpm)
+    print(f"chains, {rpm:.0f} rpm, {nmodes} modes: frequency {100 * ef:.3f} %, damping ratio {ez:.1e}")
     assert nmodes >= 10
     assert ef < 3e-3 and ez < 2e-3, (ef, ez)
 
@@ -130,6 +131,8 @@ def test_linearised_mjcf_matches_fe_eigenvalues_grounded(rpm):
     # the rotor on rigid ground with strongly cross-coupled tables: the forward mode's damping
     # goes through zero (unstable at 2250 and 5000 rpm), so the damping ratios are a real check
     ef, ez, nmodes, zeta = _max_errors(loads_case(table_text()), rpm)
+    print(f"grounded, {rpm:.0f} rpm, {nmodes} modes (zeta {zeta.min():.4f}..{zeta.max():.4f}): frequency "
+          f"{100 * ef:.3f} %, damping ratio {ez:.1e}")
     assert nmodes == 2
     assert ef < 3e-3 and ez < 2e-3, (ef, ez)
     if rpm > 2000:
