@@ -229,6 +229,8 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_jso
         _emit(r.to_dict())
         return
     click.echo(f"critical speeds (1x): " + (", ".join(f"{x.speed_rpm:.1f} rpm ({x.whirl})" for x in r.critical_speeds) or "none in range"))
+    if r.diagram.onset_speed_rad_s is not None:
+        click.echo(f"onset of instability: {r.diagram.onset_speed_rad_s / RPM:.1f} rpm (a branch's damping ratio crosses zero)")
     if plot:
         click.echo(f"plot: {plot}")
 

@@ -102,9 +102,10 @@ def table_bearing_lines(name: str, x: float, speeds_rpm, **coefs) -> str:
     return s
 
 
-def rigid_rotor_text(length_m=1.0, diameter_m=0.1, e=2.1e15, k0=1e7, k1=0.0, q1=0.0, c=0.0, top_rpm=6000.0,
+def rigid_rotor_text(length_m=1.0, diameter_m=0.1, e=1e13, k0=1e5, k1=0.0, q1=0.0, c=0.0, top_rpm=6000.0,
                      elements=4, extra="") -> str:
-    """A uniform, practically rigid shaft (E = 2.1e15 Pa: 1e4 x steel) on two equal bearings at
+    """A uniform, practically rigid shaft (E = 1e13 Pa, 50 x steel, the loader's plausible limit:
+    48 EI / L^3 = 2.4e9 N/m against 2 k0 = 2e5 N/m) on two equal bearings at
     its ends whose coefficients are linear in the spin speed W (rad/s), tabulated at 0 and
     ``top_rpm`` (so the table's linear interpolation is exact):
     k_yy = k_zz = k0 + k1 W, k_yz = -k_zy = q1 W, c_yy = c_zz = c.

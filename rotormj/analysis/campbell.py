@@ -46,6 +46,9 @@ class CampbellResult:
     whirl : list of list of str, (ns, n_branches)
     critical_speeds : tuple of CriticalSpeed
         1x crossings, ascending speed.
+    onset_speed_rad_s : float or None
+        First speed where a tracked branch's damping ratio crosses zero (onset of instability,
+        e.g. on cross-coupled bearings), refined on the least-damped mode; None if none does.
     """
 
     speeds_rad_s: np.ndarray
@@ -54,6 +57,7 @@ class CampbellResult:
     whirl_ratio: np.ndarray
     whirl: tuple
     critical_speeds: tuple
+    onset_speed_rad_s: float | None = None
 
     @property
     def speeds_rpm(self) -> np.ndarray:
@@ -67,6 +71,7 @@ class CampbellResult:
                           "whirl": [w[b] for w in self.whirl]} for b in range(self.frequency_hz.shape[1])],
             "critical_speeds_rpm": [c.speed_rpm for c in self.critical_speeds],
             "critical_speeds": [c.as_dict() for c in self.critical_speeds],
+            "onset_of_instability_rpm": None if self.onset_speed_rad_s is None else self.onset_speed_rad_s * 30 / np.pi,
         }
 
 
@@ -211,7 +216,28 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
         if progress:
             progress(k + 1, ns)
     crit = _crossings(speeds, freq, zeta, whirl, system)
-    return CampbellResult(_ro(speeds), _ro(freq), _ro(zeta), _ro(ratio), tuple(whirl), tuple(crit))
+    return CampbellResult(_ro(speeds), _ro(freq), _ro(zeta), _ro(ratio), tuple(whirl), tuple(crit),
+                          _onset(system, speeds, zeta, n_cand))
+
+
+def _onset(system, speeds, zeta, n_modes) -> float | None:
+    """First sign change of the branches' least damping ratio, refined by Brent's method on
+    the least-damped mode (rotormj.analysis.stability)."""
+    from scipy.optimize import brentq
+
+    from rotormj.analysis.stability import NEUTRAL_ZETA, least_damped
+
+    if speeds.size < 2:
+        return None
+    zmin = np.nanmin(np.where(np.isfinite(zeta), zeta, np.inf), axis=1)
+    for k in range(speeds.size - 1):
+        if zmin[k] >= -NEUTRAL_ZETA and zmin[k + 1] < -NEUTRAL_ZETA:
+            f = lambda w: least_damped(system, w, n_modes)[0]  # noqa: E731
+            a, b = f(speeds[k]), f(speeds[k + 1])
+            if a >= 0 > b:
+                return float(brentq(f, speeds[k], speeds[k + 1], xtol=1e-6))
+            return float(speeds[k + 1])
+    return None
 
 
 def _crossings(speeds, freq, zeta, whirl, system) -> list[CriticalSpeed]:

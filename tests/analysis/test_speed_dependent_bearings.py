@@ -153,13 +153,14 @@ def test_critical_speed_with_speed_dependent_stiffness_closed_form():
     # Cylindrical mode of the rigid rotor: m w^2 = 2 (k0 + k1 w) at the critical speed w
     # -> w = (k1 + sqrt(k1^2 + 2 m k0)) / m.  The stiffening moves it well away from the
     # constant-k0 value sqrt(2 k0 / m), so ignoring the speed dependence would fail.
-    k0, k1 = 1e7, 2e4
+    k0, k1 = 1e5, 800.0
     m = _shaft_mass()
     w_ref = (k1 + np.sqrt(k1**2 + 2 * m * k0)) / m
     assert w_ref / np.sqrt(2 * k0 / m) > 1.2
     s = rotor_system(loads_case(rigid_rotor_text(k0=k0, k1=k1, top_rpm=12000.0)))
     roots = synchronous_roots(s, 12000 * RPM)
-    # shaft flexibility: 48 EI / L^3 = 4.9e11 N/m against 2 k ~ 4e7: relative shift ~ 4e-5
+    # shaft flexibility: 48 EI / L^3 = 2.4e9 N/m against 2 k(w) = 3.1e5 N/m: relative shift
+    # ~ (2 k / k_shaft) / 4 = 3e-5 (measured 1.7e-4 with 2 k = 2e6)
     assert np.min(np.abs(roots / w_ref - 1)) < 1e-4
     cb = campbell(s, np.linspace(0, 12000 * RPM, 25), n_modes=4)
     got = [c.speed_rad_s for c in cb.critical_speeds]
@@ -174,13 +175,17 @@ def test_onset_of_instability_closed_form():
     # Forward cylindrical mode r = e^{lambda t}: m lambda^2 + C lambda + K - j Q = 0 with
     # K = 2 (k0 + k1 W), C = 2 c, Q = 2 q1 W.  lambda = j w is a root iff w^2 = K / m and
     # C w = Q: the onset W solves q1 W = c sqrt(2 (k0 + k1 W) / m).
-    k0, k1, q1, c = 1e7, 500.0, 2500.0, 1500.0
+    k0, k1, q1, c = 1e5, 5.0, 20.0, 100.0
     m = _shaft_mass()
     w_on = brentq(lambda W: q1 * W - c * np.sqrt(2 * (k0 + k1 * W) / m), 1.0, 2000.0)
     s = rotor_system(loads_case(rigid_rotor_text(k0=k0, k1=k1, q1=q1, c=c, top_rpm=6000.0)))
     r = stability(s, np.linspace(0, 6000 * RPM, 13), n_modes=6)
     assert not r.unstable_at_start and r.onset_whirl == "forward"
-    # rigid-body approximation ~4e-5 (shaft flexibility, as above)
-    np.testing.assert_allclose(r.onset_speed_rad_s, w_on, rtol=2e-4)
-    np.testing.assert_allclose(r.onset_frequency_hz, np.sqrt(2 * (k0 + k1 * w_on) / m) / (2 * np.pi), rtol=2e-4)
+    # rigid-body approximation ~2e-5 (shaft flexibility, as above)
+    np.testing.assert_allclose(r.onset_speed_rad_s, w_on, rtol=1e-4)
+    np.testing.assert_allclose(r.onset_frequency_hz, np.sqrt(2 * (k0 + k1 * w_on) / m) / (2 * np.pi), rtol=1e-4)
     assert r.min_damping_ratio[0] > 0 and r.min_damping_ratio[-1] < 0
+    # the Campbell diagram reports the same onset from its tracked branches
+    cb = campbell(s, np.linspace(0, 6000 * RPM, 13), n_modes=4)
+    np.testing.assert_allclose(cb.onset_speed_rad_s, w_on, rtol=1e-4)
+    assert cb.to_dict()["onset_of_instability_rpm"] == pytest.approx(w_on / RPM, rel=1e-4)
