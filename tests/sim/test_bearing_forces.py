@@ -104,8 +104,9 @@ def test_callback_restored_and_nested(cross):
 
 def _max_errors(case, rpm, n=20, f_max_hz=300.0):
     """Largest frequency and damping-ratio errors of the linearised MJCF against the FE model
-    (without shear, as the hinge chain: rotormj.sim.reference.fe_system) over the FE modes
-    below ``f_max_hz`` that are not overdamped, each paired with the nearest MJCF eigenvalue."""
+    with the same shear setting as the MJCF shaft (rotormj.sim.reference.fe_system: Timoshenko
+    by default) over the FE modes below ``f_max_hz`` that are not overdamped, each paired with
+    the nearest MJCF eigenvalue."""
     w = rpm * RPM
     r = modal_analysis(fe_system(case, elements_per_shaft=60), w)
     sel = (r.frequency_hz < f_max_hz) & (r.damping_ratio < 0.5)

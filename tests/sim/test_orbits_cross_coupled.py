@@ -3,18 +3,22 @@
 Reference: the product's ``couple`` path (impedance coupling of the rotor FE, housings free,
 with the support's FRF), the bearings' table coefficients taken at each speed; the support is
 given as chains (Table 4 with dampers c_i = 3e-4 k_i), for which the improved model is exact.
-The rotor FE has the same shear setting as the MuJoCo shaft (``[simulation] shear`` when the
-generator has it, else none: the hinge chain without shear converges to Euler-Bernoulli).
+The rotor FE has the same shear setting as the MuJoCo shaft (``[simulation] shear``, default on:
+Timoshenko).
 
 Case: :func:`rotormj.sim.cases.table4_cross_coupled_case` (illustrative fluid-film-like tables,
-k_yz = -k_zy up to 1e8 N/m, direct damping 6.4-8e5 N s/m).  Criticals (FE, no shear, 60
-elements): 5363 rpm (horizontal, 5.3 %), 6004 and 6060 rpm (vertical pair, 1.6 %).
+k_yz = -k_zy up to 1e8 N/m, direct damping 6.4-8e5 N s/m).  Coupled criticals at the impeller
+(Timoshenko, 60 elements, parabolic peaks on a 2 rpm grid): y 5353 rpm (5.3 %), z 6007 rpm
+(1.6 %, the least damped).
 
-Budget for 1 % / 1 degree in the dwells: the 20-segment model's own linearisation is within
-0.41 % / 0.14 degrees of the coupled FRF at these speeds (measured, impeller and in-board
-bearing; python: rotormj.sim.linearize.unbalance_phasors against coupled_unbalance_response);
-the dwell's start transient decays with the least-damped mode (1.6 % at 101 Hz: tau = 0.096 s,
-0.7 s = 7.3 tau leaves 0.07 %), the 1x fit over whole revolutions.
+Budget for 1 % / 1 degree in the dwells: the model's own linearisation against the coupled FRF
+at these speeds (impeller and in-board bearing; rotormj.sim.linearize.unbalance_phasors against
+coupled_unbalance_response), measured: 24 segments within 0.62 % / 0.14 degrees, 20 segments
+1.58 % at 5850 rpm (z: near the 1.6 % mode the amplitude moves ~25 % per 1 % of frequency).
+Hence 24 segments for the dwells.  The dwell's start transient decays with the least-damped
+mode (1.6 % at 101 Hz: tau = 0.096 s, 0.7 s = 7.3 tau leaves 0.07 %), the 1x fit over whole
+revolutions.  The run-up (2 %) uses 20 segments: off resonance their linearisation is within
+0.7 %.
 """
 
 import numpy as np
@@ -28,11 +32,12 @@ from rotormj.sim.orders import fit_1x
 from rotormj.sim.profile import RPM, SpeedProfile
 from rotormj.sim.runup import run_profile
 
-N = 20
+N = 24          # dwells (see the budget above)
+N_RUNUP = 20
 DWELL_S = 0.7
 FIT_REVS = 10
-# two within 3 % of a critical: 5200 (3.0 % below 5363), 5850 (2.6 % below 6004); 6200 is
-# 2.3 % above the vertical pair
+# two within 3 % of a critical: 5200 (2.9 % below 5353), 5850 (2.6 % below 6007); 6200 is
+# 3.2 % above the z critical
 DWELL_RPM = [3500.0, 5200.0, 5850.0, 6200.0, 7500.0]
 STATIONS = ("impeller", "ib")
 
@@ -43,7 +48,7 @@ def case():
 
 
 def _shear(case) -> bool:
-    return bool(getattr(case.simulation, "shear", False))
+    return bool(case.simulation.shear)
 
 
 def _coupled(case, rpm):
@@ -53,6 +58,19 @@ def _coupled(case, rpm):
 @pytest.fixture(scope="module")
 def model(case):
     return build_spec(case, N).compile()
+
+
+def test_speeds_cover_the_first_two_criticals(case):
+    """Two dwell speeds within 3 % of the coupled path's first two critical speeds (recomputed
+    from the coupled response here)."""
+    from rotormj.review.critical import find_criticals
+
+    rpm = np.arange(4500.0, 7000.0, 2.0)
+    Y, Z = _coupled(case, rpm).at("impeller")
+    crit = [min(find_criticals(rpm, x, "impeller", d), key=lambda c: c.speed_rpm).speed_rpm for d, x in (("y", Y), ("z", Z))]
+    assert sum(min(abs(s / c - 1) for c in crit) < 0.03 for s in DWELL_RPM) >= 2
+    for c in crit:
+        assert min(abs(s / c - 1) for s in DWELL_RPM) < 0.03
 
 
 @pytest.mark.parametrize("rpm", DWELL_RPM)
@@ -72,16 +90,16 @@ def test_dwell_orbit_matches_coupled_frf(case, model, rpm):
     print(f"dwell {rpm:.0f} rpm: worst 1x amplitude error {100 * worst[0]:.2f} %, phase {worst[1]:.2f} deg")
 
 
-# Slow run-up across the horizontal critical (5363 rpm, 5.3 %) to below the vertical pair:
+# Slow run-up across the horizontal critical (5353 rpm, 5.3 %) to below the vertical one:
 # 4300 -> 5750 rpm at 8 Hz/s.  Sweep error off the doubled half-power band: alpha / (zeta w)^2
-# = 0.06 for the horizontal mode (~1 %); the vertical flank at 5750 rpm is 4.2 % below 6004.
+# = 0.06 for the horizontal mode (~1 %); the vertical flank at 5750 rpm is 4.3 % below 6007.
 START_RPM, END_RPM, RATE_HZ_S = 4300.0, 5750.0, 8.0
 SKIP_S = 0.4  # start transient, 4 tau of the least-damped mode
 
 
-def test_slow_runup_follows_coupled_frf_off_resonance(case, model):
-    res = run_profile(case, SpeedProfile.ramp(START_RPM, END_RPM, RATE_HZ_S * 60), segments=N,
-                      record_rate_hz=END_RPM / 60 * 20, model=model)
+def test_slow_runup_follows_coupled_frf_off_resonance(case):
+    res = run_profile(case, SpeedProfile.ramp(START_RPM, END_RPM, RATE_HZ_S * 60), segments=N_RUNUP,
+                      record_rate_hz=END_RPM / 60 * 20, model=build_spec(case, N_RUNUP).compile())
     assert res.status == "completed"
     t, sp, ph = track_orders(res["spin_angle_rad"], np.column_stack([res["impeller.y"], res["impeller.z"]]),
                              res.t_s, res["speed_rpm"], orders=(1,), revs_per_window=4)

@@ -5,10 +5,12 @@ ends with a clear message (growth rate, speed, FE onset) and a valid log up to t
 
 Rotor: a uniform steel shaft 1 m x 0.1 m (61 kg) on two bearings at its ends, k = 1e7 N/m,
 c = 1500 N s/m, cross-coupled k_yz = -k_zy = 2500 N s/m x spin speed (tables over 0-9000
-rpm; tests/conftest.py rigid_rotor_text with real steel).  FE onset 3030 rpm: forward whirl of
-the first (cylindrical, bending) mode at 84 Hz.  6 MuJoCo segments: the linearised model's
-onset is within 0.005 % of the FE's (measured: 3030.63 against 3030.50 rpm), so the 1 % of the
-test is the time-domain estimate's own error budget."""
+rpm; tests/conftest.py rigid_rotor_text with real steel).  FE onset (Timoshenko, 40 elements)
+3026.4 rpm: forward whirl of the first (cylindrical, bending) mode at 84.1 Hz.  6 MuJoCo
+segments with shear: the linearised model's own onset is 3015.5 rpm (-0.36 %; 8 segments
+-0.21 %, 12 segments -0.12 %; without shear against the FE without shear: +0.004 %), so most
+of the 1 % is left for the time-domain estimate (measured: it equals the linearised MJCF's onset
+to 0.001 %).""""""
 
 import re
 
@@ -70,7 +72,7 @@ def test_free_responses_decay_below_and_grow_above_the_fe_onset(case, fe_onset):
     assert np.all(sig[:2] < 0) and np.all(sig[2:] > 0), sig
     onset = onset_from_growth(speeds, sig)
     assert onset == pytest.approx(w_on, rel=0.01)
-    # measured: within 0.05 % (record the figure, the test bound is the issue's 1 %)
+    # measured -0.36 % (the 6-segment chain's own onset; the bound is the issue's 1 %)
     print(f"onset from growth rates {onset / RPM:.1f} rpm, FE {w_on / RPM:.1f} rpm ({100 * (onset / w_on - 1):+.3f} %)")
 
 
