@@ -65,7 +65,7 @@ def test_speeds_cover_the_first_two_criticals(case):
     from the coupled response here)."""
     from rotormj.review.critical import find_criticals
 
-    rpm = np.arange(4500.0, 7000.0, 2.0)
+    rpm = np.arange(4800.0, 6400.0, 8.0)  # parabolic peaks: a few rpm, far inside the 3 %
     Y, Z = _coupled(case, rpm).at("impeller")
     crit = [min(find_criticals(rpm, x, "impeller", d), key=lambda c: c.speed_rpm).speed_rpm for d, x in (("y", Y), ("z", Z))]
     assert sum(min(abs(s / c - 1) for c in crit) < 0.03 for s in DWELL_RPM) >= 2
