@@ -7,7 +7,9 @@ Side by side in one run, at 20 segments:
 - the shaft with shear (the default: the condensed Timoshenko hinge stiffness in fixed
   tendons) on the same plain bearings;
 - the shaft with shear on cross-coupled, speed-dependent bearing tables (the forces set in
-  every RK4 stage by the control callback, rotormj.sim.bearing_forces).
+  every RK4 stage by the control callback, rotormj.sim.bearing_forces: compiled C when a
+  compiler is available, else Python; ROTORMJ_PYTHON_BEARING_FORCES=1 forces Python), with
+  the plain case's bearing dashpots (3e5 N s/m) so that the automatic step is the same.
 The runs alternate and each figure is the best of ``repeats`` (the machine is shared); wall
 time and process CPU time are both reported.  Then 40 segments, without and with shear.
 
@@ -39,7 +41,7 @@ def _no_shear(case):
 def main(duration_s: float = 0.5, repeats: int = 3):
     plain = table4_case(3e-4, bearing_c_n_s_per_m=3e5)
     runs = (("no shear, plain bearings", _no_shear(plain)), ("shear, plain bearings", plain),
-            ("shear, cross-coupled tables", table4_cross_coupled_case(3e-4)))
+            ("shear, cross-coupled tables", table4_cross_coupled_case(3e-4, direct_damping_n_s_per_m=3e5)))
     best = {}
     for _ in range(repeats):
         for label, case in runs:

@@ -11,8 +11,11 @@ custom numeric data.  Here a MuJoCo control callback (``mjcb_control``), which M
 from the tendon lengths and velocities of that stage and the spin joint's velocity Omega of
 that stage, with the table interpolated linearly.  The forces are therefore exact at every
 stage (forces written to ``qfrc_applied`` between ``mj_step`` calls are one step stale and
-went unstable over long runs).  Cost: one Python call per stage, a few us; see
-``benchmarks/bench_sim.py`` and the README.
+went unstable over long runs).  The same callback compiled from C
+(:mod:`rotormj.sim.native_forces`, built on first use with the system's C compiler) is
+installed while one run is active: MuJoCo then calls it without entering Python.  Without a
+compiler the Python callback is used: one Python call per stage, about 2 us.  See
+``benchmarks/bench_sim.py`` and docs/bearings.md.
 
 Callbacks are process-global in MuJoCo's Python bindings.  :func:`bearing_forces` is a
 context manager that registers the forces for one ``MjData`` and restores the previous
@@ -38,6 +41,7 @@ from contextlib import contextmanager
 import mujoco
 
 from rotormj.mjcf.bearings import GeneralBearing, general_bearings
+from rotormj.sim import native_forces
 
 _lock = threading.Lock()
 _handlers: dict[int, list] = {}
@@ -60,7 +64,10 @@ class StageForces:
     ----------
     bearings : tuple of GeneralBearing
     calls : int
-        Number of stage evaluations (4 per RK4 step, 1 per ``mj_forward``).
+        Number of stage evaluations (4 per RK4 step, 1 per ``mj_forward``), Python and C.
+    native : NativeForces or None
+        The compiled callback for this data (:mod:`rotormj.sim.native_forces`), used while this
+        is the only registration; None: Python only.
     """
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, bearings: tuple[GeneralBearing, ...]):
@@ -68,7 +75,8 @@ class StageForces:
         self.bearings = bearings
         self._tl, self._tv, self._ctrl, self._qv = data.ten_length, data.ten_velocity, data.ctrl, data.qvel
         self._spin = int(model.joint("spin").dofadr[0])
-        self.calls = 0
+        self._pcalls = 0
+        self.native = None
         # per bearing: the table as Python lists, and the current interval's base and slope
         self._b = []
         for b in bearings:
@@ -114,7 +122,7 @@ class StageForces:
         """Set the forces from the registered data's current stage (``m``, ``d`` are ignored:
         the callback may be installed directly, see :func:`_install`)."""
         w = self._qv.item(self._spin)
-        self.calls += 1
+        self._pcalls += 1
         if not (self._lo <= w <= self._hi):
             self._interval(w)
         dw = w - self._w0
@@ -131,6 +139,10 @@ class StageForces:
             ctrl[az] = -((kb[2] + ks[2] * dw) * dy + (kb[3] + ks[3] * dw) * dz
                          + (cb[2] + cs[2] * dw) * vy + (cb[3] + cs[3] * dw) * vz)
 
+    @property
+    def calls(self) -> int:
+        return self._pcalls + (self.native.calls if self.native is not None else 0)
+
     def check_speed(self, speed_rad_s: float) -> None:
         """Raise SimulationError if a refusing table does not cover ``speed_rad_s``."""
         for b in self.bearings:
@@ -142,10 +154,19 @@ def _install() -> None:
     dispatch would cost a third of the callback), or at the dispatcher when several data are
     registered or a foreign callback must keep being called.  Caller holds the lock."""
     active = [h for lst in _handlers.values() for h in lst[-1:]]
+    natives = [h.native for lst in _handlers.values() for h in lst if h.native is not None]
+    for nf in natives:
+        nf.deactivate()
     if not active:
         mujoco.set_mjcb_control(_previous)
     elif len(active) == 1 and _previous is None:
-        mujoco.set_mjcb_control(active[0])
+        h = active[0]
+        if h.native is not None:
+            # the compiled callback: MuJoCo calls it without entering Python
+            h.native.activate()
+            mujoco.set_mjcb_control(h.native.callback)
+        else:
+            mujoco.set_mjcb_control(h)
     else:
         mujoco.set_mjcb_control(_dispatch)
 
@@ -187,6 +208,9 @@ def bearing_forces(model: mujoco.MjModel, data: mujoco.MjData):
         yield None
         return
     f = StageForces(model, data, bs)
+    lib = native_forces.load()
+    if lib is not None:
+        f.native = native_forces.NativeForces(lib, model, data, bs)
     _register(data, f)
     try:
         f()

@@ -160,8 +160,17 @@ def with_bearing_tables(text: str, tables: dict, speeds_rpm, outside_table: str 
     return "[[bearing]]".join(out)
 
 
-def table4_cross_coupled_case(chain_beta_s: float = 3e-4) -> Case:
+def table4_cross_coupled_case(chain_beta_s: float = 3e-4, direct_damping_n_s_per_m: float | None = None) -> Case:
     """The reference pump on the Table 4 chains with the cross-coupled, speed-dependent bearing
-    tables :data:`CROSS_TABLES` (the benchmark's and the orbit tests' general-bearing case)."""
-    return loads_case(with_bearing_tables(table4_text(chain_beta_s), CROSS_TABLES, CROSS_SPEEDS_RPM),
+    tables :data:`CROSS_TABLES` (the orbit tests' general-bearing case).
+
+    ``direct_damping_n_s_per_m``: replace the tables' c_yy, c_zz by this constant (the
+    benchmark uses the plain case's 3e5 N s/m, so that both runs get the same automatic RK4
+    step: heavier bearing dashpots add a fast real eigenvalue, 6.4-8e5 N s/m cut the step from
+    20 to 16.7 us here)."""
+    tables = CROSS_TABLES
+    if direct_damping_n_s_per_m is not None:
+        tables = {b: {**t, "c_yy_n_s_per_m": float(direct_damping_n_s_per_m), "c_zz_n_s_per_m": float(direct_damping_n_s_per_m)}
+                  for b, t in CROSS_TABLES.items()}
+    return loads_case(with_bearing_tables(table4_text(chain_beta_s), tables, CROSS_SPEEDS_RPM),
                       source_path="<reference pump + Table 4 chains, cross-coupled bearing tables>")

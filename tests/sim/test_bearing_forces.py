@@ -158,3 +158,29 @@ def test_linearize_refuses_outside_the_table(cross):
     m = build_spec(cross, 6, unbalance=False, visual=False).compile()
     with pytest.raises(SimulationError, match=r"bearing 'ib'.*9500 rpm is outside its coefficient table \(0 to 9000 rpm\)"):
         linearize(m, 9500 * RPM)
+
+
+def test_compiled_and_python_callbacks_agree(cross, monkeypatch):
+    from rotormj.sim import native_forces
+
+    if native_forces.load() is None:
+        pytest.skip("no C compiler: only the Python callback exists here")
+    m = build_spec(cross, 8).compile()
+    m.opt.timestep = 2e-5
+    out = []
+    for native in (True, False):
+        if not native:
+            monkeypatch.setattr(native_forces, "load", lambda: None)
+        d = mujoco.MjData(m)
+        d.qvel[m.joint("spin").dofadr[0]] = 3000 * RPM
+        d.ctrl[m.actuator("spin_servo").id] = 3000 * RPM
+        d.qpos[m.joint("root_y").qposadr[0]] = 1e-5
+        with bearing_forces(m, d) as f:
+            assert (f.native is not None) == native
+            for _ in range(200):
+                mujoco.mj_step(m, d)
+            assert f.calls == 1 + 4 * 200
+        out.append((d.qpos.copy(), d.qvel.copy()))
+    (q1, v1), (q2, v2) = out
+    np.testing.assert_allclose(q1, q2, rtol=0, atol=1e-10 * np.max(np.abs(q1[:4])))
+    np.testing.assert_allclose(v1, v2, rtol=0, atol=1e-8 * np.max(np.abs(v1[:4])))
