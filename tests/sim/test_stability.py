@@ -10,7 +10,7 @@ rpm; tests/conftest.py rigid_rotor_text with real steel).  FE onset (Timoshenko,
 segments with shear: the linearised model's own onset is 3015.5 rpm (-0.36 %; 8 segments
 -0.21 %, 12 segments -0.12 %; without shear against the FE without shear: +0.004 %), so most
 of the 1 % is left for the time-domain estimate (measured: it equals the linearised MJCF's onset
-to 0.001 %).""""""
+to 0.001 %)."""
 
 import re
 
