@@ -174,12 +174,23 @@ def _echo_note(text: str):
     click.echo(f"note: {text}", err=True)
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings reach the user as one ``warning:`` line each, without the library's source
+    file and line (numpy's RuntimeWarnings name a numpy file, which tells a user nothing)."""
+    click.echo(f"warning: {message}", err=True)
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
-        try:
-            return super().invoke(ctx)
-        except RotormjError as e:
-            _err(str(e))
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("once")  # the same warning once, not once per call site
+            warnings.showwarning = _show_warning
+            try:
+                return super().invoke(ctx)
+            except RotormjError as e:
+                _err(str(e))
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="rotormj")
@@ -708,7 +719,22 @@ def demo(case, out_dir, quick, as_json):
         click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Plausibility warnings as one line on stderr (not a Python warning with a source line)."""
+    from rotormj.errors import PlausibilityWarning
+
+    if issubclass(category, PlausibilityWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        _default_showwarning(message, category, filename, lineno, file, line)
+
+
 def main(argv: list[str] | None = None):
+    import warnings
+
+    global _default_showwarning
+    _default_showwarning = warnings.showwarning
+    warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
     cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
 
