@@ -41,7 +41,7 @@ def test_demo_quick_compressor(tmp_path, monkeypatch):
     names = [c["name"] for c in doc["checks"]]
     assert len(names) >= 7 and not any("full" in n for n in names)
     assert any(n.startswith("improved vs coupled, wheel2.y") for n in names)
-    assert any(n.startswith("simulated vs predicted 1x at wheel2") for n in names)
+    assert any(n.startswith("simulated vs coupled 1x at wheel2") for n in names)
     failed = [c for c in doc["checks"] if not c["ok"]]
     assert not failed, failed
     assert doc["stages"]["runup"]["status"] == "completed"
