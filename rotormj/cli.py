@@ -174,12 +174,23 @@ def _echo_note(text: str):
     click.echo(f"note: {text}", err=True)
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings reach the user as one ``warning:`` line each, without the library's source
+    file and line (numpy's RuntimeWarnings name a numpy file, which tells a user nothing)."""
+    click.echo(f"warning: {message}", err=True)
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
-        try:
-            return super().invoke(ctx)
-        except RotormjError as e:
-            _err(str(e))
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("once")  # the same warning once, not once per call site
+            warnings.showwarning = _show_warning
+            try:
+                return super().invoke(ctx)
+            except RotormjError as e:
+                _err(str(e))
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="rotormj")
@@ -248,6 +259,8 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_jso
         _emit(r.to_dict())
         return
     click.echo(f"critical speeds (1x): " + (", ".join(f"{x.speed_rpm:.1f} rpm ({x.whirl})" for x in r.critical_speeds) or "none in range"))
+    if r.diagram.onset_speed_rad_s is not None:
+        click.echo(f"onset of instability: {r.diagram.onset_speed_rad_s / RPM:.1f} rpm (a branch's damping ratio crosses zero)")
     if plot:
         click.echo(f"plot: {plot}")
 
@@ -466,8 +479,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
                           output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
-        except KeyboardInterrupt:
-            res = RunUpResult(c.name, str(path), "interrupted", None, profile)
+        except KeyboardInterrupt as e:
+            res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
             res = e.result
     if as_json:
@@ -706,7 +719,22 @@ def demo(case, out_dir, quick, as_json):
         click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Plausibility warnings as one line on stderr (not a Python warning with a source line)."""
+    from rotormj.errors import PlausibilityWarning
+
+    if issubclass(category, PlausibilityWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        _default_showwarning(message, category, filename, lineno, file, line)
+
+
 def main(argv: list[str] | None = None):
+    import warnings
+
+    global _default_showwarning
+    _default_showwarning = warnings.showwarning
+    warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
     cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
 
