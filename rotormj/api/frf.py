@@ -11,7 +11,7 @@ import numpy as np
 from rotormj.api._common import (
     RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
 )
-from rotormj.errors import RotormjError
+from rotormj.errors import FRFError, RotormjError
 from rotormj.frf.core import FRF
 
 
@@ -126,6 +126,9 @@ def _grid(to_hz, lines, speed_rpm, synchronous):
     speed = check_number("speed_rpm", speed_rpm)
     if not isinstance(synchronous, bool):
         raise RotormjError(f"synchronous: expected True or False, got {synchronous!r}")
+    if synchronous and speed:
+        raise RotormjError(f"--speed-rpm {speed:g} and --synchronous exclude each other: synchronous means the spin "
+                           "speed follows the excitation frequency")
     return freq_grid(to_hz, lines), speed
 
 
@@ -178,7 +181,8 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
 
 def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
            inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
-           speed_rpm: float = 0.0, synchronous: bool = False, support_frf: PathLike | FRF | None = None,
+           speed_rpm: float = 0.0, synchronous: bool = False,
+           support_frf: PathLike | Sequence[PathLike] | FRF | None = None,
            plot: PathLike | None = None, csv: PathLike | None = None, node_map=None, pairs: str | None = None,
            notes=None) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
@@ -222,7 +226,7 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
             from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
             from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
 
-            files = [support_frf] if isinstance(support_frf, (str, Path)) else list(support_frf)
+            files = [data] if isinstance(data, (str, Path)) else list(data)
             sp = c.support if c.support is not None and c.support.source == "frf" else None
             nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
                 else (dict(sp.nodes) if sp else {})
@@ -231,7 +235,15 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
                 if notes is not None:
                     notes(n)
             data = sd.require(ports, "couple: support_frf")
-        sup = data.select(ports, ports).interpolate(freq)
+            try:
+                sup = data.select(ports, ports).interpolate(freq)
+            except FRFError as e:
+                msg = str(e).removeprefix("interpolate: ")
+                if not any(str(x) in msg for x in files):
+                    msg = f"{', '.join(str(x) for x in files)}: {msg}"
+                raise FRFError(msg) from None
+        else:
+            sup = data.select(ports, ports).interpolate(freq)
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous, support=sup)
     return _finish(FRFResult(c.name, "impedance coupling", "synchronous" if synchronous else speed, r,
                              f"{c.name}: coupled receptance"), csv, plot)
