@@ -85,6 +85,35 @@ def main(quick=False):
             print(f"[{path}] 30-mass chain, 1 % noise: {t30n:.2f} s, {r30n.chain.n_dof} masses "
                   f"({len(r30n.dropped_modes)} modes dropped), m1 error {abs(r30n.chain.mass_kg[0] / ch30.mass_kg[0] - 1):.1e}")
     use("fast")
+    # a second command on the same case: the stored fit (new process = empty memory memo)
+    import tempfile
+    from pathlib import Path
+
+    import rotormj.supports.cache as cache
+    from rotormj.case.loader import load_case, reference_rotor_case_text
+    from rotormj.frf.io import write_csv
+    from rotormj.supports.fitting import support_chains
+
+    with tempfile.TemporaryDirectory() as d:
+        os.environ["ROTORMJ_CACHE_DIR"] = str(Path(d) / "cache")
+        write_csv(frf, Path(d) / "support.csv")
+        (Path(d) / "case.toml").write_text(reference_rotor_case_text() + '\n[support]\nsource = "frf"\n'
+                                           'file = "support.csv"\ndrop_unrealizable = true\n')
+        t = time.perf_counter()
+        support_chains(load_case(Path(d) / "case.toml"))
+        t_first = time.perf_counter() - t
+        cache._MEMO.clear()
+        cache._DIGESTS.clear()
+        c = load_case(Path(d) / "case.toml")
+        t = time.perf_counter()
+        support_chains(c)
+        t_second = time.perf_counter() - t
+        t = time.perf_counter()
+        for _ in range(20):
+            support_chains(c)
+        t_again = (time.perf_counter() - t) / 20
+    print(f"case with the 4-port CSV: first command {t_first:.2f} s on the support (fit + store), second command "
+          f"{t_second * 1e3:.1f} ms (stored fit read), later model builds in the same process {t_again * 1e3:.2f} ms")
     a, b = rows["fast"], rows["earlier"]
     print(f"speed-up (earlier / fast): 4-port {b[0] / a[0]:.1f}x, 30-mass exact {b[1] / a[1]:.1f}x"
           + ("" if quick else f", 30-mass noisy {b[2] / a[2]:.1f}x"))
