@@ -8,7 +8,7 @@ Cases (issue 13):
 Earlier path = full-parameter nonlinear fit, vector fits at every order, finite-difference
 damper Jacobian (switches in rotormj.supports.polefit / chains, left in for this comparison).
 
-Run: python benchmarks/bench_support_fit.py [--quick]
+Run: python benchmarks/bench_support_fit.py [--quick]   (--quick: without the noisy 30-mass fit)
 """
 
 import os
@@ -62,28 +62,28 @@ def main(quick=False):
 
     rows = {}
     for path in ("fast", "earlier"):
+        t = time.perf_counter()
         use(path)
         t = time.perf_counter()
         fit = fit_support_chains(frf, ["ib", "ob"], "coupled", None, True)
         t4 = time.perf_counter() - t
         modes = sum(len(r) for r in [fit.chains[k].mass_kg for k in fit.chains])
+        print(f"[{path}] 4-port 2000 lines: {t4:.2f} s, chains {', '.join(f'{k} {v.n_dof}' for k, v in fit.chains.items())} "
+              f"({modes} masses)", flush=True)
         t = time.perf_counter()
-        r30 = C.fit_chain((f, h0))
+        r30 = C.fit_chain((f, h0), drop_unrealizable=True)
         t30 = time.perf_counter() - t
-        if quick and path == "earlier":
-            t30n, r30n = float("nan"), None
-        else:
+        print(f"[{path}] 30-mass chain, exact data: {t30:.2f} s, {r30.chain.n_dof} masses, max rel. error in m, k "
+              f"{chain_err(r30.chain, ch30):.1e}", flush=True)
+        t30n = float("nan")
+        if not quick:
             t = time.perf_counter()
             r30n = C.fit_chain((f, hn), drop_unrealizable=True)
             t30n = time.perf_counter() - t
-        rows[path] = (t4, t30, t30n)
-        print(f"[{path}] 4-port 2000 lines: {t4:.2f} s, chains {', '.join(f'{k} {v.n_dof}' for k, v in fit.chains.items())} "
-              f"({modes} masses)")
-        print(f"[{path}] 30-mass chain, exact data: {t30:.2f} s, {r30.chain.n_dof} masses, max rel. error in m, k "
-              f"{chain_err(r30.chain, ch30):.1e}")
-        if r30n is not None:
             print(f"[{path}] 30-mass chain, 1 % noise: {t30n:.2f} s, {r30n.chain.n_dof} masses "
-                  f"({len(r30n.dropped_modes)} modes dropped), m1 error {abs(r30n.chain.mass_kg[0] / ch30.mass_kg[0] - 1):.1e}")
+                  f"({len(r30n.dropped_modes)} modes dropped), m1 error {abs(r30n.chain.mass_kg[0] / ch30.mass_kg[0] - 1):.1e}",
+                  flush=True)
+        rows[path] = (t4, t30, t30n)
     use("fast")
     # a second command on the same case: the stored fit (new process = empty memory memo)
     import tempfile
