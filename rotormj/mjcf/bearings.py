@@ -101,15 +101,16 @@ class GeneralBearing:
         return k, c
 
     def check_speed(self, speed_rad_s: float, tol: float = 1e-9) -> None:
-        """Raise SimulationError (naming the bearing and the speed) outside a refusing table."""
-        from rotormj.errors import SimulationError
+        """Raise CaseError (naming the bearing and the speed) outside a refusing table: the
+        case's table does not cover the speed asked for (an input problem, checked before a run)."""
+        from rotormj.errors import CaseError
 
         sp = self.speeds_rad_s
         span = max(sp[-1] - sp[0], sp[-1], 1.0)
         if not self.hold and not (sp[0] - tol * span <= speed_rad_s <= sp[-1] + tol * span):
-            raise SimulationError(f"bearing {self.name!r}: spin speed {speed_rad_s * 30 / np.pi:.6g} rpm is outside its "
-                                  f"coefficient table ({sp[0] * 30 / np.pi:.6g} to {sp[-1] * 30 / np.pi:.6g} rpm); "
-                                  'extend speeds_rpm or set outside_table = "hold"')
+            raise CaseError(f"bearing {self.name!r}", f"spin speed {speed_rad_s * 30 / np.pi:.6g} rpm is outside its "
+                            f"coefficient table ({sp[0] * 30 / np.pi:.6g} to {sp[-1] * 30 / np.pi:.6g} rpm); "
+                            'extend speeds_rpm or set outside_table = "hold"')
 
 
 def add_general_bearing(spec: mujoco.MjSpec, bearing, tendons) -> None:

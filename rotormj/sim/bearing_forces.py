@@ -144,7 +144,7 @@ class StageForces:
         return self._pcalls + (self.native.calls if self.native is not None else 0)
 
     def check_speed(self, speed_rad_s: float) -> None:
-        """Raise SimulationError if a refusing table does not cover ``speed_rad_s``."""
+        """Raise CaseError if a refusing table does not cover ``speed_rad_s``."""
         for b in self.bearings:
             b.check_speed(speed_rad_s)
 

@@ -152,12 +152,17 @@ def test_linearisation_discriminates_the_speed(cross):
     assert np.max(np.abs(got.imag / r.eigenvalues[sel].imag - 1)) > 0.02
 
 
-def test_linearize_refuses_outside_the_table(cross):
-    from rotormj.errors import SimulationError
+def test_linearize_and_runup_refuse_outside_the_table(cross):
+    from rotormj.errors import CaseError
+    from rotormj.sim.profile import SpeedProfile
+    from rotormj.sim.runup import run_profile
 
     m = build_spec(cross, 6, unbalance=False, visual=False).compile()
-    with pytest.raises(SimulationError, match=r"bearing 'ib'.*9500 rpm is outside its coefficient table \(0 to 9000 rpm\)"):
+    with pytest.raises(CaseError, match=r"bearing 'ib': spin speed 9500 rpm is outside its coefficient table \(0 to 9000 rpm\)"):
         linearize(m, 9500 * RPM)
+    # before any step: the profile's top speed is checked against the tables
+    with pytest.raises(CaseError, match=r"bearing 'ib': spin speed 9600 rpm is outside"):
+        run_profile(cross, SpeedProfile.ramp(8000.0, 9600.0, 1000.0), model=m, timestep_s=1e-5)
 
 
 def test_compiled_and_python_callbacks_agree(cross, monkeypatch):
