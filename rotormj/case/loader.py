@@ -323,13 +323,43 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
                 support=support, runup=runup, simulation=sim)
 
 
-_SOURCES = ("chains", "modal", "frf", "pedestal")
+_SOURCES = ("chains", "modal", "frf", "pedestal", "network")
+_EQUIVALENTS = ("network", "chains")
+
+
+def _parse_network(t: Any, p: str, want: list[str]) -> dict:
+    """``[support.network]``: a passive mass-spring-damper network (``rotormj fit-support --write-case``)."""
+    nt = _check_keys(t.get("network", {}), f"{p}.network", ("dofs", "mass_kg", "stiffness_n_per_m", "damping_n_s_per_m"),
+                     required=("dofs", "mass_kg", "stiffness_n_per_m"))
+    dofs = nt["dofs"]
+    if not isinstance(dofs, list) or not all(isinstance(d, str) for d in dofs):
+        raise CaseError(f"{p}.network.dofs", f"expected a list of DOF labels: the bearing directions {want} first, then internal ones")
+    ports = [d for d in dofs if d in want]
+    if dofs[:len(ports)] != ports or sorted(ports) != sorted(want):
+        raise CaseError(f"{p}.network.dofs", f"expected the bearing directions {want} (each once) first, got {dofs}")
+    m = _array(nt, "mass_kg", f"{p}.network", n=len(dofs), positive=True)
+    mats = {}
+    for key in ("stiffness_n_per_m", "damping_n_s_per_m"):
+        v = nt.get(key)
+        if v is None:
+            mats[key] = np.zeros((len(dofs), len(dofs)))
+            continue
+        if (not isinstance(v, list) or len(v) != len(dofs)
+                or any(not isinstance(r, list) or len(r) != len(dofs) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r) for r in v)):
+            raise CaseError(f"{p}.network.{key}", f"expected a {len(dofs)}x{len(dofs)} matrix of numbers (one row per DOF)")
+        mats[key] = np.array(v, dtype=float)
+    # plain tuples, so that a case compares equal to its written and re-read copy
+    return {"dofs": tuple(dofs), "ports": tuple(ports), "mass_kg": tuple(float(x) for x in m),
+            **{k: tuple(tuple(float(x) for x in row) for row in v) for k, v in mats.items()}}
 
 
 def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> SupportSpec:
     p = "support"
-    _check_keys(t, p, ("source", "chains", "file", "modal", "pedestal", "combine", "n_dof", "drop_unrealizable"),
-                required=("source",))
+    _check_keys(t, p, ("source", "chains", "file", "modal", "pedestal", "network", "combine", "n_dof",
+                       "drop_unrealizable", "equivalent"), required=("source",))
+    equivalent = t.get("equivalent")
+    if equivalent is not None and equivalent not in _EQUIVALENTS:
+        raise CaseError(f"{p}.equivalent", f"expected 'network' or 'chains', got {equivalent!r}")
     drop = t.get("drop_unrealizable", False)
     if not isinstance(drop, bool):
         raise CaseError(f"{p}.drop_unrealizable", f"expected true or false, got {drop!r}")
@@ -397,11 +427,17 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
                 raise CaseError(f"{p}.modal.residual_flexibility_m_per_n", f"expected a {len(dofs)}x{len(dofs)} matrix")
         modal = {"frequency_hz": freqs, "damping_ratio": zeta, "shapes": np.array(shapes, float), "dofs": tuple(dofs),
                  "residual_flexibility_m_per_n": None if resid is None else np.array(resid, float)}
-        return SupportSpec(src, modal=modal, combine=combine, n_dof=n_dof, drop_unrealizable=drop)
+        return SupportSpec(src, modal=modal, combine=combine, n_dof=n_dof, drop_unrealizable=drop, equivalent=equivalent)
     elif src == "pedestal":
         pt = t.get("pedestal", {})
         if not isinstance(pt, dict):
             raise CaseError(f"{p}.pedestal", "expected a table of pedestal parameters")
-        return SupportSpec(src, pedestal=dict(pt), combine=combine, n_dof=n_dof, drop_unrealizable=drop)
+        return SupportSpec(src, pedestal=dict(pt), combine=combine, n_dof=n_dof, drop_unrealizable=drop,
+                           equivalent=equivalent)
+    elif src == "network":
+        return SupportSpec(src, network=_parse_network(t, p, want), combine=combine, n_dof=n_dof,
+                           drop_unrealizable=drop, equivalent=equivalent)
+    if src == "chains" and equivalent == "network":
+        raise CaseError(f"{p}.equivalent", 'a "chains" support has no transfer FRFs: its equivalent is its chains')
     return SupportSpec(src, chains=tuple(chains), frf_file=frf_file, combine=combine, n_dof=n_dof,
-                       drop_unrealizable=drop)
+                       drop_unrealizable=drop, equivalent=equivalent)

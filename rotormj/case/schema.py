@@ -160,6 +160,11 @@ class SupportSpec:
     combine: str = "coupled"  # how chains are fitted from a full support: "coupled" (eq. 12, m=1) or "driving"
     n_dof: int | None = None
     drop_unrealizable: bool = False  # drop (and report) modes no chain can represent instead of failing
+    # the support's equivalent in the improved model and MuJoCo: "network" (every mode at every
+    # bearing, rotormj.supports.network) or "chains" (the paper's eq. 12); None: "network"
+    # where the support has transfer FRFs (not source = "chains")
+    equivalent: str | None = None
+    network: dict = field(default_factory=dict)  # source = "network": dofs, mass_kg, stiffness/damping matrices
 
 
 @dataclass(frozen=True)

@@ -64,7 +64,13 @@ def case_to_toml(case: Case) -> str:
     sp = case.support
     if sp is not None:
         out += _table("[support]", {"source": sp.source, "combine": sp.combine, "n_dof": sp.n_dof,
-                                    "file": sp.frf_file, "drop_unrealizable": sp.drop_unrealizable})
+                                    "file": sp.frf_file, "drop_unrealizable": sp.drop_unrealizable,
+                                    "equivalent": sp.equivalent})
+        if sp.source == "network":
+            n = sp.network
+            out += _table("[support.network]", {"dofs": list(n["dofs"]), "mass_kg": np.asarray(n["mass_kg"]),
+                                                "stiffness_n_per_m": np.asarray(n["stiffness_n_per_m"]).tolist(),
+                                                "damping_n_s_per_m": np.asarray(n["damping_n_s_per_m"]).tolist()})
         for c in sp.chains:
             out += _table(f'[support.chains."{c.label}"]', {"mass_kg": c.mass_kg, "stiffness_n_per_m": c.stiffness_n_per_m,
                                                             "damping_n_s_per_m": c.damping_n_s_per_m})

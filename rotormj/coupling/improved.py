@@ -37,16 +37,45 @@ def chains_system(chains: Mapping[str, Chain]) -> LinearSystem:
     return LinearSystem(Mt, Ct, np.zeros((n, n)), Kt, tuple(labels), aliases, name="support chains")
 
 
-def improved_system(case: Case, chains: Mapping[str, Chain] | None = None, **kw) -> LinearSystem:
-    """Rotor FE plus chains attached at the bearings' outer ends, y and z separately.
+def network_system(net, prefix: str = "net.") -> LinearSystem:
+    """A :class:`~rotormj.supports.network.SupportNetwork` as a LinearSystem.
 
-    ``chains`` default: the case's own (``source = "chains"``) or those fitted to its support
-    FRFs (:func:`rotormj.supports.fitting.fit_support_chains`).
+    DOFs ``net.<port>`` (``net.ib.y`` ...) and ``net.q1`` ...; aliases ``<b>.housing.<d>``
+    -> ``net.<b>.<d>``.
     """
-    if chains is None:
-        from rotormj.supports.fitting import support_chains
+    from rotormj.supports.network import network_matrices
 
-        chains = support_chains(case)
+    M, C, K = network_matrices(net)
+    labels = tuple(prefix + d for d in net.dofs)
+    aliases = {}
+    for p in net.ports:
+        b, d = p.rsplit(".", 1)
+        aliases[f"{b}.housing.{d}"] = prefix + p
+    n = len(labels)
+    return LinearSystem(M, C, np.zeros((n, n)), K, labels, aliases, name="support network")
+
+
+def improved_system(case: Case, chains=None, **kw) -> LinearSystem:
+    """Rotor FE plus the support's equivalent attached at the bearings' outer ends.
+
+    ``chains``: a mapping label -> :class:`Chain` (y and z separately, the paper's eq. 25-28)
+    or a :class:`~rotormj.supports.network.SupportNetwork` (every mode at every bearing).
+    Default: the case's equivalent (:func:`rotormj.supports.equivalent.support_equivalent`,
+    ``[support] equivalent``).
+    """
+    from rotormj.supports.network import SupportNetwork
+
+    if chains is None:
+        from rotormj.supports.equivalent import support_equivalent
+
+        chains = support_equivalent(case)
+    if isinstance(chains, SupportNetwork):
+        missing = [f"{b.name}.{d}" for b in case.bearings for d in ("y", "z") if f"{b.name}.{d}" not in chains.ports]
+        if missing:
+            raise CaseError("support.network", f"no housing point for {', '.join(missing)}")
+        sup = network_system(chains)
+        housings = {b.name: (f"net.{b.name}.y", f"net.{b.name}.z") for b in case.bearings}
+        return rotor_system(case, attached=sup, housings=housings, name=f"{case.name}: improved model (network)", **kw)
     missing = [f"{b.name}.{d}" for b in case.bearings for d in ("y", "z") if f"{b.name}.{d}" not in chains]
     if missing:
         raise CaseError("support.chains", f"no chain for {', '.join(missing)}")

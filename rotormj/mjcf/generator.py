@@ -169,15 +169,23 @@ def segment_boundaries(case: Case, n: int) -> np.ndarray:
     return out
 
 
-def resolve_chains(case: Case, chains=None) -> dict:
-    """The support chains to attach: label ``"<bearing>.<y|z>"`` -> object with ``mass_kg``,
-    ``stiffness_n_per_m``, ``damping_n_s_per_m``; empty: bearings on rigid ground."""
+def resolve_chains(case: Case, chains=None):
+    """The support equivalent to attach: a :class:`~rotormj.supports.network.SupportNetwork`,
+    or chains, label ``"<bearing>.<y|z>"`` -> object with ``mass_kg``, ``stiffness_n_per_m``,
+    ``damping_n_s_per_m``; empty: bearings on rigid ground.  Default: the case's
+    ``[support] equivalent`` (network where the support has transfer FRFs)."""
+    from rotormj.mjcf.network import is_network
+
     if chains is not None:
-        return dict(chains)
+        return chains if is_network(chains) else dict(chains)
     if case.support is None:
         return {}
     if case.support.source == "chains":
         return {c.label: c for c in case.support.chains}
+    from rotormj.supports.equivalent import equivalent_kind, support_equivalent
+
+    if equivalent_kind(case) == "network":
+        return support_equivalent(case)
     try:
         from rotormj.supports.fitting import support_chains
     except ImportError as e:  # pragma: no cover
@@ -238,8 +246,11 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         raise CaseError("simulation.segments", f"need at least 2 segments, got {n}")
     gravity = case.simulation.gravity if gravity is None else gravity
     chains = resolve_chains(case, chains)
+    from rotormj.mjcf.network import add_network, is_network
+
+    network = chains if is_network(chains) else None
     bnames = {b.name for b in case.bearings}
-    for lab in chains:
+    for lab in (network.ports if network is not None else chains):
         b, _, d = lab.rpartition(".")
         if b not in bnames or d not in DIRS:
             raise CaseError("support.chains", f"chain {lab!r}: no bearing direction of that name")
@@ -351,7 +362,8 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         i = seg_of(x)
         bodies[i].add_site(name=name, pos=[x - origins[i], 0, 0], size=[0.005, 0, 0])
 
-    # support chains and bearings
+    # support chains (or network) and bearings
+    net_sites = add_network(spec, case, network, lever_m, visual) if network is not None else {}
     for b in case.bearings:
         if abs(b.k_n_per_m[0, 1]) > 0 or abs(b.k_n_per_m[1, 0]) > 0 or abs(b.c_n_s_per_m[0, 1]) > 0 or abs(b.c_n_s_per_m[1, 0]) > 0:
             raise CaseError(f"bearing {b.name}", "cross-coupled coefficients (k_yz, k_zy, c_yz, c_zy) are not supported by the MuJoCo model")
@@ -361,7 +373,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
             lab = f"{b.name}.{d}"
             axis = [0, 1, 0] if d == "y" else [0, 0, 1]
             lever_site = f"{b.name}.lever.{d}"
-            if lab in chains:
+            if lab in net_sites:
+                lever_site = net_sites[lab]
+            elif lab in chains:
                 ch = chains[lab]
                 mass = np.asarray(ch.mass_kg, float)
                 kk = np.asarray(ch.stiffness_n_per_m, float)
@@ -416,7 +430,11 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         for d in DIRS:
             spec.add_sensor(name=f"{b.name}.{d}.len", type=S.mjSENS_TENDONPOS, objtype=O.mjOBJ_TENDON, objname=f"{b.name}.{d}")
             spec.add_sensor(name=f"{b.name}.{d}.lenvel", type=S.mjSENS_TENDONVEL, objtype=O.mjOBJ_TENDON, objname=f"{b.name}.{d}")
-            if f"{b.name}.{d}" in chains:
+            if network is not None and f"{b.name}.{d}" in network.ports:
+                for kind, st in (("pos", S.mjSENS_FRAMEPOS), ("vel", S.mjSENS_FRAMELINVEL)):
+                    spec.add_sensor(name=f"{b.name}.housing.{d}.{kind}", type=st, objtype=O.mjOBJ_SITE,
+                                    objname=f"{b.name}.housing.{d}")
+            elif f"{b.name}.{d}" in chains:
                 spec.add_sensor(name=f"{b.name}.chain1.{d}.pos", type=S.mjSENS_FRAMEPOS, objtype=O.mjOBJ_SITE,
                                 objname=f"{b.name}.chain1.{d}")
                 spec.add_sensor(name=f"{b.name}.chain1.{d}.vel", type=S.mjSENS_FRAMELINVEL, objtype=O.mjOBJ_SITE,

@@ -11,7 +11,12 @@ from rotormj.system import LinearSystem
 
 
 def as_chains(chains) -> dict:
-    """label -> :class:`~rotormj.supports.chains.Chain` from Chain or ChainSpec objects."""
+    """label -> :class:`~rotormj.supports.chains.Chain` from Chain or ChainSpec objects (a
+    :class:`~rotormj.supports.network.SupportNetwork` passes through)."""
+    from rotormj.mjcf.network import is_network
+
+    if is_network(chains):
+        return chains
     return {lab: ch if isinstance(ch, Chain) else Chain(ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
             for lab, ch in chains.items()}
 

@@ -116,8 +116,10 @@ class _Signals:
                 cols.append(None)
         for b in case.bearings:
             for j, d in enumerate(("y", "z")):
-                if f"{b.name}.{d}" in chains:
-                    p, v = sens[f"{b.name}.chain1.{d}.pos"], sens[f"{b.name}.chain1.{d}.vel"]
+                # the chain's top mass, or the network's housing point
+                top = next((f"{b.name}.{t}.{d}" for t in ("chain1", "housing") if f"{b.name}.{t}.{d}.pos" in sens), None)
+                if top is not None:
+                    p, v = sens[f"{top}.pos"], sens[f"{top}.vel"]
                     self.fields += [f"{b.name}.support.{d}", f"{b.name}.support.v{d}"]
                     # the chain's top mass rests at -lever along d
                     cols += [("s", p + 1 + j, 1.0, LEVER_M), ("s", v + 1 + j, 1.0, 0.0)]

@@ -7,6 +7,8 @@ Sources (``[support] source = ...``):
   the bearing DOFs (eqs. 5-6), with optional residual flexibility.
 - ``"frf"``: a file of measured or computed FRFs (CSV, UFF58, npz) at the bearing DOFs.
 - ``"pedestal"``: the built-in FE model of the pump's casing and pedestals.
+- ``"network"``: a passive mass-spring-damper network (:mod:`rotormj.supports.network`), as
+  ``rotormj fit-support --equivalent network --write-case`` writes it.
 """
 
 from __future__ import annotations
@@ -65,6 +67,11 @@ def support_structure(case: Case):
         from rotormj.supports.pedestal import pedestal_support
 
         return pedestal_support(pedestal_params(case))
+    if spec.source == "network":
+        from rotormj.supports.equivalent import case_network_from_spec
+        from rotormj.supports.network import network_structure
+
+        return network_structure(case_network_from_spec(case))
     return None
 
 
@@ -79,7 +86,7 @@ def support_frf(case: Case, freq_hz: np.ndarray) -> FRF:
         for i, p in enumerate(ports):
             h[:, i, i] = chain_receptance(chains[p], freq_hz)
         return FRF(freq_hz, h, tuple(ports), tuple(ports), meta={"system": "support chains"})
-    if spec.source == "pedestal":
+    if spec.source in ("pedestal", "network"):
         from rotormj.supports.structure import structure_receptance
 
         s = support_structure(case)

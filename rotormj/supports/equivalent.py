@@ -1,0 +1,117 @@
+"""The support's equivalent in the improved model and in MuJoCo: network or chains.
+
+``[support] equivalent = "network"`` (:mod:`rotormj.supports.network`: every support mode at
+every bearing, driving and transfer) or ``"chains"`` (the paper's eq. 12 chains,
+:mod:`rotormj.supports.fitting`).  Default: ``"network"`` for every source with transfer FRFs
+(``pedestal``, ``modal``, ``frf``, ``network``), ``"chains"`` for ``source = "chains"``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rotormj.case.schema import Case
+from rotormj.errors import CaseError
+from rotormj.supports.network import (NetworkFit, SupportNetwork, fit_support_network, network_fit_errors,
+                                      network_from_modal, network_from_structure, network_receptance)
+
+EQUIVALENTS = ("network", "chains")
+# lines of the support's own FRF the network is checked against (0-300 Hz, as the chains)
+_CHECK_LINES = 1500
+
+
+def equivalent_kind(case: Case, override: str | None = None) -> str:
+    """``"network"`` or ``"chains"``: ``override``, else ``[support] equivalent``, else the default."""
+    if case.support is None:
+        raise CaseError("support", "the case has no [support]")
+    kind = override or case.support.equivalent
+    if kind is None:
+        kind = "chains" if case.support.source == "chains" else "network"
+    if kind not in EQUIVALENTS:
+        raise CaseError("support.equivalent", f"expected 'network' or 'chains', got {kind!r}")
+    if kind == "network" and case.support.source == "chains":
+        raise CaseError("support.equivalent", 'a "chains" support has no transfer FRFs: its equivalent is its chains')
+    return kind
+
+
+def _ports(case: Case) -> list[str]:
+    from rotormj.supports.sources import port_labels
+
+    return port_labels(case)
+
+
+def case_network_from_spec(case: Case) -> SupportNetwork:
+    """The network written in the case (``source = "network"``)."""
+    n = case.support.network
+    m = np.asarray(n["mass_kg"], float)
+    K = np.asarray(n["stiffness_n_per_m"], float)
+    C = np.asarray(n["damping_n_s_per_m"], float)
+    from rotormj.supports.network import NetworkError
+
+    try:
+        return SupportNetwork(m, K, C, n["dofs"], n["ports"], meta={"source": "[support.network]"})
+    except NetworkError as e:
+        raise CaseError("support.network", str(e)) from None
+
+
+def fit_case_network(case: Case, drop_unrealizable: bool | None = None) -> NetworkFit:
+    """The network of the case's support with its errors per FRF entry (0-300 Hz).
+
+    ``pedestal``: exact from the structural model's modes; ``modal``: from ``[support.modal]``;
+    ``frf``: one modal fit shared by all ports of the file's FRF matrix; ``network``: as given.
+    """
+    spec = case.support
+    if spec is None:
+        raise CaseError("support", "the case has no [support]")
+    if drop_unrealizable is None:
+        drop_unrealizable = spec.drop_unrealizable
+    ports = _ports(case)
+    src = spec.source
+    if src == "chains":
+        raise CaseError("support.equivalent", 'a "chains" support has no transfer FRFs: its equivalent is its chains')
+    if src == "frf":
+        from rotormj.frf.io import read_frf
+        from rotormj.supports.sources import support_frf
+
+        data = read_frf(spec.frf_file)
+        f = data.freq_hz[data.freq_hz > 0]
+        frf = support_frf(case, f)
+        from rotormj.errors import FitError
+
+        try:
+            return fit_support_network(frf, ports, drop_unrealizable=drop_unrealizable)
+        except FitError as e:
+            raise FitError(f"support.file {spec.frf_file}: {e}") from None
+    if src == "pedestal":
+        from rotormj.supports.sources import support_structure
+
+        net = network_from_structure(support_structure(case), ports)
+    elif src == "modal":
+        net = network_from_modal(spec.modal, ports)
+    elif src == "network":
+        net = case_network_from_spec(case)
+    else:  # pragma: no cover
+        raise CaseError("support.source", f"{src!r} not handled")
+    from rotormj.supports.sources import support_frf
+
+    f = np.linspace(300.0 / _CHECK_LINES, 300.0, _CHECK_LINES)
+    h = support_frf(case, f).h
+    hn = network_receptance(net, f, ports, ports).h
+    modes = [m for m in net.meta.get("modes", []) if m.get("kind") == "mode"]
+    zt = float(np.median([m["damping_ratio"] for m in modes])) if modes else 0.02
+    return NetworkFit(net, network_fit_errors(f, h, hn, ports, 300.0, zt), list(net.meta.get("dropped_modes", [])),
+                      modes, {"freq_hz": f, "h_data": h, "h_network": hn})
+
+
+def support_equivalent(case: Case, kind: str | None = None):
+    """The case's support equivalent: a :class:`SupportNetwork` or a dict of chains (label -> Chain)."""
+    if equivalent_kind(case, kind) == "network":
+        cache = case.__dict__.get("_network_cache")
+        if cache is None:
+            cache = fit_case_network(case).network
+            # a Case is immutable: the fitted network is a pure function of it
+            object.__setattr__(case, "_network_cache", cache)
+        return cache
+    from rotormj.supports.fitting import support_chains
+
+    return support_chains(case)
