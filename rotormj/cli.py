@@ -334,13 +334,22 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, as_json):
               help="Drop (and report) modes no chain can represent instead of failing.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Support vs chain FRFs (the paper's Figure 3).")
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
-              help='Write the case with [support] source = "chains" holding the fitted chains.')
+              help='Write the case with the fitted equivalent: [support] source = "network" (its masses and '
+                   'matrices) or source = "chains".')
+@click.option("--equivalent", type=click.Choice(["network", "chains"]),
+              help="network: one passive mass-spring network keeping every mode at every bearing (default where "
+                   "the support has transfer FRFs); chains: the paper's eq. 12 chains per bearing and direction.")
 @json_option
-def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, as_json):
-    """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
+def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_to, equivalent, as_json):
+    """The support's equivalent: a multi-port network or chains per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.supports.fitting import fit_case_support, fit_support_chains
 
     c = _load(case)
+    if equivalent is None:
+        equivalent = "network" if frf_file or (c.support is not None and c.support.source != "chains") else "chains"
+    if equivalent == "network":
+        _fit_support_network(c, frf_file, drop_unrealizable, plot, write_to, as_json)
+        return
     if frf_file:
         from rotormj.frf.io import read_frf
 
@@ -356,7 +365,7 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
         if c.support.source == "chains":
             _err('fit-support: the case\'s support is already chains (source = "chains")')
         fit = fit_case_support(c, n_dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable)
-    doc = {"case": c.name,
+    doc = {"case": c.name, "equivalent": "chains",
            "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
            "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
@@ -388,6 +397,68 @@ def fit_support(case, frf_file, n_dof, combine, drop_unrealizable, plot, write_t
         click.echo(f"dropped {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
+
+
+def _fit_support_network(c, frf_file, drop_unrealizable, plot, write_to, as_json):
+    from rotormj.supports.network import fit_support_network, network_elements
+
+    if frf_file:
+        from rotormj.frf.io import read_frf
+        from rotormj.supports.sources import port_labels
+
+        data = read_frf(frf_file)
+        ports = port_labels(c)
+        fit = fit_support_network(data.select(ports, ports), ports, drop_unrealizable=bool(drop_unrealizable))
+    else:
+        if c.support is None:
+            _err("fit-support: the case has no [support]; give --frf FILE")
+        if c.support.source == "chains":
+            _err('fit-support --equivalent network: a "chains" support has no transfer FRFs (use --equivalent chains)')
+        from rotormj.supports.equivalent import fit_case_network
+
+        fit = fit_case_network(c, drop_unrealizable=drop_unrealizable)
+    net = fit.network
+    doc = {"case": c.name, "equivalent": "network",
+           "network": {"dofs": list(net.dofs), "ports": list(net.ports), "mass_kg": net.mass_kg.tolist(),
+                       "stiffness_n_per_m": net.stiffness_n_per_m.tolist(), "damping_n_s_per_m": net.damping_n_s_per_m.tolist(),
+                       "elements": network_elements(net), "modes": net.meta.get("modes", [])},
+           "fit_error_db": fit.fit_error_db, "dropped_modes": fit.dropped_modes}
+    if plot:
+        from rotormj.plots import plot_frfs
+
+        f, h, hn = fit.data["freq_hz"], fit.data["h_data"], fit.data["h_network"]
+        curves = []
+        for i, a in enumerate(net.ports):
+            for j, b in enumerate(net.ports):
+                if j >= i and f"{a}/{b}" in fit.fit_error_db:
+                    curves += [(f"support {a}/{b}", f, h[:, i, j]), (f"network {a}/{b}", f, hn[:, i, j])]
+        plot_frfs(curves, plot, f"{c.name}: support FRF matrix vs network")
+        doc["plot"] = str(plot)
+    if write_to:
+        from dataclasses import replace
+
+        from rotormj.case.schema import SupportSpec
+        from rotormj.case.writer import write_case
+
+        spec = {"dofs": net.dofs, "ports": net.ports, "mass_kg": tuple(net.mass_kg.tolist()),
+                "stiffness_n_per_m": tuple(map(tuple, net.stiffness_n_per_m.tolist())),
+                "damping_n_s_per_m": tuple(map(tuple, net.damping_n_s_per_m.tolist()))}
+        write_case(replace(c, support=SupportSpec("network", network=spec, equivalent="network")), write_to)
+        doc["case_file"] = str(write_to)
+    if as_json:
+        _emit(doc)
+        return
+    ne = len(doc["network"]["elements"])
+    click.echo(f"network: {net.n_dof} masses ({len(net.ports)} housing points "
+               f"{', '.join(f'{p} {m:.4g} kg' for p, m in zip(net.ports, net.mass_kg))}), {ne} spring-damper elements")
+    for m in doc["network"]["modes"]:
+        click.echo(f"  {m['kind']} {m['frequency_hz']:.2f} Hz, damping {100 * m['damping_ratio']:.2f} %")
+    for k, e in fit.fit_error_db.items():
+        click.echo(f"{k}: fit error max {e['max']:.3f} dB, rms {e['rms']:.3f} dB (0-{e['band_hz']:g} Hz, away from anti-resonances)")
+    for m in fit.dropped_modes:
+        click.echo(f"dropped mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+    if write_to:
+        click.echo(f"case with the network: {write_to}")
 
 
 # --------------------------------------------------------------------------- couple / compare
@@ -426,7 +497,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, p
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
-    """Full system, impedance coupling and the improved model side by side."""
+    """Full system, impedance coupling, the network and the chains side by side."""
     from rotormj.coupling.compare import compare_paths
 
     c = _load(case)

@@ -21,18 +21,32 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
                   plot_dir: str | Path | None = None, progress=None, chains=None, **mesh) -> dict:
     """Run every path available for ``case`` and compare them at the first disk.
 
+    Paths: ``full`` (rotor + the support's structural model, where there is one),
+    ``coupled`` (impedance coupling with the support FRF), ``network`` (rotor + the
+    multi-port network, :mod:`rotormj.supports.network`; not for a ``chains`` support),
+    ``chains`` (rotor + the paper's eq. 12 chains), ``improved`` (the case's equivalent, the
+    one every other command uses: ``improved_equivalent`` says which) and ``rigid supports``.
+
     Returns a JSON-ready dict: ``reference`` (``"full"`` if the support has a structural
     model, else ``"coupled"``), ``frf`` (per DOF: peaks, dB errors, resonance shifts of each
-    path against the reference, and the rotor on rigid ground for the support's effect),
-    ``unbalance`` (peaks per path and their differences), ``support_fit`` (Figure 3 errors),
-    ``plots``.
+    path against the reference), ``unbalance`` (peaks per path and their differences from
+    coupling), ``support_fit`` (Figure 3 errors of the chains), ``support_network_fit``
+    (the network's error per support FRF entry), ``plots``.
     """
+    from rotormj.supports.equivalent import equivalent_kind, fit_case_network
+
     step = (lambda k: progress(k, 5)) if progress else (lambda k: None)
     freq = np.linspace(to_hz / lines, to_hz, lines)
     station = case.disks[0].name if case.disks else case.unbalances[0].name
     dofs = [f"{station}.y", f"{station}.z"]
     has_full = case.support.source == "chains" or support_structure(case) is not None
     fit = None
+    given = chains is not None and not isinstance(chains, dict)
+    if given:  # a network passed in
+        net_fit, network, chains = None, chains, None
+    else:
+        net_fit = fit_case_network(case) if case.support.source != "chains" else None
+        network = net_fit.network if net_fit is not None else None
     if chains is None:
         if case.support.source == "chains":
             chains = case_chains(case)
@@ -41,24 +55,36 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
 
             fit = fit_case_support(case)
             chains = fit.chains
-    imp = improved_system(case, chains=chains, **mesh)
+        kind = "network" if given else equivalent_kind(case)
+    else:
+        kind = "chains"
+    systems = {"chains": improved_system(case, chains=chains, **mesh)}
+    if network is not None:
+        systems["network"] = improved_system(case, chains=network, **mesh)
+    imp = systems[kind]
     rigid = rotor_system(case, **mesh)
     full = full_system(case, **mesh) if has_full and case.support.source != "chains" else (imp if has_full else None)
     step(1)
     out: dict = {"case": case.name, "station": station, "reference": "full" if full is not None else "coupled",
-                 "frf": {}, "plots": {}}
+                 "improved_equivalent": kind, "frf": {}, "plots": {}}
     hc = coupled_receptance(case, freq, dofs, dofs, **mesh)
-    hi = receptance(imp, freq, dofs, dofs)
+    hs = {k: receptance(v, freq, dofs, dofs) for k, v in systems.items()}
+    hi = hs[kind]
     hr = receptance(rigid, freq, dofs, dofs)
     hf = receptance(full, freq, dofs, dofs, method="direct") if full is not None else None
     step(2)
     comps = {}
     for k, dof in enumerate(dofs):
-        curves = {"coupled": hc.h[:, k, k], "improved": hi.h[:, k, k], "rigid supports": hr.h[:, k, k]}
+        curves = {"coupled": hc.h[:, k, k], "improved": hi.h[:, k, k]}
+        curves.update({name: h.h[:, k, k] for name, h in hs.items()})
+        curves["rigid supports"] = hr.h[:, k, k]
         if hf is not None:
             curves = {"full": hf.h[:, k, k], **curves}
         comps[dof] = PathComparison(freq, dof, curves)
         out["frf"][dof] = comps[dof].summary(out["reference"])
+    if net_fit is not None:
+        out["support_network_fit"] = {"fit_error_db": net_fit.fit_error_db, "dropped_modes": net_fit.dropped_modes,
+                                      "n_dof": net_fit.network.n_dof}
 
     # Figure 3: support (combined, eq. 12) against the chain fitted to it, at each bearing
     sup = support_frf(case, freq)
@@ -80,7 +106,8 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
 
     # Figure 7: unbalance responses, improved model against coupling
     speeds = np.linspace(to_rpm / 600, to_rpm, 600) * RPM
-    ui = unbalance_response(imp, case.unbalances, speeds, [station])
+    us = {name: unbalance_response(sys_, case.unbalances, speeds, [station]) for name, sys_ in systems.items()}
+    ui = us[kind]
     uc = coupled_unbalance_response(case, speeds, [station], **mesh)
     ub = {}
     for k, d in enumerate("yz"):
@@ -95,7 +122,12 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float = 6000.0, l
         ub[d] = {"improved_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pa],
                  "coupled_peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]} for p in pb],
                  "max_rel_difference": float(np.max(np.abs(a - b)) / np.max(np.abs(b))),
-                 "off_resonance_max_rel_difference": float(np.max(rel[off])) if np.any(off) else None}
+                 "off_resonance_max_rel_difference": float(np.max(rel[off])) if np.any(off) else None,
+                 # each equivalent against coupling (the exact path)
+                 "paths": {name: {"peaks": [{"speed_rpm": p["frequency_hz"], "amplitude_m": p["magnitude_m_per_n"]}
+                                            for p in resonance_peaks(rpm, u.at(station)[k])],
+                                  "max_rel_difference": float(np.max(np.abs(u.at(station)[k] - b)) / np.max(np.abs(b)))}
+                           for name, u in us.items()}}
     out["unbalance"] = ub
     step(4)
 
@@ -123,7 +155,8 @@ def _plots(d: Path, case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
         p[f"figure5_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("impedance coupling", freq, c.curves["coupled"]),
                                             ("rigid supports", freq, c.curves["rigid supports"])],
                                            d / f"figure5_coupled_vs_full_{dr}.png", f"Fig. 5 ({dof}): impedance coupling vs {ref}"))
-        p[f"figure6_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("improved model", freq, c.curves["improved"]),
+        eqs = [(f"improved model, {k}", freq, c.curves[k]) for k in ("network", "chains") if k in c.curves]
+        p[f"figure6_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), *eqs,
                                             ("rigid supports", freq, c.curves["rigid supports"])],
                                            d / f"figure6_improved_vs_full_{dr}.png", f"Fig. 6 ({dof}): improved model vs {ref}"))
     rpm = speeds * 30 / np.pi

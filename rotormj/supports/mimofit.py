@@ -480,7 +480,9 @@ def realizable_columns(fit: MultiportFit, drop_unrealizable: bool = False, signi
         modes.append({"frequency_hz": fr_r, "damping_ratio": z_r, "rank": int(np.sum(k)), "in_band": bool(in_band)})
     lr, Vr = np.linalg.eigh(0.5 * (R + R.T))
     if lr[0] < 0:
-        if lr[0] < -1e-3 * max(lr[-1], 1e-300):
+        # against the static compliance of the fit (round-off of a zero R is not a finding)
+        scale = float(np.max(np.abs(np.diagonal(fit.evaluate(fit.freq_hz[:1])[0]))))
+        if lr[0] < -1e-3 * max(lr[-1], scale):
             dropped.append({"frequency_hz": float("nan"), "min_eigenvalue_m_per_n": float(lr[0]),
                             "reason": "negative part of the fitted residual flexibility (modes above the band): "
                                       "not representable, set to 0"})

@@ -70,6 +70,8 @@ __all__ = ["NetworkError", "SupportNetwork", "NetworkFit", "synthesize_network",
 #: the kept band start at 1.1 kHz) 2 kHz matched the full FRF better than 4 or 8 kHz (0.010 dB
 #: against 0.017 and 0.019 dB over 0-300 Hz), and softer residual modes keep the MuJoCo step.
 RESIDUAL_MODE_HZ = 2000.0
+#: Residual-mode frequency for ``[support.modal]`` (a constant R by definition), Hz.
+MODAL_RESIDUAL_MODE_HZ = 5000.0
 #: Modes of a structural model kept exactly; the rest enter through R (exact at 0 Hz).  On the
 #: pedestal 500 Hz (6 modes) gave 0.10 dB over 0-300 Hz, 1000 Hz (8 modes) 0.010 dB.
 STRUCTURE_BAND_HZ = 1000.0
@@ -216,7 +218,8 @@ def synthesize_network(ports: Sequence[str], shapes, freq_hz, damping_ratio, res
     -------
     SupportNetwork
         ``meta["modes"]``: each network mode's ``frequency_hz``, ``damping_ratio`` and
-        ``kind`` (``"mode"`` or ``"residual"``).
+        ``kind`` (``"mode"`` or ``"residual"``); ``meta["static_excess_m_per_n"]``: the static
+        compliance (2-norm) the network has beyond R where R is singular (0 otherwise).
     """
     ports = tuple(ports)
     p = len(ports)
@@ -261,10 +264,15 @@ def synthesize_network(ports: Sequence[str], shapes, freq_hz, damping_ratio, res
     Li = scipy.linalg.solve_triangular(L, np.eye(p), lower=True)
     mu, Q = np.linalg.eigh(Li @ R @ Li.T)
     # mu_s = 1 / w_s^2; mu <= 1/wmin^2 by construction.  A zero mu (R singular in that
-    # direction) would be an infinitely stiff mode: cap it ten times higher, where its
-    # compliance psi psi^T / w^2 is below 1 % of the other residual modes' bound.
-    mu = np.clip(mu, 1.0 / (10 * wmin) ** 2, None)
+    # direction) would be an infinitely stiff mode: it is capped at 10 w_min, where it adds a
+    # static compliance of about 1 % of |R| (S ~ w_min^2 |R| on the diagonal), recorded in
+    # meta["static_excess_m_per_n"]; higher would stiffen the MuJoCo step.
+    capped = mu < 1.0 / (10 * wmin) ** 2
+    mu_c = np.clip(mu, 1.0 / (10 * wmin) ** 2, None)
     psi = L @ Q
+    # the static compliance the capped modes add beyond R (0 when R is positive definite)
+    excess = float(np.linalg.norm((psi[:, capped] * (mu_c - mu)[capped]) @ psi[:, capped].T, 2)) if np.any(capped) else 0.0
+    mu = mu_c
     ws = 1.0 / np.sqrt(mu)
     z_res = float(np.median(z)) if n else 0.02
     cols = np.concatenate([phi, psi], axis=1)
@@ -285,7 +293,8 @@ def synthesize_network(ports: Sequence[str], shapes, freq_hz, damping_ratio, res
              + [{"frequency_hz": float(w / (2 * np.pi)), "damping_ratio": z_res, "kind": "residual"} for w in ws])
     return SupportNetwork(m, K, C, dofs, ports, meta={"modes": modes, "source": source,
                                                        "dropped_modes": list(dropped_modes or []),
-                                                       "residual_mode_hz": fmin})
+                                                       "residual_mode_hz": fmin,
+                                                       "static_excess_m_per_n": excess})
 
 
 def network_from_structure(structure, ports: Sequence[str] | None = None, band_hz: float = STRUCTURE_BAND_HZ,
@@ -317,8 +326,13 @@ def network_from_structure(structure, ports: Sequence[str] | None = None, band_h
                               source="structure modes")
 
 
-def network_from_modal(modal: dict, ports: Sequence[str], residual_mode_hz: float | None = None) -> SupportNetwork:
-    """Network of a ``[support.modal]`` table (eqs. 5-6): its modes exactly, plus its residual."""
+def network_from_modal(modal: dict, ports: Sequence[str], residual_mode_hz: float | None = MODAL_RESIDUAL_MODE_HZ) -> SupportNetwork:
+    """Network of a ``[support.modal]`` table (eqs. 5-6): its modes exactly, plus its residual.
+
+    The table's residual flexibility is a constant by definition, so the residual modes sit
+    higher than for a structural model (:data:`MODAL_RESIDUAL_MODE_HZ`): in-band departure
+    <= R (f / 5 kHz)^2, 0.36 % of R at 300 Hz.
+    """
     dofs = list(modal["dofs"])
     missing = [p for p in ports if p not in dofs]
     if missing:

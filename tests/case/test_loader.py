@@ -63,7 +63,7 @@ def test_missing_required_and_bad_toml(tmp_path):
 
 def test_support_errors():
     base = reference_rotor_case_text()
-    with pytest.raises(CaseError, match=r"support\.source: expected one of chains, modal, frf, pedestal, got 'chain'; did you mean 'chains'\?"):
+    with pytest.raises(CaseError, match=r"support\.source: expected one of chains, modal, frf, pedestal, network, got 'chain'; did you mean 'chains'\?"):
         loads_case(base + '[support]\nsource = "chain"\n')
     t = table4_case_text()
     with pytest.raises(CaseError, match=r'support\.chains\."ib\.y"\.stiffness_n_per_m: expected 6 values'):
