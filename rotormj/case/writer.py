@@ -22,6 +22,8 @@ def _v(x) -> str:
         return repr(float(x))
     if isinstance(x, str):
         return '"' + x.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{k} = {_v(v)}" for k, v in x.items()) + "}"
     if isinstance(x, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_v(e) for e in (x.tolist() if isinstance(x, np.ndarray) else x)) + "]"
     raise TypeError(f"cannot write {type(x).__name__} to TOML")
@@ -47,12 +49,16 @@ def case_to_toml(case: Case) -> str:
                                    "polar_inertia_kg_m2": d.polar_inertia_kg_m2, "diametral_inertia_kg_m2": d.diametral_inertia_kg_m2})
     for b in case.bearings:
         items = {"name": b.name, "position_m": b.position_m}
-        for i, a in enumerate("yz"):
-            for j, c in enumerate("yz"):
-                items[f"k_{a}{c}_n_per_m"] = float(b.k_n_per_m[i, j])
-        for i, a in enumerate("yz"):
-            for j, c in enumerate("yz"):
-                items[f"c_{a}{c}_n_s_per_m"] = float(b.c_n_s_per_m[i, j])
+        k, c = b.k_n_per_m, b.c_n_s_per_m
+        if b.speed_dependent:
+            items["speeds_rpm"] = b.speeds_rpm if b.speeds_rpm is not None else b.speeds_rad_s * (30 / np.pi)
+            items["outside_table"] = b.outside_table
+        for name, a, unit in (("k", k, "n_per_m"), ("c", c, "n_s_per_m")):
+            for i, r in enumerate("yz"):
+                for j, q in enumerate("yz"):
+                    v = a[..., i, j]
+                    # a table column that does not vary is written as the scalar it was
+                    items[f"{name}_{r}{q}_{unit}"] = float(v.flat[0]) if np.all(v == v.flat[0]) else v
         out += _table("[[bearing]]", items)
     for u in case.unbalances:
         out += _table("[[unbalance]]", {"name": u.name, "position_m": u.position_m, "magnitude_kg_m": u.magnitude_kg_m,
@@ -64,7 +70,9 @@ def case_to_toml(case: Case) -> str:
     sp = case.support
     if sp is not None:
         out += _table("[support]", {"source": sp.source, "combine": sp.combine, "n_dof": sp.n_dof,
-                                    "file": sp.frf_file, "drop_unrealizable": sp.drop_unrealizable,
+                                    "file": (list(sp.files) if len(sp.files) > 1 else sp.frf_file),
+                                    "drop_unrealizable": sp.drop_unrealizable,
+                                    "nodes": sp.nodes or None, "pairs": sp.pairs if sp.source == "frf" else None,
                                     "equivalent": sp.equivalent})
         if sp.source == "network":
             n = sp.network
@@ -88,7 +96,7 @@ def case_to_toml(case: Case) -> str:
                               "dwell_s": r.dwell_s})
     s = case.simulation
     out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
-                                   "gravity": s.gravity})
+                                   "gravity": s.gravity, "omit_shaft_damping": s.omit_shaft_damping or None})
     return "\n".join(out)
 
 

@@ -33,8 +33,11 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   named after them; ``<bearing>.lever.<d>`` on the chain's top mass (or the world).
 - Bearing ``<bearing>.<d>`` (d = y, z): spatial tendon from the shaft site to a site on the
   chain's top mass set off by ``lever_m`` along -d (a zero-length tendon has no direction),
-  ``springlength = lever_m``, stiffness ``k_dd``, damping ``c_dd``.  Cross-coupled bearing
-  coefficients cannot be represented and are refused.
+  ``springlength = lever_m``, stiffness ``k_dd``, damping ``c_dd``.  A bearing with cross-coupled
+  or speed-dependent coefficients has zero-stiffness tendons, motor actuators
+  ``<bearing>.force.<d>`` on them and its coefficient table as custom numeric
+  ``rotormj.bearing.<bearing>``; its force is set in every integrator stage by a control
+  callback (:mod:`rotormj.mjcf.bearings`, :mod:`rotormj.sim.bearing_forces`).
 - Support chain ``<bearing>.<d>``: nested slider bodies ``<bearing>.chain{N}.<d>`` (child of
   the world, slide ``k_N`` to ground) .. ``<bearing>.chain1.<d>`` (innermost, at the bearing,
   slide ``k_1`` relative to m2); joint stiffness ``k_i`` and damping ``c_i``.  The joint
@@ -45,7 +48,9 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   ``<bearing>.<d>.len``, ``<bearing>.<d>.lenvel`` (tendon length and velocity);
   ``<bearing>.chain1.<d>.pos``, ``.vel`` (top mass of the chain).
 
-Damping only where it is stationary: bearing and support dashpots.  ``rotating_damping``
+Damping only where it is stationary: bearing and support dashpots.  The case's ``[damping]``
+(stationary Rayleigh damping of the shaft) is not carried: a case with it is refused unless
+``[simulation] omit_shaft_damping = true`` (:func:`check_shaft_damping`).  ``rotating_damping``
 (beta, s) adds joint damping ``beta * k`` on the spinning bending hinges: this is rotating
 (internal) damping and destabilises forward whirl above the first critical speed; it is off
 by default and offered only to study that effect.  Gravity is off by default.
@@ -62,6 +67,7 @@ import numpy as np
 
 from rotormj.case.schema import Case
 from rotormj.errors import CaseError, RotormjError
+from rotormj.mjcf.bearings import add_general_bearing, needs_callback
 
 # Default segment count (when neither the caller nor [simulation] segments gives one): the
 # smallest N for which every mode below 1.5x the case's top speed (max of [runup] stop_rpm and
@@ -193,14 +199,47 @@ def resolve_chains(case: Case, chains=None):
     return dict(support_chains(case))
 
 
-def default_segments(case: Case, chains=None) -> int:
-    """The default segment count (see :data:`DEFAULT_SEGMENTS`)."""
+def segment_choice(case: Case, chains=None, tol: float = 5e-3) -> tuple[int, str]:
+    """The automatic segment count and why: (N, one-line reason for the user).
+
+    The smallest N (6..40) whose modes below 1.5x the top speed, at rest and at that speed,
+    are within ``tol`` of the FE model without shear; if none is, the best N found, said so.
+    """
     from rotormj.sim.linearize import choose_segments
 
-    try:
-        return choose_segments(case, chains)[0]
-    except RotormjError:
-        return DEFAULT_SEGMENTS
+    check_shaft_damping(case)
+    top = max(case.runup.stop_rpm, case.rated_speed_rpm)
+    n, worst = choose_segments(case, chains, tol=tol, best_effort=True)
+    what = f"modes below {1.5 * top / 60:.0f} Hz (1.5x the top speed {top:.0f} rpm), at rest and at speed,"
+    if worst <= tol:
+        return n, f"{n} segments (automatic): the fewest with every one of the {what} within {tol:.1%} of the FE model without shear (worst {worst:.2%})"
+    if not np.isfinite(worst):
+        return DEFAULT_SEGMENTS, (f"{DEFAULT_SEGMENTS} segments (fallback): no N from 6 to 40 reproduces the {what}; "
+                                  "set [simulation] segments")
+    return n, (f"{n} segments (automatic, best effort): no N from 6 to 40 has all {what} within {tol:.1%} of the FE "
+               f"model without shear; this one is the closest (worst {worst:.2%})")
+
+
+def default_segments(case: Case, chains=None) -> int:
+    """The default segment count (see :data:`DEFAULT_SEGMENTS` and :func:`segment_choice`)."""
+    return segment_choice(case, chains)[0]
+
+
+def check_shaft_damping(case: Case) -> None:
+    """Refuse a case with ``[damping]`` unless ``[simulation] omit_shaft_damping = true``.
+
+    The case's Rayleigh damping is stationary (it acts on the shaft's motion in the fixed
+    frame).  Joint damping on the spinning bending hinges would be rotating (internal) damping,
+    which destabilises forward whirl above the first critical speed (beta = 2e-4 s gave
+    Re lambda = +11.6 1/s at 200 Hz on the reference pump), and forces applied from Python
+    between steps are one step stale and drift unstable; so the model carries none.
+    """
+    d = case.damping
+    if (d.alpha_1_per_s or d.beta_s) and not case.simulation.omit_shaft_damping:
+        raise CaseError("damping", f"alpha_1_per_s = {d.alpha_1_per_s:g}, beta_s = {d.beta_s:g}: the MuJoCo model cannot "
+                        "carry stationary shaft damping (hinge damping on the spinning shaft would be rotating, "
+                        "destabilising damping); set [simulation] omit_shaft_damping = true to simulate without it "
+                        "(its FE reference then leaves it out too), or give the damping as bearing or support dashpots")
 
 
 def _arr(v):
@@ -238,6 +277,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     visual : bool
         Add non-colliding, massless geoms for viewing.
     """
+    check_shaft_damping(case)
     n = segments or case.simulation.segments
     if n is None:
         n = default_segments(case, chains)
@@ -365,8 +405,8 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     # support chains (or network) and bearings
     net_sites = add_network(spec, case, network, lever_m, visual) if network is not None else {}
     for b in case.bearings:
-        if abs(b.k_n_per_m[0, 1]) > 0 or abs(b.k_n_per_m[1, 0]) > 0 or abs(b.c_n_s_per_m[0, 1]) > 0 or abs(b.c_n_s_per_m[1, 0]) > 0:
-            raise CaseError(f"bearing {b.name}", "cross-coupled coefficients (k_yz, k_zy, c_yz, c_zy) are not supported by the MuJoCo model")
+        general = needs_callback(b)
+        tendons = []
         for j, d in enumerate(DIRS):
             off = [0.0, 0.0, 0.0]
             off[1 + j] = -lever_m
@@ -401,10 +441,14 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
                                     contype=0, conaffinity=0, rgba=[0.8, 0.5, 0.2, 1])
             else:
                 spec.worldbody.add_site(name=lever_site, pos=[b.position_m + off[0], off[1], off[2]], size=[0.01, 0, 0])
-            t = spec.add_tendon(name=f"{b.name}.{d}", stiffness=_arr(b.k_n_per_m[j, j]), damping=_arr(b.c_n_s_per_m[j, j]),
-                                springlength=[lever_m, lever_m])
+            # a general bearing's tendon only measures and transmits: its force is the actuator's
+            kt, ct = (0.0, 0.0) if general else (b.k_n_per_m[j, j], b.c_n_s_per_m[j, j])
+            t = spec.add_tendon(name=f"{b.name}.{d}", stiffness=_arr(kt), damping=_arr(ct), springlength=[lever_m, lever_m])
             t.wrap_site(b.name)
             t.wrap_site(lever_site)
+            tendons.append(t)
+        if general:
+            add_general_bearing(spec, b, tendons)
 
     # spin servo
     jp = sum(segment_inertia(case, xb[i], xb[i + 1])[3] for i in range(n)) + sum(d.polar_inertia_kg_m2 for d in case.disks)

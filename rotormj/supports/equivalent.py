@@ -26,12 +26,26 @@ def equivalent_kind(case: Case, override: str | None = None) -> str:
         raise CaseError("support", "the case has no [support]")
     kind = override or case.support.equivalent
     if kind is None:
-        kind = "chains" if case.support.source == "chains" else "network"
+        kind = "chains" if case.support.source == "chains" or not _has_transfer(case) else "network"
     if kind not in EQUIVALENTS:
         raise CaseError("support.equivalent", f"expected 'network' or 'chains', got {kind!r}")
     if kind == "network" and case.support.source == "chains":
         raise CaseError("support.equivalent", 'a "chains" support has no transfer FRFs: its equivalent is its chains')
     return kind
+
+
+def _has_transfer(case: Case) -> bool:
+    """Whether the support's FRF has transfer terms between bearings (files: measured ones)."""
+    if case.support.source != "frf":
+        return True
+    from rotormj.supports.sources import support_data
+
+    sd = support_data(case)
+    labels = list(sd.frf.outputs)
+    ports = [p for p in _ports(case) if p in labels]
+    idx = [labels.index(p) for p in ports]
+    m = np.asarray(sd.measured)[np.ix_(idx, idx)]
+    return bool(np.any(m & ~np.eye(len(idx), dtype=bool)))
 
 
 def _ports(case: Case) -> list[str]:
@@ -70,11 +84,10 @@ def fit_case_network(case: Case, drop_unrealizable: bool | None = None) -> Netwo
     if src == "chains":
         raise CaseError("support.equivalent", 'a "chains" support has no transfer FRFs: its equivalent is its chains')
     if src == "frf":
-        from rotormj.frf.io import read_frf
-        from rotormj.supports.sources import support_frf
+        from rotormj.supports.sources import support_data, support_frf
 
-        data = read_frf(spec.frf_file)
-        f = data.freq_hz[data.freq_hz > 0]
+        f = np.asarray(support_data(case).frf.freq_hz)
+        f = f[f > 0]
         frf = support_frf(case, f)
         from rotormj.errors import FitError
 
