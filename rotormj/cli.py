@@ -274,20 +274,13 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
 
     if not frf_files and (node_map or pairs):
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
-    if equivalent is None:
-        from rotormj.api._common import as_case
-        from rotormj.supports.equivalent import equivalent_kind
-
-        c = as_case(case)
-        equivalent = ("network" if frf_files else "chains") if c.support is None or frf_files else (
-            "chains" if c.support.source == "chains" else equivalent_kind(c))
-    if equivalent == "network":
-        if n_dof is not None or combine is not None:
-            _err("fit-support: --dof and --combine apply to --equivalent chains")
-        _fit_support_network(case, frf_files, node_map, pairs, drop_unrealizable, plot, write_to, as_json)
-        return
     res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
-              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
+              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, equivalent=equivalent)
+    from rotormj.api.fit_network import NetworkFitResult
+
+    if isinstance(res, NetworkFitResult):
+        _report_network(res, write_to, as_json)
+        return
     if as_json:
         _emit(res.to_dict())
         return
@@ -302,11 +295,7 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
         click.echo(f"case with the chains: {write_to}")
 
 
-def _fit_support_network(case, frf_files, node_map, pairs, drop_unrealizable, plot, write_to, as_json):
-    from rotormj.api.fit_network import fit_network
-
-    res = fit_network(case, frf=list(frf_files) or None, drop_unrealizable=drop_unrealizable, plot=plot,
-                      write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note)
+def _report_network(res, write_to, as_json):
     if as_json:
         _emit(res.to_dict())
         return
@@ -318,10 +307,12 @@ def _fit_support_network(case, frf_files, node_map, pairs, drop_unrealizable, pl
     for m in sorted(doc["network"]["modes"], key=lambda m: m["frequency_hz"]):
         click.echo(f"  {m['kind']} {m['frequency_hz']:.2f} Hz, damping {100 * m['damping_ratio']:.2f} %")
     for k, e in res.fit_error_db.items():
-        click.echo(f"{k}: fit error max {e['max']:.3f} dB, rms {e['rms']:.3f} dB "
-                   f"(0-{e['band_hz']:g} Hz, away from anti-resonances)")
+        if e["max"] is not None:
+            click.echo(f"{k}: fit error max {e['max']:.3f} dB, rms {e['rms']:.3f} dB "
+                       f"(0-{e['band_hz']:g} Hz, away from anti-resonances)")
     for m in res.dropped_modes:
-        click.echo(f"dropped mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
+        where = f"mode at {m['frequency_hz']:.2f} Hz" if m.get("frequency_hz") is not None else "residual"
+        click.echo(f"dropped {where}: {m['reason']}")
     if write_to:
         click.echo(f"case with the network: {write_to}")
 

@@ -12,6 +12,7 @@ from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
 
 if TYPE_CHECKING:
+    from rotormj.api.fit_network import NetworkFitResult
     from rotormj.supports.fitting import SupportFit
 
 
@@ -101,7 +102,7 @@ class SupportFitResult(CommandResult):
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
-                notes=None) -> SupportFitResult:
+                notes=None, equivalent: str | None = None) -> "SupportFitResult | NetworkFitResult":
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -134,9 +135,15 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     write_case : path, optional
         Also write the case with ``[support] source = "chains"`` holding the fitted chains.
 
+    equivalent : {"network", "chains"}, optional
+        ``network``: the multi-port network (:func:`rotormj.api.fit_network.fit_network`,
+        returns a ``NetworkFitResult``); ``chains``: the paper's chains.  Default: ``network``
+        with ``frf`` data or where the case's support has transfer FRFs, ``chains`` for a
+        ``chains`` support (as ``[support] equivalent``).
+
     Returns
     -------
-    SupportFitResult
+    SupportFitResult or NetworkFitResult
         ``to_dict()`` is ``rotormj fit-support --json``.
 
     Raises
@@ -148,6 +155,25 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     """
     from rotormj.supports.fitting import fit_case_support, fit_support_chains, fit_support_data  # noqa: PLC0415
 
+    if equivalent is not None:
+        check_choice("equivalent", equivalent, ("network", "chains"))
+    else:
+        c0 = as_case(case)
+        if frf is not None:
+            equivalent = "network"
+        elif c0.support is not None and c0.support.source != "chains":
+            from rotormj.supports.equivalent import equivalent_kind  # noqa: PLC0415
+
+            equivalent = equivalent_kind(c0)
+        else:
+            equivalent = "chains"
+    if equivalent == "network":
+        if dof is not None or combine is not None:
+            raise RotormjError("fit-support: dof and combine apply to the chains (equivalent = \"chains\")")
+        from rotormj.api.fit_network import fit_network  # noqa: PLC0415
+
+        return fit_network(case, frf=frf, drop_unrealizable=drop_unrealizable, plot=plot, write_case=write_case,
+                           node_map=node_map, pairs=pairs, notes=notes)
     dof = check_optional_int("dof", dof, 1)
     if combine is not None:
         check_choice("combine", combine, ("coupled", "driving"))

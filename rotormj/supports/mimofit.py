@@ -382,11 +382,11 @@ def fit_multiport(freq_hz, h, ports: Sequence[str], n_modes: int | None = None, 
             continue
         sig = np.array([big[r] / max(np.linalg.norm(Astd[r]), EXACT_FIT * big.max() / min_significance, 1e-300)
                         for r in range(n)])
-        r_bad = int(np.argmin(sig))
-        if sig[r_bad] >= min_significance or (n_modes is not None):
+        bad = sig < min_significance
+        if not np.any(bad) or (n_modes is not None):
             break
-        keep = np.ones(n, dtype=bool)
-        keep[r_bad] = False
+        # every mode below the noise at once (spurious start picks come in numbers), then refit
+        keep = ~bad
         th, sse = prob.fit(np.exp(th[:n][keep]), th[n:][keep], wlo, whi, max_nfev=25)
     if prob is not full:
         n = th.size // 2
@@ -483,7 +483,7 @@ def realizable_columns(fit: MultiportFit, drop_unrealizable: bool = False, signi
         # against the static compliance of the fit (round-off of a zero R is not a finding)
         scale = float(np.max(np.abs(np.diagonal(fit.evaluate(fit.freq_hz[:1])[0]))))
         if lr[0] < -1e-3 * max(lr[-1], scale):
-            dropped.append({"frequency_hz": float("nan"), "min_eigenvalue_m_per_n": float(lr[0]),
+            dropped.append({"frequency_hz": None, "min_eigenvalue_m_per_n": float(lr[0]),
                             "reason": "negative part of the fitted residual flexibility (modes above the band): "
                                       "not representable, set to 0"})
         lr = np.maximum(lr, 0.0)

@@ -446,9 +446,9 @@ def network_fit_errors(freq_hz, h_data: np.ndarray, h_net: np.ndarray, ports: Se
                 e = 20 * np.log10(np.abs(hn) / np.abs(hd))
             ok = np.isfinite(e)
             keep = _antiresonance_mask(f[sel], hd, zeta_typ) & ok
-            out[f"{a}/{b}"] = {"max": float(np.max(np.abs(e[keep]))) if np.any(keep) else float("nan"),
-                               "rms": float(np.sqrt(np.mean(e[keep] ** 2))) if np.any(keep) else float("nan"),
-                               "max_all": float(np.max(np.abs(e[ok]))) if np.any(ok) else float("nan"),
+            out[f"{a}/{b}"] = {"max": float(np.max(np.abs(e[keep]))) if np.any(keep) else None,
+                               "rms": float(np.sqrt(np.mean(e[keep] ** 2))) if np.any(keep) else None,
+                               "max_all": float(np.max(np.abs(e[ok]))) if np.any(ok) else None,
                                "band_hz": band_hz}
     return out
 

@@ -83,14 +83,34 @@ def test_unbalance_with_plot(tmp_path):
 
 
 def test_fit_support_and_write_case(tmp_path):
-    api = rotormj.fit_support(write_case=tmp_path / "a.toml")
-    same(api.to_dict(), cli_json("fit-support", "--write-case", str(tmp_path / "a.toml")))
+    api = rotormj.fit_support(write_case=tmp_path / "a.toml", equivalent="chains")
+    same(api.to_dict(), cli_json("fit-support", "--equivalent", "chains", "--write-case", str(tmp_path / "a.toml")))
     # the written case holds the chains it reports
     c = rotormj.load_case(tmp_path / "a.toml")
     assert c.support.source == "chains"
     for ch in c.support.chains:
         np.testing.assert_array_equal(ch.stiffness_n_per_m, api.chains[ch.label].stiffness_n_per_m)
     # (fitting to FRF data, fit-support --frf, costs 10-20 s per call: tests/supports covers it)
+
+
+def test_fit_support_network_and_write_case(tmp_path):
+    """The default on the pedestal is the network; --write-case writes it as source = "network",
+    which reads back to the same network (and so the same receptance)."""
+    api = rotormj.fit_support(write_case=tmp_path / "n.toml")
+    doc = api.to_dict()
+    same(doc, cli_json("fit-support", "--write-case", str(tmp_path / "n.toml")))
+    assert doc["equivalent"] == "network"
+    assert set(doc["fit_error_db"]) >= {"ib.y/ib.y", "ib.y/ob.y", "ob.y/ob.y", "ib.z/ib.z", "ib.z/ob.z", "ob.z/ob.z"}
+    assert all(e["stiffness_n_per_m"] >= 0 and e["damping_n_s_per_m"] >= 0 for e in doc["network"]["elements"])
+    c = rotormj.load_case(tmp_path / "n.toml")
+    assert c.support.source == "network" and c.support.equivalent == "network"
+    from rotormj.supports.equivalent import support_equivalent
+    from rotormj.supports.network import network_receptance
+
+    net = support_equivalent(c)
+    np.testing.assert_array_equal(net.mass_kg, doc["network"]["mass_kg"])
+    f = np.linspace(1, 300, 50)
+    np.testing.assert_allclose(network_receptance(net, f).h, network_receptance(api.network, f).h, rtol=1e-12, atol=0)
 
 
 def test_compare():

@@ -77,7 +77,8 @@ def test_unrealizable_mode_fails_by_name(pedestal_case):
 
 def test_fit_support_cli_json_and_write_case(tmp_path):
     out = tmp_path / "fitted.toml"
-    r = CliRunner().invoke(cli, ["fit-support", "--json", "--write-case", str(out), "--plot", str(tmp_path / "f.png")],
+    r = CliRunner().invoke(cli, ["fit-support", "--equivalent", "chains", "--json", "--write-case", str(out),
+                                 "--plot", str(tmp_path / "f.png")],
                            catch_exceptions=False)
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
