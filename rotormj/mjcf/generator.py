@@ -14,9 +14,14 @@ Model layout (names are a contract for :mod:`rotormj.sim`)
   ``seg{i-1}`` with its origin at the joint point (the boundary between the two segments) and
   two bending hinges ``seg{i}_ry``, ``seg{i}_rz`` about its own y and z axes; the bending is
   isotropic in the rotating frame.
-- Hinge stiffness between segments i-1 and i: ``1 / integral(dx / EI(x))`` over the span from
-  the centre of segment i-1 to the centre of segment i (``EI / l`` for a uniform shaft), so a
-  step in diameter inside the span is treated exactly as a series flexibility.
+- Hinge stiffness between segments i-1 and i without shear (``[simulation] shear = false``):
+  ``1 / integral(dx / EI(x))`` over the span from the centre of segment i-1 to the centre of
+  segment i (``EI / l`` for a uniform shaft), so a step in diameter inside the span is treated
+  exactly as a series flexibility.  With shear (the default) the spans also have the shear
+  compliance ``integral(dx / (kappa G A))`` and the stiffness is that of the Timoshenko chain
+  condensed onto the hinge angles (:func:`hinge_stiffness`); it couples the hinges and is
+  carried by fixed tendons ``bend{k}.ry``, ``bend{k}.rz`` over the hinge joints, which then
+  have no stiffness of their own.
 - Segment mass, centre of mass, diametral inertia about the centre of mass and polar inertia
   are integrated exactly over the stepped sections the segment covers.
 - Segment boundaries are chosen so that every disk and bearing is at the centre of a segment
@@ -69,13 +74,10 @@ from rotormj.case.schema import Case
 from rotormj.errors import CaseError, RotormjError
 from rotormj.mjcf.bearings import add_general_bearing, needs_callback
 
-# Default segment count (when neither the caller nor [simulation] segments gives one): the
-# smallest N for which every mode below 1.5x the case's top speed (max of [runup] stop_rpm and
-# the rated speed), at rest and at that speed, is within 0.5 % of the FE model without shear
-# (rotormj.sim.linearize.choose_segments).  For the reference pump (top speed 6000 rpm, modes
-# below 150 Hz) this is N = 8 both on grounded bearings (worst 0.38 %) and on the Table 4
-# chains (worst 0.36 %); N = 13 gives 0.1 %.  DEFAULT_SEGMENTS is the fallback if the search
-# fails.
+# Fallback segment count of the generator alone (when neither the caller nor [simulation]
+# segments gives one).  The automatic choice against the FE model is made one layer up, by
+# rotormj.sim.segments.default_segments (run-ups, `rotormj mjcf`, the checked-in models): the
+# generator does not import the simulator.
 DEFAULT_SEGMENTS = 16
 LEVER_M = 1.0             # bearing tendon lever length (m)
 UNBALANCE_MASS_FRACTION = 1e-3
@@ -122,6 +124,73 @@ def segment_inertia(case: Case, a: float, b: float):
 def flexibility_integral(case: Case, a: float, b: float) -> float:
     """integral of dx / EI(x) from a to b (1 / (N m^2) m)."""
     return sum((x1 - x0) / (s.material.youngs_modulus_pa * s.second_moment_m4) for s, x0, x1 in _pieces(case, a, b))
+
+
+def shear_flexibility_integral(case: Case, a: float, b: float) -> float:
+    """integral of dx / (kappa G A(x)) from a to b (m/N), kappa as in the FE model (Cowper)."""
+    from rotormj.rotor.elements import shear_coefficient
+
+    return sum((x1 - x0) / (shear_coefficient(s.material.poisson_ratio, s.inner_diameter_m, s.outer_diameter_m)
+                            * s.material.shear_modulus_pa * s.area_m2) for s, x0, x1 in _pieces(case, a, b))
+
+
+# Zig-zag spring of hinge_stiffness: weight (1 = a zig-zag as stiff as without shear) and the
+# order of the difference (1: second differences).  Smaller weights lengthen the stable step
+# (alpha = 0.1: max |lambda| 3.7e4 instead of 9.9e4 1/s at N = 20 on the reference pump) but
+# put the second bending mode 5 % low: not used.
+ZIGZAG_ALPHA = 1.0
+ZIGZAG_ORDER = 1
+
+
+def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
+    """Stiffness matrix (N m/rad) of one bending plane on the N - 1 hinge angles of the chain.
+
+    Without shear it is diagonal, ``1 / integral(dx / EI)`` over each span between segment
+    centres.  With shear it is the exact static condensation of the discrete Timoshenko chain
+    onto the hinge angles.  In that chain each segment's bending rotation psi_i differs from
+    its slope s_i (the rigid segment's rotation) by the shear angle g_i = s_i - psi_i; across
+    the span j from the centre of segment j-1 to the centre of segment j (joint at a_j from the
+    first centre, b_j before the second) the shear displacement is u_j = a_j g_{j-1} + b_j g_j,
+    with compliance ``integral(dx / (kappa G A))``, and the bending hinge turns by
+    ``theta_j - (g_j - g_{j-1})``.  Minimising the strain energy over g (no inertia of its own)
+    leaves ``K = Kb - Kb D (D^T Kb D + A^T Ks A)^-1 D^T Kb`` on the hinge angles theta, dense but
+    decaying within a few segments, plus a rank-one spring on the one hinge pattern the
+    condensation leaves free (see the code).  The one approximation is that the segment's rotary inertia
+    turns with s instead of psi (second order in the shear angle); measured, see the README.
+    """
+    xb = np.asarray(xb, float)
+    xc = 0.5 * (xb[:-1] + xb[1:])
+    n = xc.size
+    kb = np.array([1.0 / flexibility_integral(case, xc[j - 1], xc[j]) for j in range(1, n)])
+    if not shear:
+        return np.diag(kb)
+    ks = np.array([1.0 / shear_flexibility_integral(case, xc[j - 1], xc[j]) for j in range(1, n)])
+    D = np.zeros((n - 1, n))
+    A = np.zeros((n - 1, n))
+    for j in range(1, n):
+        D[j - 1, j - 1], D[j - 1, j] = -1.0, 1.0
+        A[j - 1, j - 1], A[j - 1, j] = xb[j] - xc[j - 1], xc[j] - xb[j]
+    Kb = np.diag(kb)
+    Hgg = D.T @ Kb @ D + A.T @ (ks[:, None] * A)
+    K = Kb - Kb @ D @ np.linalg.solve(Hgg, D.T @ Kb)
+    # The condensation leaves the zig-zag hinge patterns (segments turning alternately about
+    # centres that stay almost on a line) nearly free: one of them, theta* = D g* with
+    # A g* = 0, exactly.  The segments' rotary inertia turns with the slope, so these would
+    # be spurious low modes (seen: in-band modes 44 % low on the short thick rotor at N = 30).
+    # A spring on the second difference of the (EI-scaled) hinge angles gives a zig-zag the
+    # stiffness it has in the chain without shear and leaves smooth bending almost untouched
+    # (measured cost: the shear part of a mid-span point-load deflection is 5 % short at
+    # N = 20, 3 % at N = 40; natural frequencies in the acceptance tests).
+    y = np.sqrt(kb)
+    st = np.array([1.0])
+    for _ in range(2 * ZIGZAG_ORDER):
+        st = np.convolve(st, [0.5, -0.5])
+    w = st.size
+    L2 = np.zeros((max(n - w, 0), n - 1))
+    for j in range(n - w):
+        L2[j, j:j + w] = st
+    K = K + ZIGZAG_ALPHA * (y[:, None] * (L2.T @ L2) * y[None, :])
+    return 0.5 * (K + K.T)
 
 
 def segment_boundaries(case: Case, n: int) -> np.ndarray:
@@ -199,32 +268,6 @@ def resolve_chains(case: Case, chains=None):
     return dict(support_chains(case))
 
 
-def segment_choice(case: Case, chains=None, tol: float = 5e-3) -> tuple[int, str]:
-    """The automatic segment count and why: (N, one-line reason for the user).
-
-    The smallest N (6..40) whose modes below 1.5x the top speed, at rest and at that speed,
-    are within ``tol`` of the FE model without shear; if none is, the best N found, said so.
-    """
-    from rotormj.sim.linearize import choose_segments
-
-    check_shaft_damping(case)
-    top = max(case.runup.stop_rpm, case.rated_speed_rpm)
-    n, worst = choose_segments(case, chains, tol=tol, best_effort=True)
-    what = f"modes below {1.5 * top / 60:.0f} Hz (1.5x the top speed {top:.0f} rpm), at rest and at speed,"
-    if worst <= tol:
-        return n, f"{n} segments (automatic): the fewest with every one of the {what} within {tol:.1%} of the FE model without shear (worst {worst:.2%})"
-    if not np.isfinite(worst):
-        return DEFAULT_SEGMENTS, (f"{DEFAULT_SEGMENTS} segments (fallback): no N from 6 to 40 reproduces the {what}; "
-                                  "set [simulation] segments")
-    return n, (f"{n} segments (automatic, best effort): no N from 6 to 40 has all {what} within {tol:.1%} of the FE "
-               f"model without shear; this one is the closest (worst {worst:.2%})")
-
-
-def default_segments(case: Case, chains=None) -> int:
-    """The default segment count (see :data:`DEFAULT_SEGMENTS` and :func:`segment_choice`)."""
-    return segment_choice(case, chains)[0]
-
-
 def check_shaft_damping(case: Case) -> None:
     """Refuse a case with ``[damping]`` unless ``[simulation] omit_shaft_damping = true``.
 
@@ -246,18 +289,47 @@ def _arr(v):
     return [float(v), 0.0, 0.0]
 
 
+# coefficients of a bending tendon below this fraction of its leading one are dropped (the
+# condensed stiffness decays by about exp(-l / sqrt(EI / kappa G A)) per segment)
+TENDON_COEF_TOL = 1e-10
+
+
+def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float) -> None:
+    """Fixed tendons that carry the coupled hinge stiffness ``k_hinge`` in each bending plane.
+
+    With the Cholesky factor ``K = R^T R`` the strain energy is ``sum_k (R theta)_k^2 / 2``:
+    tendon ``bend{k}.<ry|rz>`` has length ``theta_k + sum_{i>k} R_ki / R_kk theta_i`` over the
+    hinge joints ``seg{i}_<ry|rz>`` and stiffness ``R_kk^2`` (and damping ``beta R_kk^2``,
+    rotating like the joints' own).  The planes are identical, so bending stays isotropic in
+    the rotating frame.
+    """
+    R = np.linalg.cholesky(k_hinge).T
+    m = R.shape[0]
+    for ax in ("ry", "rz"):
+        for k in range(m):
+            kk = float(R[k, k] ** 2)
+            t = spec.add_tendon(name=f"bend{k + 1}.{ax}", stiffness=_arr(kk), damping=_arr(beta_s * kk),
+                                springlength=[0.0, 0.0])
+            for i in range(k, m):
+                c = float(R[k, i] / R[k, k])
+                if i == k or abs(c) > TENDON_COEF_TOL:
+                    t.wrap_joint(f"seg{i + 1}_{ax}", c)
+
+
 # ----------------------------------------------------------------------------- builder
 def build_spec(case: Case, segments: int | None = None, gravity: bool | None = None, chains: Mapping | None = None,
                rotating_damping: float = 0.0, *, timestep_s: float | None = None, unbalance: bool = True,
-               lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True) -> mujoco.MjSpec:
+               lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True,
+               shear: bool | None = None) -> mujoco.MjSpec:
     """Build the MuJoCo model of ``case``.
 
     Parameters
     ----------
     case : Case
     segments : int, optional
-        Number of rigid shaft segments N; default ``case.simulation.segments`` or
-        :data:`DEFAULT_SEGMENTS`.
+        Number of rigid shaft segments N; default ``case.simulation.segments``, else
+        :data:`DEFAULT_SEGMENTS` (the automatic choice is
+        :func:`rotormj.sim.segments.default_segments`).
     gravity : bool, optional
         Gravity along -z; default ``case.simulation.gravity`` (False).
     chains : mapping label -> Chain or ChainSpec, optional
@@ -276,12 +348,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         Spin servo gain (N m s/rad); default polar inertia / 0.5 ms.
     visual : bool
         Add non-colliding, massless geoms for viewing.
+    shear : bool, optional
+        Shear compliance of the sections in the hinge chain (default ``case.simulation.shear``,
+        True): the hinge stiffness of :func:`hinge_stiffness`, carried by fixed tendons
+        ``bend{k}.ry``, ``bend{k}.rz``.  False: today's chain without shear, hinges EI / l.
     """
     check_shaft_damping(case)
-    n = segments or case.simulation.segments
-    if n is None:
-        n = default_segments(case, chains)
-    n = int(n)
+    n = int(segments or case.simulation.segments or DEFAULT_SEGMENTS)
     if n < 2:
         raise CaseError("simulation.segments", f"need at least 2 segments, got {n}")
     gravity = case.simulation.gravity if gravity is None else gravity
@@ -297,8 +370,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     if rotating_damping < 0:
         raise RotormjError(f"rotating_damping: must be >= 0, got {rotating_damping:g}")
 
+    shear = case.simulation.shear if shear is None else bool(shear)
     xb = segment_boundaries(case, n)
     xc = 0.5 * (xb[:-1] + xb[1:])
+    k_hinge = hinge_stiffness(case, xb, shear)
+    # without shear the hinges are independent springs; with shear the stiffness couples them
+    # and lives in fixed tendons (below), the joints carry none themselves
+    k_joint = np.zeros(n - 1) if shear else np.diag(k_hinge).copy()
 
     spec = mujoco.MjSpec()
     spec.modelname = "rotormj_" + "".join(ch if ch.isalnum() else "_" for ch in case.name)
@@ -326,7 +404,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         else:
             origin = xb[i]
             body = bodies[-1].add_body(name=f"seg{i}", pos=[origin - origins[-1], 0, 0])
-            k = 1.0 / flexibility_integral(case, xc[i - 1], xc[i])
+            k = k_joint[i - 1]
             for jn, ax in ((f"seg{i}_ry", [0, 1, 0]), (f"seg{i}_rz", [0, 0, 1])):
                 body.add_joint(name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, axis=ax, pos=[0, 0, 0],
                                stiffness=_arr(k), damping=_arr(rotating_damping * k))
@@ -343,6 +421,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         bodies.append(body)
         origins.append(origin)
         seg_mass.append(m)
+
+    if shear:
+        _add_shear_tendons(spec, k_hinge, rotating_damping)
 
     def seg_of(x: float) -> int:
         return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
@@ -509,16 +590,3 @@ def model_info(model: mujoco.MjModel) -> dict:
         s = model.sensor(i)
         sens[s.name] = (int(model.sensor_adr[i]), int(model.sensor_dim[i]))
     return {"spin_qpos": int(spin.qposadr[0]), "spin_dof": int(spin.dofadr[0]), "sensors": sens}
-
-
-def write_reference_models(directory=None) -> list[Path]:
-    """Regenerate the checked-in models, default settings: ``mjcf/reference_pump.xml`` (the
-    built-in case: the chains of the pedestal support), ``mjcf/reference_pump_rigid.xml``
-    (grounded bearings) and ``mjcf/reference_pump_table4.xml`` (Table 4 chains)."""
-    from rotormj.case.loader import load_reference_case, load_reference_rotor_case
-    from rotormj.sim.cases import table4_case
-
-    d = Path(directory) if directory else Path(__file__).resolve().parents[2] / "mjcf"
-    return [write_mjcf(load_reference_case(), d / "reference_pump.xml"),
-            write_mjcf(load_reference_rotor_case(), d / "reference_pump_rigid.xml"),
-            write_mjcf(table4_case(), d / "reference_pump_table4.xml")]

@@ -215,7 +215,9 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     chains = resolve_chains(case, chains)
     spec = None
     if model is None:
-        spec = build_spec(case, segments, gravity, chains, rotating_damping)
+        from rotormj.sim.segments import resolve_segments
+
+        spec = build_spec(case, resolve_segments(case, segments, chains), gravity, chains, rotating_damping)
         model = spec.compile()
     n_seg = sum(1 for i in range(model.nbody) if model.body(i).name.startswith("seg"))
     for g in general_bearings(model):  # refuse before running, naming the bearing and the speed
@@ -228,6 +230,13 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     if h_max is None:
         h_max = stable_timestep(model, profile.max_rpm * RPM, safety)
     dt_rec = 1.0 / rate
+    given = timestep_s or case.simulation.timestep_s
+    if given is not None and given > dt_rec * (1 + 1e-9):
+        # an explicit step is never changed without a word (the automatic one is an upper bound)
+        from rotormj.errors import CaseError
+
+        raise CaseError("timestep_s", f"{given:g} s is longer than the record interval {dt_rec:g} s "
+                        f"(record_rate_hz {rate:g}); give a timestep_s <= {dt_rec:g} s or a lower record rate")
     k = max(1, int(math.ceil(dt_rec / h_max - 1e-9)))
     h = dt_rec / k
     model.opt.timestep = h
@@ -288,6 +297,7 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     # the largest orbit radius over the stations, last RECENT_S seconds (growth-rate diagnosis)
     st_pairs = [(sig.idx[sig.fields.index(f"{st}.y")], sig.idx[sig.fields.index(f"{st}.z")]) for st in case.named_positions()]
     recent_t, recent_r = [], []
+    diagnose = None
     forces = bearing_forces(model, d)
     forces.__enter__()
     wall0 = time.perf_counter()
@@ -330,15 +340,7 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
                 rpm_stop = float(profile.speed_rpm(t_stop))
                 err_msg = (f"simulation diverged at t = {t_stop:.6g} s ({rpm_stop:.0f} rpm): the lateral motion passed "
                            f"{DIVERGED_LIMIT:g} m or MuJoCo flagged a bad state (RK4 step {h:.3g} s, {n_seg} segments)")
-                if recent_t:
-                    from rotormj.sim.stability import diagnose_growth
-
-                    tr, rr = np.concatenate(recent_t), np.concatenate(recent_r)
-                    keep = rr > 0
-                    err_msg += "; " + diagnose_growth(case, chains, tr[keep], rr[keep], rpm_stop,
-                                                      float(np.min(profile.rpm)), float(np.max(profile.rpm)))
-                else:
-                    err_msg += "; use a smaller timestep_s"
+                diagnose = rpm_stop  # growth rate and FE onset: after the loop (not in the wall time)
             tb = t_end[b0:b0 + nb]
             vb = sig.convert(sd_buf[:nb], target_rpm[b0:b0 + nb])
             if nb:
@@ -372,6 +374,16 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         raise
     wall = time.perf_counter() - wall0
     forces.__exit__(None, None, None)
+    if err_msg and diagnose is not None:
+        if recent_t:
+            from rotormj.sim.stability import diagnose_growth
+
+            tr, rr = np.concatenate(recent_t), np.concatenate(recent_r)
+            keep = (rr > 0) & (tr >= tr[-1] - RECENT_S)
+            err_msg += "; " + diagnose_growth(case, chains, tr[keep], rr[keep], diagnose,
+                                              float(np.min(profile.rpm)), float(np.max(profile.rpm)))
+        else:
+            err_msg += "; use a smaller timestep_s"
     if rec is not None:
         if err_msg:
             rec.write_error(float(d.time), err_msg)
