@@ -81,69 +81,65 @@
         </body>
       </body>
     </body>
-    <body name="ib.chain4.y" pos="0.25 -1 0">
-      <inertial pos="0 0 0" mass="1399267.7875691545" diaginertia="1399.2677875691545 1399.2677875691545 1399.2677875691545"/>
-      <joint name="ib.chain4.y" type="slide" stiffness="1729071599921.0925" damping="58816062.97224398" axis="0 1 0"/>
-      <body name="ib.chain3.y">
-        <inertial pos="0 0 0" mass="2613.338719090465" diaginertia="2.613338719090465 2.613338719090465 2.613338719090465"/>
-        <joint name="ib.chain3.y" type="slide" stiffness="2729888997.2495522" damping="94112.9673997726" axis="0 1 0"/>
-        <body name="ib.chain2.y">
-          <inertial pos="0 0 0" mass="437.3713059336692" diaginertia="0.4373713059336692 0.4373713059336692 0.4373713059336692"/>
-          <joint name="ib.chain2.y" type="slide" stiffness="284536765.4343786" damping="18853.096852945593" axis="0 1 0"/>
-          <body name="ib.chain1.y">
-            <inertial pos="0 0 0" mass="155.14417075237628" diaginertia="0.1551441707523763 0.1551441707523763 0.1551441707523763"/>
-            <joint name="ib.chain1.y" type="slide" stiffness="4501312548.588393" damping="15236.054104918347" axis="0 1 0"/>
-            <geom name="ib.chain1.y.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
-            <site name="ib.lever.y" size="0.01 0 0"/>
-            <site name="ib.chain1.y" size="0.01 0 0"/>
-          </body>
-        </body>
-      </body>
+    <body name="ib.housing.y" pos="0.25 -1 0">
+      <inertial pos="0 0 0" mass="97.85094540101463" diaginertia="0.09785094540101463 0.09785094540101463 0.09785094540101463"/>
+      <joint name="ib.housing.y" type="slide" axis="0 1 0"/>
+      <geom name="ib.housing.y.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
+      <site name="ib.lever.y" size="0.01 0 0"/>
+      <site name="ib.housing.y" size="0.01 0 0"/>
     </body>
-    <body name="ib.chain3.z" pos="0.25 0 -1">
-      <inertial pos="0 0 0" mass="6682.427103047093" diaginertia="6.682427103047093 6.682427103047093 6.682427103047093"/>
-      <joint name="ib.chain3.z" type="slide" stiffness="28082094357.48682" damping="520451.8212794553"/>
-      <body name="ib.chain2.z">
-        <inertial pos="0 0 0" mass="608.5516327786448" diaginertia="0.6085516327786449 0.6085516327786449 0.6085516327786449"/>
-        <joint name="ib.chain2.z" type="slide" stiffness="1480191893.230897" damping="45516.75916300978"/>
-        <body name="ib.chain1.z">
-          <inertial pos="0 0 0" mass="147.1481688166829" diaginertia="0.1471481688166829 0.1471481688166829 0.1471481688166829"/>
-          <joint name="ib.chain1.z" type="slide" stiffness="4618582951.374694" damping="8278.803346827151"/>
-          <geom name="ib.chain1.z.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
-          <site name="ib.lever.z" size="0.01 0 0"/>
-          <site name="ib.chain1.z" size="0.01 0 0"/>
-        </body>
-      </body>
+    <body name="ob.housing.y" pos="1.45 -1 0">
+      <inertial pos="0 0 0" mass="118.00995052492777" diaginertia="0.11800995052492777 0.11800995052492777 0.11800995052492777"/>
+      <joint name="ob.housing.y" type="slide" axis="0 1 0"/>
+      <geom name="ob.housing.y.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
+      <site name="ob.lever.y" size="0.01 0 0"/>
+      <site name="ob.housing.y" size="0.01 0 0"/>
     </body>
-    <body name="ob.chain3.y" pos="1.45 -1 0">
-      <inertial pos="0 0 0" mass="26567.309147950557" diaginertia="26.567309147950557 26.567309147950557 26.567309147950557"/>
-      <joint name="ob.chain3.y" type="slide" stiffness="33475008741.20473" damping="1202458.2238752127" axis="0 1 0"/>
-      <body name="ob.chain2.y">
-        <inertial pos="0 0 0" mass="440.77001067746903" diaginertia="0.440770010677469 0.440770010677469 0.440770010677469"/>
-        <joint name="ob.chain2.y" type="slide" stiffness="253458979.98000717" damping="15996.199414117655" axis="0 1 0"/>
-        <body name="ob.chain1.y">
-          <inertial pos="0 0 0" mass="170.63316608454753" diaginertia="0.17063316608454754 0.17063316608454754 0.17063316608454754"/>
-          <joint name="ob.chain1.y" type="slide" stiffness="4836366657.270038" damping="20597.99870721743" axis="0 1 0"/>
-          <geom name="ob.chain1.y.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
-          <site name="ob.lever.y" size="0.01 0 0"/>
-          <site name="ob.chain1.y" size="0.01 0 0"/>
-        </body>
-      </body>
+    <body name="ib.housing.z" pos="0.25 0 -1">
+      <inertial pos="0 0 0" mass="84.35357083733267" diaginertia="0.08435357083733266 0.08435357083733266 0.08435357083733266"/>
+      <joint name="ib.housing.z" type="slide"/>
+      <geom name="ib.housing.z.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
+      <site name="ib.lever.z" size="0.01 0 0"/>
+      <site name="ib.housing.z" size="0.01 0 0"/>
     </body>
-    <body name="ob.chain3.z" pos="1.45 0 -1">
-      <inertial pos="0 0 0" mass="15149737.125928719" diaginertia="15149.73712592872 15149.73712592872 15149.73712592872"/>
-      <joint name="ob.chain3.z" type="slide" stiffness="9564472898880.69" damping="511132565.2479072"/>
-      <body name="ob.chain2.z">
-        <inertial pos="0 0 0" mass="581.0467702359865" diaginertia="0.5810467702359865 0.5810467702359865 0.5810467702359865"/>
-        <joint name="ob.chain2.z" type="slide" stiffness="1339583527.0433922" damping="40551.58972745789"/>
-        <body name="ob.chain1.z">
-          <inertial pos="0 0 0" mass="163.85837152656566" diaginertia="0.16385837152656565 0.16385837152656565 0.16385837152656565"/>
-          <joint name="ob.chain1.z" type="slide" stiffness="4977985106.854019" damping="13820.161839916078"/>
-          <geom name="ob.chain1.z.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
-          <site name="ob.lever.z" size="0.01 0 0"/>
-          <site name="ob.chain1.z" size="0.01 0 0"/>
-        </body>
-      </body>
+    <body name="ob.housing.z" pos="1.45 0 -1">
+      <inertial pos="0 0 0" mass="108.68817800853309" diaginertia="0.10868817800853309 0.10868817800853309 0.10868817800853309"/>
+      <joint name="ob.housing.z" type="slide"/>
+      <geom name="ob.housing.z.geom" size="0.03 0.03 0.03" type="box" contype="0" conaffinity="0" rgba="0.8 0.5 0.2 1"/>
+      <site name="ob.lever.z" size="0.01 0 0"/>
+      <site name="ob.housing.z" size="0.01 0 0"/>
+    </body>
+    <body name="support.q1" pos="0 0.7 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q1" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q2" pos="0 0.75 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q2" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q3" pos="0 0.8 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q3" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q4" pos="0 0.8500000000000001 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q4" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q5" pos="0 0.9 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q5" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q6" pos="0 0.95 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q6" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q7" pos="0 1 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q7" type="slide" axis="1 0 0"/>
+    </body>
+    <body name="support.q8" pos="0 1.05 -2">
+      <inertial pos="0 0 0" mass="101.43605690313338" diaginertia="0.10143605690313338 0.10143605690313338 0.10143605690313338"/>
+      <joint name="support.q8" type="slide" axis="1 0 0"/>
     </body>
   </worldbody>
 
@@ -274,6 +270,173 @@
     <fixed name="bend9.rz" stiffness="673193.845825223" springlength="0">
       <joint joint="seg9_rz" coef="1"/>
     </fixed>
+    <fixed name="support.e1" stiffness="16908971.245263144" damping="1058.4977305065536" springlength="0">
+      <joint joint="ib.housing.y" coef="0.4209110338024647"/>
+      <joint joint="ob.housing.y" coef="0.5355234653841326"/>
+      <joint joint="ib.housing.z" coef="1.1330163445978734e-11"/>
+      <joint joint="ob.housing.z" coef="-1.3915825241015167e-11"/>
+      <joint joint="support.q1" coef="-0.05928567589524965"/>
+      <joint joint="support.q2" coef="-0.2013005508940156"/>
+      <joint joint="support.q3" coef="0.7149078240485203"/>
+      <joint joint="support.q4" coef="-0.11396586084465778"/>
+      <joint joint="support.q5" coef="0.1259501709145931"/>
+      <joint joint="support.q6" coef="1"/>
+      <joint joint="support.q7" coef="-0.5940111631775118"/>
+      <joint joint="support.q8" coef="-0.28696247001134567"/>
+    </fixed>
+    <fixed name="support.e2" stiffness="28666673.607806366" damping="1443.1979110855184" springlength="0">
+      <joint joint="ib.housing.y" coef="1.2947917195808277e-10"/>
+      <joint joint="ob.housing.y" coef="1.6729958436181748e-10"/>
+      <joint joint="ib.housing.z" coef="-0.03089766878451206"/>
+      <joint joint="ob.housing.z" coef="0.040857017608960745"/>
+      <joint joint="support.q1" coef="0.1809612795893295"/>
+      <joint joint="support.q2" coef="0.356621632135101"/>
+      <joint joint="support.q3" coef="0.417966171834526"/>
+      <joint joint="support.q4" coef="0.33088362321485904"/>
+      <joint joint="support.q5" coef="-0.36308097835873043"/>
+      <joint joint="support.q6" coef="0.6128740997823922"/>
+      <joint joint="support.q7" coef="1"/>
+      <joint joint="support.q8" coef="0.5286898044315878"/>
+    </fixed>
+    <fixed name="support.e3" stiffness="29874250.511500128" damping="1097.091028611879" springlength="0">
+      <joint joint="ib.housing.y" coef="-0.8212065096260361"/>
+      <joint joint="ob.housing.y" coef="0.9353085255655205"/>
+      <joint joint="ib.housing.z" coef="-1.595181981202824e-12"/>
+      <joint joint="ob.housing.z" coef="-1.5338711441928608e-12"/>
+      <joint joint="support.q1" coef="-0.31015817848196875"/>
+      <joint joint="support.q2" coef="-0.4899305168893092"/>
+      <joint joint="support.q3" coef="0.014005033430938759"/>
+      <joint joint="support.q4" coef="-0.5591278050937913"/>
+      <joint joint="support.q5" coef="0.6122502184587084"/>
+      <joint joint="support.q6" coef="0.04078755852820665"/>
+      <joint joint="support.q7" coef="1"/>
+      <joint joint="support.q8" coef="-0.7427837295715074"/>
+    </fixed>
+    <fixed name="support.e4" stiffness="33130128.37593959" damping="1174.0536751385757" springlength="0">
+      <joint joint="ib.housing.y" coef="0.133497190668889"/>
+      <joint joint="ob.housing.y" coef="0.026275093027375147"/>
+      <joint joint="ib.housing.z" coef="3.770557775881881e-11"/>
+      <joint joint="ob.housing.z" coef="5.0997669715197144e-11"/>
+      <joint joint="support.q1" coef="-0.5804488274588725"/>
+      <joint joint="support.q2" coef="0.8426191832513366"/>
+      <joint joint="support.q3" coef="0.031480078778515004"/>
+      <joint joint="support.q4" coef="-0.9304960271374197"/>
+      <joint joint="support.q5" coef="1"/>
+      <joint joint="support.q6" coef="0.04286786412015024"/>
+      <joint joint="support.q7" coef="-0.08179790942782646"/>
+      <joint joint="support.q8" coef="0.9795481259047061"/>
+    </fixed>
+    <fixed name="support.e5" stiffness="133462567.11309306" damping="4007.8451238320345" springlength="0">
+      <joint joint="ib.housing.y" coef="-8.563122352615379e-12"/>
+      <joint joint="ob.housing.y" coef="-1.414385726794683e-13"/>
+      <joint joint="ib.housing.z" coef="0.24979233138565357"/>
+      <joint joint="ob.housing.z" coef="0.34617453761322653"/>
+      <joint joint="support.q1" coef="1"/>
+      <joint joint="support.q2" coef="0.03496941354193445"/>
+      <joint joint="support.q3" coef="-0.000734176391231507"/>
+      <joint joint="support.q4" coef="-0.27160500375509433"/>
+      <joint joint="support.q5" coef="0.29429808876533636"/>
+      <joint joint="support.q6" coef="-0.0010765409388548389"/>
+      <joint joint="support.q7" coef="-0.0017565449964629363"/>
+      <joint joint="support.q8" coef="0.003964115876274588"/>
+    </fixed>
+    <fixed name="support.e6" stiffness="192822293.5274257" damping="3603.883710554135" springlength="0">
+      <joint joint="ib.housing.y" coef="-6.296648682312929e-13"/>
+      <joint joint="ob.housing.y" coef="-1.255609970518048e-13"/>
+      <joint joint="ib.housing.z" coef="0.5774099831788654"/>
+      <joint joint="ob.housing.z" coef="-0.7076038157830539"/>
+      <joint joint="support.q1" coef="0.05151007993691984"/>
+      <joint joint="support.q2" coef="1"/>
+      <joint joint="support.q3" coef="0.009073811440478866"/>
+      <joint joint="support.q4" coef="0.05112452786084226"/>
+      <joint joint="support.q5" coef="-0.04917496949607779"/>
+      <joint joint="support.q6" coef="0.013305153366757617"/>
+      <joint joint="support.q7" coef="0.02170943980372398"/>
+      <joint joint="support.q8" coef="-0.7299838367171196"/>
+    </fixed>
+    <fixed name="support.e7" stiffness="1701807149.3525002" damping="13126.139611283914" springlength="0">
+      <joint joint="ib.housing.y" coef="-0.45366937904532534"/>
+      <joint joint="ob.housing.y" coef="-0.5111432483870556"/>
+      <joint joint="ib.housing.z" coef="-7.536259903002927e-13"/>
+      <joint joint="ob.housing.z" coef="-8.251155330685735e-13"/>
+      <joint joint="support.q1" coef="-0.030577539383846598"/>
+      <joint joint="support.q2" coef="-0.03158912722228114"/>
+      <joint joint="support.q3" coef="1"/>
+      <joint joint="support.q4" coef="-0.05402197873411189"/>
+      <joint joint="support.q5" coef="0.058975047369688983"/>
+      <joint joint="support.q6" coef="-0.37902811991228846"/>
+      <joint joint="support.q7" coef="-0.1027669461699476"/>
+      <joint joint="support.q8" coef="-0.05072215277483406"/>
+    </fixed>
+    <fixed name="support.e8" stiffness="1340595714.9750354" damping="8922.022621369144" springlength="0">
+      <joint joint="ib.housing.y" coef="-8.826232282394444e-13"/>
+      <joint joint="ob.housing.y" coef="-9.659548863665198e-13"/>
+      <joint joint="ib.housing.z" coef="0.6446027353165141"/>
+      <joint joint="ob.housing.z" coef="0.7875485671057461"/>
+      <joint joint="support.q1" coef="-0.386348199638616"/>
+      <joint joint="support.q2" coef="0.04582861479572469"/>
+      <joint joint="support.q3" coef="-0.0011389958292463442"/>
+      <joint joint="support.q4" coef="1"/>
+      <joint joint="support.q5" coef="0.7082799577179006"/>
+      <joint joint="support.q6" coef="-0.001670137659866242"/>
+      <joint joint="support.q7" coef="-0.0027250909453058695"/>
+      <joint joint="support.q8" coef="-0.04162206515255578"/>
+    </fixed>
+    <fixed name="support.e9" stiffness="5826483944.64593" damping="17174.69081815585" springlength="0">
+      <joint joint="ib.housing.y" coef="-2.586638051925633e-13"/>
+      <joint joint="ob.housing.y" coef="-6.479011005034619e-14"/>
+      <joint joint="ib.housing.z" coef="1"/>
+      <joint joint="ob.housing.z" coef="-0.9564582218954851"/>
+      <joint joint="support.q1" coef="0.013515747271306607"/>
+      <joint joint="support.q2" coef="-0.8434852872189919"/>
+      <joint joint="support.q3" coef="0.013792947685471164"/>
+      <joint joint="support.q4" coef="-0.03259720808746755"/>
+      <joint joint="support.q5" coef="0.044984957109201834"/>
+      <joint joint="support.q6" coef="0.02022493915993964"/>
+      <joint joint="support.q7" coef="0.03300015318235785"/>
+      <joint joint="support.q8" coef="0.6581235543163717"/>
+    </fixed>
+    <fixed name="support.e10" stiffness="7083768305.731796" damping="19968.538836483833" springlength="0">
+      <joint joint="ib.housing.y" coef="1"/>
+      <joint joint="ob.housing.y" coef="-0.9684688666886128"/>
+      <joint joint="ib.housing.z" coef="-8.910036301038362e-14"/>
+      <joint joint="ob.housing.z" coef="-2.675290098464396e-13"/>
+      <joint joint="support.q1" coef="-0.17246673829462097"/>
+      <joint joint="support.q2" coef="-0.35382061710243595"/>
+      <joint joint="support.q3" coef="0.0427127537754428"/>
+      <joint joint="support.q4" coef="-0.31626965256552625"/>
+      <joint joint="support.q5" coef="0.3471925994635088"/>
+      <joint joint="support.q6" coef="0.03796993524526874"/>
+      <joint joint="support.q7" coef="0.6232913476973262"/>
+      <joint joint="support.q8" coef="-0.5226453330364567"/>
+    </fixed>
+    <fixed name="support.e11" stiffness="9836251305.309626" damping="23320.93898737824" springlength="0">
+      <joint joint="ib.housing.y" coef="0.8482432577533533"/>
+      <joint joint="ob.housing.y" coef="1"/>
+      <joint joint="ob.housing.z" coef="-2.469113942897201e-13"/>
+      <joint joint="support.q1" coef="0.0622432673922155"/>
+      <joint joint="support.q2" coef="0.06801598420117176"/>
+      <joint joint="support.q3" coef="0.5090705585813452"/>
+      <joint joint="support.q4" coef="0.1102110751868428"/>
+      <joint joint="support.q5" coef="-0.1203566136816975"/>
+      <joint joint="support.q6" coef="-0.987722263773077"/>
+      <joint joint="support.q7" coef="0.2196582693304846"/>
+      <joint joint="support.q8" coef="0.10825066244753061"/>
+    </fixed>
+    <fixed name="support.e12" stiffness="12257169602.433855" damping="23885.275650422725" springlength="0">
+      <joint joint="ib.housing.y" coef="-3.1516228241921444e-13"/>
+      <joint joint="ob.housing.y" coef="5.686335797902724e-14"/>
+      <joint joint="ib.housing.z" coef="-0.7978861434206673"/>
+      <joint joint="ob.housing.z" coef="-0.9554439754881852"/>
+      <joint joint="support.q1" coef="0.4727671205036083"/>
+      <joint joint="support.q2" coef="-0.04858930939394369"/>
+      <joint joint="support.q3" coef="0.0012714052157187816"/>
+      <joint joint="support.q4" coef="0.7998783071998783"/>
+      <joint joint="support.q5" coef="1"/>
+      <joint joint="support.q6" coef="0.0018642928072349159"/>
+      <joint joint="support.q7" coef="0.003041885452200978"/>
+      <joint joint="support.q8" coef="0.06101983984370001"/>
+    </fixed>
     <spatial name="ib.y" stiffness="276000000" springlength="1">
       <site site="ib"/>
       <site site="ib.lever.y"/>
@@ -311,25 +474,25 @@
     <tendonpos tendon="ib.y" name="ib.y.len"/>
 
     <tendonvel tendon="ib.y" name="ib.y.lenvel"/>
-    <framepos objtype="site" objname="ib.chain1.y" name="ib.chain1.y.pos"/>
-    <framelinvel objtype="site" objname="ib.chain1.y" name="ib.chain1.y.vel"/>
+    <framepos objtype="site" objname="ib.housing.y" name="ib.housing.y.pos"/>
+    <framelinvel objtype="site" objname="ib.housing.y" name="ib.housing.y.vel"/>
 
     <tendonpos tendon="ib.z" name="ib.z.len"/>
 
     <tendonvel tendon="ib.z" name="ib.z.lenvel"/>
-    <framepos objtype="site" objname="ib.chain1.z" name="ib.chain1.z.pos"/>
-    <framelinvel objtype="site" objname="ib.chain1.z" name="ib.chain1.z.vel"/>
+    <framepos objtype="site" objname="ib.housing.z" name="ib.housing.z.pos"/>
+    <framelinvel objtype="site" objname="ib.housing.z" name="ib.housing.z.vel"/>
 
     <tendonpos tendon="ob.y" name="ob.y.len"/>
 
     <tendonvel tendon="ob.y" name="ob.y.lenvel"/>
-    <framepos objtype="site" objname="ob.chain1.y" name="ob.chain1.y.pos"/>
-    <framelinvel objtype="site" objname="ob.chain1.y" name="ob.chain1.y.vel"/>
+    <framepos objtype="site" objname="ob.housing.y" name="ob.housing.y.pos"/>
+    <framelinvel objtype="site" objname="ob.housing.y" name="ob.housing.y.vel"/>
 
     <tendonpos tendon="ob.z" name="ob.z.len"/>
 
     <tendonvel tendon="ob.z" name="ob.z.lenvel"/>
-    <framepos objtype="site" objname="ob.chain1.z" name="ob.chain1.z.pos"/>
-    <framelinvel objtype="site" objname="ob.chain1.z" name="ob.chain1.z.vel"/>
+    <framepos objtype="site" objname="ob.housing.z" name="ob.housing.z.pos"/>
+    <framelinvel objtype="site" objname="ob.housing.z" name="ob.housing.z.vel"/>
   </sensor>
 </mujoco>

@@ -99,6 +99,31 @@ class SupportFitResult(CommandResult):
         return doc
 
 
+def _frf_has_transfer(frf, c: Case, node_map, pairs) -> bool:
+    """Whether FRF data hold the case's bearing DOFs with a nonzero transfer term between them
+    (the network's default); data at other stations or driving points only: the chains."""
+    import numpy as np  # noqa: PLC0415
+
+    from rotormj.supports.sources import port_labels  # noqa: PLC0415
+
+    if isinstance(frf, FRF):
+        data = frf
+    else:
+        from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
+        from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
+
+        files = [frf] if isinstance(frf, (str, Path)) else list(frf)
+        sp = c.support if c.support is not None and c.support.source == "frf" else None
+        nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
+            else (dict(sp.nodes) if sp else {})
+        data = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill")).frf
+    ports = port_labels(c)
+    if any(p not in data.outputs or p not in data.inputs for p in ports):
+        return False
+    h = np.abs(data.select(ports, ports).h)
+    return bool(np.any(h * (1 - np.eye(len(ports)))[None] > 0))
+
+
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
@@ -159,8 +184,10 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         check_choice("equivalent", equivalent, ("network", "chains"))
     else:
         c0 = as_case(case)
-        if frf is not None:
-            equivalent = "network"
+        if dof is not None or combine is not None:
+            equivalent = "chains"   # chain options given: the chains are meant
+        elif frf is not None:
+            equivalent = "network" if _frf_has_transfer(frf, c0, node_map, pairs) else "chains"
         elif c0.support is not None and c0.support.source != "chains":
             from rotormj.supports.equivalent import equivalent_kind  # noqa: PLC0415
 

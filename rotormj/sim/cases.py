@@ -92,10 +92,22 @@ def short_thick_rotor_case() -> Case:
     return loads_case(SHORT_THICK_ROTOR, source_path="<short thick rotor>")
 
 
+def reference_chains_case() -> Case:
+    """The built-in case with ``[support] equivalent = "chains"`` (the paper's method)."""
+    from dataclasses import replace
+
+    from rotormj.case.loader import load_reference_case
+
+    c = load_reference_case()
+    return replace(c, support=replace(c.support, equivalent="chains"))
+
+
 def write_reference_models(directory=None) -> list:
     """Regenerate the checked-in models, default settings (segments from
     :func:`rotormj.sim.segments.default_segments`): ``mjcf/reference_pump.xml`` (the built-in
-    case: the chains of the pedestal support), ``mjcf/reference_pump_rigid.xml`` (grounded
+    case: the network of the pedestal support, its default equivalent),
+    ``mjcf/reference_pump_chains.xml`` (the same case on the paper's chains,
+    ``[support] equivalent = "chains"``), ``mjcf/reference_pump_rigid.xml`` (grounded
     bearings) and ``mjcf/reference_pump_table4.xml`` (Table 4 chains)."""
     from pathlib import Path
 
@@ -105,8 +117,8 @@ def write_reference_models(directory=None) -> list:
 
     d = Path(directory) if directory else Path(__file__).resolve().parents[2] / "mjcf"
     out = []
-    for case, name in ((load_reference_case(), "reference_pump.xml"), (load_reference_rotor_case(), "reference_pump_rigid.xml"),
-                       (table4_case(), "reference_pump_table4.xml")):
+    for case, name in ((load_reference_case(), "reference_pump.xml"), (reference_chains_case(), "reference_pump_chains.xml"),
+                       (load_reference_rotor_case(), "reference_pump_rigid.xml"), (table4_case(), "reference_pump_table4.xml")):
         out.append(write_mjcf(case, d / name, segments=default_segments(case)))
     return out
 

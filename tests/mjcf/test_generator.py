@@ -15,7 +15,10 @@ from rotormj.sim.cases import table4_case
 from rotormj.sim.segments import choose_segments, default_segments, segment_choice
 
 ROOT = Path(__file__).resolve().parents[2]
-CHECKED_IN = {"reference_pump.xml": load_pedestal_case, "reference_pump_rigid.xml": load_reference_case,
+from rotormj.sim.cases import reference_chains_case  # noqa: E402
+
+CHECKED_IN = {"reference_pump.xml": load_pedestal_case, "reference_pump_chains.xml": reference_chains_case,
+              "reference_pump_rigid.xml": load_reference_case,
               "reference_pump_table4.xml": table4_case}
 
 
