@@ -139,6 +139,23 @@ def _frf_options(f):
     return f
 
 
+def refit_option(f):
+    """``--refit``: fit the support again instead of using the stored fit (rotormj.supports.cache)."""
+    import functools
+
+    @functools.wraps(f)
+    def wrapper(*args, refit=False, **kw):
+        if refit:
+            from rotormj.supports.cache import set_refit
+
+            set_refit(True)
+        return f(*args, **kw)
+
+    return click.option("--refit", is_flag=True,
+                        help="Fit the support's chains again (ignore and replace the stored fit of this case's "
+                             "support data).")(wrapper)
+
+
 def _data_options(f):
     """How measured support files are read: node map and unmeasured pairs (rotormj.frf.assemble)."""
     for opt in reversed((
@@ -157,12 +174,23 @@ def _echo_note(text: str):
     click.echo(f"note: {text}", err=True)
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings reach the user as one ``warning:`` line each, without the library's source
+    file and line (numpy's RuntimeWarnings name a numpy file, which tells a user nothing)."""
+    click.echo(f"warning: {message}", err=True)
+
+
 class _Group(click.Group):
     def invoke(self, ctx):
-        try:
-            return super().invoke(ctx)
-        except RotormjError as e:
-            _err(str(e))
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("once")  # the same warning once, not once per call site
+            warnings.showwarning = _show_warning
+            try:
+                return super().invoke(ctx)
+            except RotormjError as e:
+                _err(str(e))
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="rotormj")
@@ -175,6 +203,7 @@ def cli():
 # --------------------------------------------------------------------------- modal
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--speed-rpm", multiple=True, type=float, help="Spin speeds, rpm (several after one flag: --speed-rpm 0 1800 3600).")
 @click.option("--modes", default=8, show_default=True, type=click.IntRange(1))
 @model_option
@@ -208,6 +237,7 @@ def modal(case, speed_rpm, modes, model, as_json):
 # --------------------------------------------------------------------------- campbell
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=50, show_default=True, type=click.IntRange(2))
@@ -229,12 +259,15 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_jso
         _emit(r.to_dict())
         return
     click.echo(f"critical speeds (1x): " + (", ".join(f"{x.speed_rpm:.1f} rpm ({x.whirl})" for x in r.critical_speeds) or "none in range"))
+    if r.diagram.onset_speed_rad_s is not None:
+        click.echo(f"onset of instability: {r.diagram.onset_speed_rad_s / RPM:.1f} rpm (a branch's damping ratio crosses zero)")
     if plot:
         click.echo(f"plot: {plot}")
 
 # --------------------------------------------------------------------------- frf
 @cli.command()
 @case_argument
+@refit_option
 @_frf_options
 @click.option("--plot", type=click.Path(dir_okay=False))
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False))
@@ -257,12 +290,16 @@ def _report_frf(res, as_json):
         _emit(doc)
         return
     for p in doc["pairs"]:
-        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} m/N)" for q in p["peaks"]) or "none"
-        click.echo(f"{p['output']} / {p['input']}: static {p['magnitude_m_per_n'][0]:.4g} m/N; peaks: {pk}")
+        # receptance units follow the DOFs: rotations are rad, moments N m
+        u = ("rad" if p["output"].endswith((".ry", ".rz")) else "m") + "/" + (
+            "(N m)" if p["input"].endswith((".ry", ".rz")) else "N")
+        pk = ", ".join(f"{q['frequency_hz']:.1f} Hz ({q['magnitude_m_per_n']:.3g} {u})" for q in p["peaks"]) or "none"
+        click.echo(f"{p['output']} / {p['input']}: static {p['magnitude_m_per_n'][0]:.4g} {u}; peaks: {pk}")
 
 # --------------------------------------------------------------------------- unbalance
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
@@ -292,6 +329,7 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
 # --------------------------------------------------------------------------- fit-support
 @cli.command("fit-support")
 @case_argument
+@refit_option
 @click.option("--frf", "frf_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
               help="Support FRF file(s) (CSV, UFF58, npz; repeat for one file per driving point): one chain per "
                    "y/z driving point they hold; default: the case's [support].")
@@ -303,6 +341,8 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
 @click.option("--drop-unrealizable", is_flag=True, default=None,
               help="Drop (and report) modes no chain can represent instead of failing.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Support vs chain FRFs (the paper's Figure 3).")
+@click.option("--plot-entries", type=click.Path(dir_okay=False),
+              help="One panel per FRF entry: data against its modal fit, with the entry's fit error.")
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
               help='Write the case with the fitted equivalent: [support] source = "network" (masses, stiffness '
                    'and damping matrices) or source = "chains" (never over the input case).')
@@ -311,16 +351,19 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
                    "where the support has transfer FRFs); chains: the paper's eq. 12 chains per bearing and direction.")
 @force_option
 @json_option
-def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, write_to, equivalent, force,
-                as_json):
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, plot_entries, write_to,
+                equivalent, force, as_json):
     """The support's equivalent: a multi-port network, or chains per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
     if not frf_files and (node_map or pairs):
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
-    _check_outputs(force, files=[("--plot", plot), ("--write-case", write_to)], inputs=[case, *frf_files])
-    res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
-              plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, equivalent=equivalent)
+    _check_outputs(force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_to)],
+                   inputs=[case, *frf_files])
+    with _progress("fitting the support's equivalent", as_json) as cb:
+        res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
+                  plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, progress=cb,
+                  plot_entries=plot_entries, equivalent=equivalent)
     from rotormj.api.fit_network import NetworkFitResult
 
     if isinstance(res, NetworkFitResult):
@@ -334,6 +377,12 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
         click.echo(f"{lab}: {ch.mass_kg.size} masses, m1 = {ch.mass_kg[0]:.4g} kg, k1 = {ch.stiffness_n_per_m[0]:.4g} N/m; "
                    f"fit error vs the combined FRF max {e.get('max', float('nan')):.2f} dB, "
                    f"rms {e.get('rms', float('nan')):.2f} dB")
+    for lab, ms in res.fit.modes.items():
+        click.echo(f"{lab} modes: " + ", ".join(
+            f"{m['frequency_hz']:.2f} +- {m['frequency_std_hz']:.2g} Hz, zeta {m['damping_ratio']:.4f} +- "
+            f"{m['damping_ratio_std']:.2g}" for m in ms))
+    for name, e in res.fit.entry_error_db.items():
+        click.echo(f"entry {name}: modal fit error max {e['max']:.2f} dB, rms {e['rms']:.2f} dB")
     for m in res.dropped_modes:
         click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
@@ -386,6 +435,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 
 @cli.command()
 @case_argument
+@refit_option
 @click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
@@ -418,6 +468,7 @@ def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
 # --------------------------------------------------------------------------- mjcf / run-up
 @cli.command("mjcf")
 @case_argument
+@refit_option
 @click.option("--segments", type=click.IntRange(2), help="Shaft segments (default: automatic).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="MJCF file (default mjcf/<case>.xml).")
 @click.option("--gravity/--no-gravity", default=None, help="Override [simulation] gravity.")
@@ -440,6 +491,7 @@ def mjcf_cmd(case, segments, out, gravity, force, as_json):
 
 @cli.command("run-up")
 @case_argument
+@refit_option
 @click.option("--from-rpm", type=click.FloatRange(min=0))
 @click.option("--to-rpm", type=click.FloatRange(min=0))
 @click.option("--rate-rpm-per-s", type=click.FloatRange(min=0, min_open=True))
@@ -471,8 +523,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
                           output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
-        except KeyboardInterrupt:
-            res = RunUpResult(c.name, str(path), "interrupted", None, profile)
+        except KeyboardInterrupt as e:
+            res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
             res = e.result
     if as_json:
@@ -711,7 +763,22 @@ def demo(case, out_dir, quick, as_json):
         click.echo(f"path {name}: {what or 'not available for this support'}")
     click.echo(f"report: {Path(out_dir) / 'report.md'}")
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Plausibility warnings as one line on stderr (not a Python warning with a source line)."""
+    from rotormj.errors import PlausibilityWarning
+
+    if issubclass(category, PlausibilityWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        _default_showwarning(message, category, filename, lineno, file, line)
+
+
 def main(argv: list[str] | None = None):
+    import warnings
+
+    global _default_showwarning
+    _default_showwarning = warnings.showwarning
+    warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
     cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
 

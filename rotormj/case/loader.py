@@ -24,6 +24,8 @@ from rotormj.case.schema import (
 from rotormj.errors import CaseError
 
 REFERENCE_CASE = "reference_pump.toml"
+# Built-in example cases: CASE arguments by name (``rotormj demo compressor``).
+BUILTIN_CASES = {"reference_pump": REFERENCE_CASE, "compressor": "compressor.toml"}
 # Two positions closer than this are "the same place" (m): far below any shaft feature.
 POSITION_TOL_M = 1e-9
 
@@ -56,13 +58,26 @@ def load_reference_rotor_case() -> Case:
     return loads_case(reference_rotor_case_text(), source_path=f"<built-in {REFERENCE_CASE}, rigid supports>")
 
 
+def builtin_case_path(name: str) -> Path:
+    """The packaged file of built-in case ``name`` (:data:`BUILTIN_CASES`), next to its data."""
+    if name not in BUILTIN_CASES:
+        raise CaseError("", f"no built-in case {name!r}; built-in: {', '.join(BUILTIN_CASES)}")
+    return Path(str(resources.files("rotormj.case").joinpath("data", BUILTIN_CASES[name])))
+
+
 def load_case(path: str | Path | None = None) -> Case:
-    """Load a case file; ``None`` gives the built-in reference case."""
+    """Load a case file; ``None`` gives the built-in reference case.
+
+    A name of :data:`BUILTIN_CASES` (``"compressor"``, ``"reference_pump"``) that is not a
+    file in the current directory loads that built-in case.
+    """
     if path is None:
         return load_reference_case()
     from rotormj.inputs import read_text_file
 
     p = Path(path)
+    if not p.is_file() and str(path) in BUILTIN_CASES:
+        p = builtin_case_path(str(path))
     text = read_text_file(p, lambda m: CaseError("", m), what="case file", max_bytes=16 * 2**20)
     if not text.strip():
         raise CaseError("", f"case file {str(p)!r} is empty")
@@ -77,6 +92,17 @@ def loads_case(text: str, source_path: str | None = None) -> Case:
         raise CaseError(source_path or "<case>", f"not valid TOML: {e}") from None
     case = case_from_dict(data, base_dir=Path(source_path).parent if source_path and not source_path.startswith("<") else None)
     return case.replace(source_path=source_path, source_text=text)
+
+
+def warn_implausible(case: Case) -> None:
+    """:class:`~rotormj.errors.PlausibilityWarning` for each likely unit slip (the CLI prints them)."""
+    import warnings
+
+    from rotormj.case.plausibility import plausibility_warnings
+    from rotormj.errors import PlausibilityWarning
+
+    for msg in plausibility_warnings(case):
+        warnings.warn(msg, PlausibilityWarning, stacklevel=3)
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -431,9 +457,11 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
                              _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
                              gravity=flags["gravity"], shear=flags["shear"], omit_shaft_damping=flags["omit_shaft_damping"])
 
-    return Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
+    case = Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,
                 support=support, runup=runup, simulation=sim, max_continuous_speed_rpm=mcs)
+    warn_implausible(case)
+    return case
 
 
 _SOURCES = ("chains", "modal", "frf", "pedestal", "network")
@@ -544,6 +572,9 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
         for i, row in enumerate(shapes):
             if not isinstance(row, list) or len(row) != len(dofs) or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in row):
                 raise CaseError(f"{p}.modal.shapes[{i}]", f"expected {len(dofs)} numbers (one per DOF in modal.dofs)")
+            for j, v in enumerate(row):
+                if not math.isfinite(v):
+                    raise CaseError(f"{p}.modal.shapes[{i}][{j}]", f"must be finite, got {v}")
         zeta = mt.get("damping_ratio", 0.0)
         if isinstance(zeta, (int, float)) and not isinstance(zeta, bool):
             zeta = [float(zeta)] * freqs.size

@@ -104,8 +104,9 @@ def test_callback_restored_and_nested(cross):
 
 def _max_errors(case, rpm, n=20, f_max_hz=300.0):
     """Largest frequency and damping-ratio errors of the linearised MJCF against the FE model
-    (without shear, as the hinge chain: rotormj.sim.reference.fe_system) over the FE modes
-    below ``f_max_hz`` that are not overdamped, each paired with the nearest MJCF eigenvalue."""
+    with the same shear setting as the MJCF shaft (rotormj.sim.reference.fe_system: Timoshenko
+    by default) over the FE modes below ``f_max_hz`` that are not overdamped, each paired with
+    the nearest MJCF eigenvalue."""
     w = rpm * RPM
     r = modal_analysis(fe_system(case, elements_per_shaft=60), w)
     sel = (r.frequency_hz < f_max_hz) & (r.damping_ratio < 0.5)
@@ -121,6 +122,7 @@ def _max_errors(case, rpm, n=20, f_max_hz=300.0):
 def test_linearised_mjcf_matches_fe_eigenvalues_on_chains(cross, rpm):
     # 12 modes below 300 Hz (rotor on the Table 4 chains, cross-coupled bearing tables)
     ef, ez, nmodes, _ = _max_errors(cross, rpm)
+    print(f"chains, {rpm:.0f} rpm, {nmodes} modes: frequency {100 * ef:.3f} %, damping ratio {ez:.1e}")
     assert nmodes >= 10
     assert ef < 3e-3 and ez < 2e-3, (ef, ez)
 
@@ -130,6 +132,8 @@ def test_linearised_mjcf_matches_fe_eigenvalues_grounded(rpm):
     # the rotor on rigid ground with strongly cross-coupled tables: the forward mode's damping
     # goes through zero (unstable at 2250 and 5000 rpm), so the damping ratios are a real check
     ef, ez, nmodes, zeta = _max_errors(loads_case(table_text()), rpm)
+    print(f"grounded, {rpm:.0f} rpm, {nmodes} modes (zeta {zeta.min():.4f}..{zeta.max():.4f}): frequency "
+          f"{100 * ef:.3f} %, damping ratio {ez:.1e}")
     assert nmodes == 2
     assert ef < 3e-3 and ez < 2e-3, (ef, ez)
     if rpm > 2000:
@@ -154,3 +158,29 @@ def test_linearize_refuses_outside_the_table(cross):
     m = build_spec(cross, 6, unbalance=False, visual=False).compile()
     with pytest.raises(SimulationError, match=r"bearing 'ib'.*9500 rpm is outside its coefficient table \(0 to 9000 rpm\)"):
         linearize(m, 9500 * RPM)
+
+
+def test_compiled_and_python_callbacks_agree(cross, monkeypatch):
+    from rotormj.sim import native_forces
+
+    if native_forces.load() is None:
+        pytest.skip("no C compiler: only the Python callback exists here")
+    m = build_spec(cross, 8).compile()
+    m.opt.timestep = 2e-5
+    out = []
+    for native in (True, False):
+        if not native:
+            monkeypatch.setattr(native_forces, "load", lambda: None)
+        d = mujoco.MjData(m)
+        d.qvel[m.joint("spin").dofadr[0]] = 3000 * RPM
+        d.ctrl[m.actuator("spin_servo").id] = 3000 * RPM
+        d.qpos[m.joint("root_y").qposadr[0]] = 1e-5
+        with bearing_forces(m, d) as f:
+            assert (f.native is not None) == native
+            for _ in range(200):
+                mujoco.mj_step(m, d)
+            assert f.calls == 1 + 4 * 200
+        out.append((d.qpos.copy(), d.qvel.copy()))
+    (q1, v1), (q2, v2) = out
+    np.testing.assert_allclose(q1, q2, rtol=0, atol=1e-10 * np.max(np.abs(q1[:4])))
+    np.testing.assert_allclose(v1, v2, rtol=0, atol=1e-8 * np.max(np.abs(v1[:4])))
