@@ -27,6 +27,21 @@ def test_demo_quick(tmp_path, monkeypatch):
         assert png in report
     assert (tmp_path / "mjcf").is_dir() and any((tmp_path / "mjcf").glob("*.xml"))
     assert doc["stages"]["runup"]["status"] == "completed"
+    # issue 14: the review lists resonances only (the old peak picking listed the run's first
+    # points, 4368-4399 rpm of a run from 4360 rpm, at every station), one entry per physical
+    # station, and the whirl the Campbell diagram gives the nearest critical
+    rv, ru = doc["stages"]["review"], doc["stages"]["runup"]
+    lo, hi = ru["from_rpm"], ru["to_rpm"]
+    assert rv["critical_speeds"], "the run crosses the 5129 rpm critical"
+    for c in rv["criticals"]:
+        assert lo * 1.02 < c["speed_rpm"] < hi * 0.98 and lo < c["n1_rpm"] and c["n2_rpm"] < hi, c
+    assert rv["summary"]["station_aliases"] == {"impeller_unbalance": "impeller"}
+    assert "impeller_unbalance" not in rv["summary"]["stations"]
+    campbell = doc["stages"]["campbell"]["critical_speeds"]
+    for g in rv["critical_speeds"]:
+        assert len({(q["station"], q["direction"]) for q in g["stations"]}) == len(g["stations"])
+        near = min(campbell, key=lambda c: abs(c["speed_rpm"] - g["speed_rpm"]))
+        assert abs(g["speed_rpm"] / near["speed_rpm"] - 1) < 0.03 and g["whirl"] == near["whirl"]
 
 
 def test_demo_quick_compressor(tmp_path, monkeypatch):
