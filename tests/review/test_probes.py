@@ -293,3 +293,55 @@ def test_cli_review_with_a_probe_map(measured, tmp_path):
     bad.write_text(PROBES_TOML.replace('units = "mil"', 'units = "inch"', 1))
     r = CliRunner().invoke(cli, ["review", str(log), "--probes", str(bad)])
     assert r.exit_code == 2 and "probe 'disk X'.units: 'inch' is not one of m, mm, um, mil" in r.output
+
+
+def test_keyphasor_event_channel_and_probes_in_the_machine_frame(tmp_path):
+    """A probe map over one of rotormj's own logs: probes along +y and +z in metres (the
+    `y_to_z` convention), the keyphasor an event channel (/rotor/keyphasor, message times). The
+    review through the map equals the plain review of the same log."""
+    from rotormj.record import Recorder
+
+    fs, r0, r1, rate = 2000.0, 1500.0, 4500.0, 150.0
+    t = np.arange(int((r1 - r0) / rate * fs)) / fs
+    rpm = r0 + rate * t
+    th = RPM * (r0 * t + rate * t**2 / 2)
+    x = jeffcott(rpm) * 20
+    e = np.exp(1j * th)
+    y, z = (x * e).real, (-1j * x * e).real
+    path = tmp_path / "own.mcap"
+    n = np.arange(1, int(th[-1] / (2 * np.pi)) + 1)
+    w0, a = r0 * RPM, rate * RPM
+    kp = (-w0 + np.sqrt(w0**2 + 4 * np.pi * a * n)) / a
+    with Recorder(path, ["speed_rpm", "rotor.y", "rotor.z"], batched=False) as rec:
+        for lo in range(0, t.size, 5000):
+            tb = t[lo:lo + 5000]
+            rec.write_block(tb, np.column_stack([rpm, y, z])[lo:lo + 5000],
+                            events=[(float(k), "keyphasor", {}) for k in kp if tb[0] <= k <= tb[-1]])
+    pm = tmp_path / "p.toml"
+    pm.write_text("""
+[[probe]]
+name = "H"
+station = "rotor"
+topic = "/rotor/state"
+field = "rotor_y"
+angle_deg = 0
+angle_convention = "y_to_z"
+units = "m"
+[[probe]]
+name = "V"
+station = "rotor"
+topic = "/rotor/state"
+field = "rotor_z"
+angle_deg = 90
+angle_convention = "y_to_z"
+units = "m"
+[keyphasor]
+kind = "events"
+topic = "/rotor/keyphasor"
+""")
+    via_map = review_log(path, probes=pm)
+    assert via_map.summary["keyphasor"]["missing"] == 0 and via_map.summary["keyphasor"]["source"].startswith("events")
+    (g,) = via_map.critical_speeds
+    assert g.speed_rpm == pytest.approx(WN_RPM / math.sqrt(1 - 2 * ZETA**2), rel=2e-3) and g.whirl == "forward"
+    x1 = via_map.track.get("rotor", "y")
+    np.testing.assert_allclose(np.abs(x1), np.abs(20 * jeffcott(via_map.track.speed_rpm)), rtol=0.01)

@@ -339,6 +339,11 @@ def test_sim_log_opens_in_the_shipped_foxglove_layout(sim_log):
     assert names <= {s.name for s in orbit[-1].stations} and orbit[-1].stations[0].y_1x_um > 0
     r0, _, rate = SIM_RAMP
     assert orbit[-1].speed_rpm == pytest.approx(r0 + rate * orbit[-1].t_s, rel=0.005)
+    # the MuJoCo run-up's log streams in time order and passes the doctor-style check
+    from tests.record.doctor import doctor
+
+    problems, facts = doctor(sim_log)
+    assert problems == [] and facts["messages"]["/rotor/scene"] == len(scenes)
     regenerated = root / "docs/foxglove/rotormj.json"
     before = shipped
     runpy.run_path(str(root / "docs/foxglove/make_layout.py"))
