@@ -156,3 +156,20 @@ def test_metadata_holds_the_wall_clock_start(scene_log):
     assert abs((datetime.datetime.now(datetime.timezone.utc) - start).total_seconds()) < 3600
     assert abs(int(md["start_time_unix_ns"]) / 1e9 - start.timestamp()) < 1.0
     assert math.isfinite(float(md["start_time_unix_ns"]))
+
+
+def test_an_event_written_late_into_the_open_chunk_is_put_in_order(tmp_path):
+    """write_event after the samples it falls between, while their chunk is still open: the chunk
+    is time-sorted when it is closed, and every record survives."""
+    path = tmp_path / "sorted.mcap"
+    t, v = _signals()
+    with Recorder(path, FIELDS, chunk_size=1 << 24, flush_interval_s=None, flush_wall_s=None) as rec:
+        rec.write_block(t[:50], v[:50])  # the first block is flushed at once
+        rec.write_block(t[50:1000], v[50:1000])
+        rec.write_event(float(t[500]), "keyphasor", {"revolution": 1})
+        rec.write_event(float(t[100]), "keyphasor", {"revolution": 0})
+    problems, facts = doctor(path)
+    assert problems == [] and facts["messages"]["/rotor/keyphasor"] == 2
+    log = read_log(path, source="per_sample")
+    np.testing.assert_array_equal(log.t_s, t[:1000])
+    np.testing.assert_allclose(log.keyphasor_t_s, [t[100], t[500]])
