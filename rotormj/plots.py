@@ -24,11 +24,22 @@ def plot_campbell(result, path, rated_speed_rpm: float | None = None, title: str
     """Campbell diagram: tracked branches (solid forward, dashed backward), 1x line, criticals."""
     fig, ax = plt.subplots(figsize=(8, 5.5))
     rpm = result.speeds_rpm
+    short = {"forward": "fwd", "backward": "bwd", "planar": "planar"}
     for b in range(result.frequency_hz.shape[1]):
         f = result.frequency_hz[:, b]
-        fwd = np.array([w[b] == "forward" for w in result.whirl])
-        ax.plot(rpm, f, "-" if fwd.mean() >= 0.5 else "--", color=f"C{b % 10}",
-                label=f"mode {b} ({'fwd' if fwd.mean() >= 0.5 else 'bwd'})")
+        w = [ws[b] for ws in result.whirl]
+        # the whirl of a branch can change along the range: solid where forward, dashed where
+        # not, and the legend lists the changes with the speed where they happen
+        states, k0 = [], 0
+        for k in range(1, len(w) + 1):
+            if k == len(w) or w[k] != w[k0]:
+                seg = slice(k0, min(k + 1, len(w)))
+                ax.plot(rpm[seg], f[seg], "-" if w[k0] == "forward" else "--", color=f"C{b % 10}",
+                        label=None if states else "_")
+                states.append((w[k0], rpm[k0]))
+                k0 = k
+        text = short[states[0][0]] + "".join(f" > {short[s_]} from {r:.0f} rpm" for s_, r in states[1:])
+        ax.plot([], [], "-" if states[0][0] == "forward" else "--", color=f"C{b % 10}", label=f"mode {b} ({text})")
     ax.plot(rpm, rpm / 60, "k-", lw=1.2, label="1x")
     for c in result.critical_speeds:
         ax.plot(c.speed_rpm, c.frequency_hz, "ko", mfc="none", ms=8)
@@ -78,6 +89,9 @@ def plot_unbalance(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, t
             a.axvline(c, color="k", ls=":", lw=0.8)
     if rated_speed_rpm:
         a1.axvline(rated_speed_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_speed_rpm:.0f} rpm")
+    top = max((np.nanmax(np.abs(x)) for _, _, x in curves), default=0.0) * 1e6
+    if top > 0:
+        a1.set_ylim(bottom=top * 1e-3)   # 60 dB below the largest: not down to 1e-6 um at 0 rpm
     a1.set_ylabel("amplitude (um, 0-peak)")
     a2.set_ylabel("phase (deg)")
     a2.set_xlabel("spin speed (rpm)")
