@@ -344,23 +344,31 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
 @click.option("--plot-entries", type=click.Path(dir_okay=False),
               help="One panel per FRF entry: data against its modal fit, with the entry's fit error.")
 @click.option("--write-case", "write_to", type=click.Path(dir_okay=False),
-              help='Write the case with [support] source = "chains" holding the fitted chains '
-                   '(never over the input case).')
+              help='Write the case with the fitted equivalent: [support] source = "network" (masses, stiffness '
+                   'and damping matrices) or source = "chains" (never over the input case).')
+@click.option("--equivalent", type=click.Choice(["network", "chains"]),
+              help="network: one passive mass-spring network keeping every support mode at every bearing (default "
+                   "where the support has transfer FRFs); chains: the paper's eq. 12 chains per bearing and direction.")
 @force_option
 @json_option
-def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, plot_entries, write_to, force,
-                as_json):
-    """Equivalent spring-mass chains of the support, per bearing and direction (eqs. 12, 25-28)."""
+def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealizable, plot, plot_entries, write_to,
+                equivalent, force, as_json):
+    """The support's equivalent: a multi-port network, or chains per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
     if not frf_files and (node_map or pairs):
         _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_to)],
                    inputs=[case, *frf_files])
-    with _progress("fitting chains", as_json) as cb:
+    with _progress("fitting the support's equivalent", as_json) as cb:
         res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
                   plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, progress=cb,
-                  plot_entries=plot_entries)
+                  plot_entries=plot_entries, equivalent=equivalent)
+    from rotormj.api.fit_network import NetworkFitResult
+
+    if isinstance(res, NetworkFitResult):
+        _report_network(res, write_to, as_json)
+        return
     if as_json:
         _emit(res.to_dict())
         return
@@ -379,6 +387,28 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
         click.echo(f"not carried by the chain: {m['dof']} mode at {m['frequency_hz']:.2f} Hz: {m['reason']}")
     if write_to:
         click.echo(f"case with the chains: {write_to}")
+
+
+def _report_network(res, write_to, as_json):
+    if as_json:
+        _emit(res.to_dict())
+        return
+    net = res.network
+    doc = res.to_dict()
+    click.echo(f"network: {net.n_dof} masses (housing points "
+               f"{', '.join(f'{p} {m:.4g} kg' for p, m in zip(net.ports, net.mass_kg))}), "
+               f"{len(doc['network']['elements'])} spring-damper elements")
+    for m in sorted(doc["network"]["modes"], key=lambda m: m["frequency_hz"]):
+        click.echo(f"  {m['kind']} {m['frequency_hz']:.2f} Hz, damping {100 * m['damping_ratio']:.2f} %")
+    for k, e in res.fit_error_db.items():
+        if e["max"] is not None:
+            click.echo(f"{k}: fit error max {e['max']:.3f} dB, rms {e['rms']:.3f} dB "
+                       f"(0-{e['band_hz']:g} Hz, away from anti-resonances)")
+    for m in res.dropped_modes:
+        where = f"mode at {m['frequency_hz']:.2f} Hz" if m.get("frequency_hz") is not None else "residual"
+        click.echo(f"dropped {where}: {m['reason']}")
+    if write_to:
+        click.echo(f"case with the network: {write_to}")
 
 # --------------------------------------------------------------------------- couple / compare
 @cli.command()
@@ -412,7 +442,7 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
 @json_option
 def compare(case, plot_dir, to_hz, to_rpm, lines, as_json):
-    """Full system, impedance coupling and the improved model side by side."""
+    """Full system, impedance coupling, the network and the chains side by side."""
     from rotormj.api.compare import compare as run
 
     _check_outputs(dirs=[("--plot-dir", plot_dir)], inputs=[case])
