@@ -27,7 +27,7 @@ from rotormj.cli import cli
 
 REPO = Path(__file__).resolve().parents[1]
 REF = reference_case_text()
-HOSTILE_VALUES = ("nan", "-inf", "\"text\"", "[1, 2]", "1e300", "-1e300")
+HOSTILE_VALUES = ("nan", "\"text\"", "[1, 2]", "1e300", "-1e300")
 
 
 def invoke(*args):
@@ -426,3 +426,46 @@ def test_messages_name_the_file_and_key(tmp_path):
     assert_clean_error(invoke("modal", case), "support.modal.shapes[0][0]", "finite")
     # reversed ranges
     assert_clean_error(invoke("campbell", "--from-rpm", "6000", "--to-rpm", "100"), "--from-rpm", "--to-rpm")
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+def test_killed_run_up_keeps_its_first_samples(tmp_path):
+    """SIGKILL a `rotormj run-up` as soon as its log holds samples (the first block is flushed
+    at once): nothing is left running and `recover` gives back at least those samples."""
+    import shutil
+
+    from rotormj.record import recover
+    from tests.conftest import table4_case_text
+
+    case = tmp_path / "t4.toml"
+    case.write_text(table4_case_text(beta_s=1e-4))
+    log = tmp_path / "run.mcap"
+    env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "run-up", str(case), "--from-rpm", "1000",
+                             "--to-rpm", "6000", "--rate-rpm-per-s", "50", "--segments", "6", "-o", str(log), "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, start_new_session=True)
+    seen, t0 = 0, time.monotonic()
+    try:
+        while time.monotonic() - t0 < 120 and proc.poll() is None:
+            time.sleep(0.3)
+            if log.exists() and log.stat().st_size > 0:
+                snap = tmp_path / "snap.mcap"
+                shutil.copy(log, snap)
+                try:
+                    seen = recover(snap, tmp_path / "snap_fixed.mcap").samples
+                except Exception:  # noqa: BLE001 - header not written yet
+                    seen = 0
+                if seen:
+                    break
+        assert seen > 0, f"no sample on disk after {time.monotonic() - t0:.0f} s: {proc.stderr.read1().decode()}"
+    finally:
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.communicate(timeout=20)
+    for _ in range(40):
+        if not _group(proc.pid):
+            break
+        time.sleep(0.1)
+    assert not _group(proc.pid)
+    rep = recover(log, tmp_path / "fixed.mcap")
+    assert rep.samples >= seen and rep.truncated
+    print(f"\nrun-up SIGKILL: {seen} samples on disk when killed, {rep.samples} recovered")

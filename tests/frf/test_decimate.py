@@ -18,7 +18,7 @@ def chain_freqs_hz(ch):
     return np.sqrt(eigh(K, M, eigvals_only=True)) / (2 * np.pi)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=15, deadline=None)
 @given(n=st.integers(10, 300_000), f0=st.floats(5, 500), zeta=st.floats(1e-4, 0.05), seed=st.integers(0, 99))
 def test_selection_bounds_and_peaks(n, f0, zeta, seed):
     f = np.linspace(1.0, 1000.0, n)

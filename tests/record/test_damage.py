@@ -132,6 +132,8 @@ def test_random_corruption_never_reviewed_and_recover_keeps_every_intact_chunk(c
     assert np.all(inside | (lost > rec_log.t_s[-1])), f"samples lost outside the reported gaps: {lost[~inside][:5]}"
     # and the recovered file reads without complaint
     assert read_log(fixed).skipped == ()
+    print(f"\n{kind} at byte {p}: {len(hit)} chunk(s) hit; recover kept {rep.chunks_kept} chunks, dropped "
+          f"{len(rep.damaged)} part(s), lost {lost.size} of {clean_log.n_samples} samples")
 
 
 def test_lost_period_is_a_gap_review_refuses_then_recovers(clean, tmp_path):
