@@ -12,6 +12,7 @@ from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
 
 if TYPE_CHECKING:
+    from rotormj.api.fit_network import NetworkFitResult
     from rotormj.supports.fitting import SupportFit
 
 
@@ -102,10 +103,36 @@ class SupportFitResult(CommandResult):
         return doc
 
 
+def _frf_has_transfer(frf, c: Case, node_map, pairs) -> bool:
+    """Whether FRF data hold the case's bearing DOFs with a nonzero transfer term between them
+    (the network's default); data at other stations or driving points only: the chains."""
+    import numpy as np  # noqa: PLC0415
+
+    from rotormj.supports.sources import port_labels  # noqa: PLC0415
+
+    if isinstance(frf, FRF):
+        data = frf
+    else:
+        from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
+        from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
+
+        files = [frf] if isinstance(frf, (str, Path)) else list(frf)
+        sp = c.support if c.support is not None and c.support.source == "frf" else None
+        nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
+            else (dict(sp.nodes) if sp else {})
+        data = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill")).frf
+    ports = port_labels(c)
+    if any(p not in data.outputs or p not in data.inputs for p in ports):
+        return False
+    h = np.abs(data.select(ports, ports).h)
+    return bool(np.any(h * (1 - np.eye(len(ports)))[None] > 0))
+
+
 def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof: int | None = None,
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
-                notes=None, plot_entries: PathLike | None = None, progress=None) -> SupportFitResult:
+                notes=None, plot_entries: PathLike | None = None, progress=None,
+                equivalent: str | None = None) -> "SupportFitResult | NetworkFitResult":
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -144,9 +171,15 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     write_case : path, optional
         Also write the case with ``[support] source = "chains"`` holding the fitted chains.
 
+    equivalent : {"network", "chains"}, optional
+        ``network``: the multi-port network (:func:`rotormj.api.fit_network.fit_network`,
+        returns a ``NetworkFitResult``); ``chains``: the paper's chains.  Default: ``network``
+        with ``frf`` data or where the case's support has transfer FRFs, ``chains`` for a
+        ``chains`` support (as ``[support] equivalent``).
+
     Returns
     -------
-    SupportFitResult
+    SupportFitResult or NetworkFitResult
         ``to_dict()`` is ``rotormj fit-support --json``.
 
     Raises
@@ -158,6 +191,30 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     """
     from rotormj.supports.fitting import fit_case_support, fit_support_chains, fit_support_data  # noqa: PLC0415
 
+    if equivalent is not None:
+        check_choice("equivalent", equivalent, ("network", "chains"))
+    else:
+        c0 = as_case(case)
+        if dof is not None or combine is not None:
+            equivalent = "chains"   # chain options given: the chains are meant
+        elif frf is not None:
+            equivalent = "network" if _frf_has_transfer(frf, c0, node_map, pairs) else "chains"
+        elif c0.support is not None and c0.support.source != "chains":
+            from rotormj.supports.equivalent import equivalent_kind  # noqa: PLC0415
+
+            equivalent = equivalent_kind(c0)
+        else:
+            equivalent = "chains"
+    if equivalent == "network":
+        if plot_entries is not None:
+            raise RotormjError("fit-support: plot_entries (--plot-entries) shows the chains' modal fits; with the "
+                               "network, plot (--plot) shows every support FRF entry against the network")
+        if dof is not None or combine is not None:
+            raise RotormjError("fit-support: dof and combine apply to the chains (equivalent = \"chains\")")
+        from rotormj.api.fit_network import fit_network  # noqa: PLC0415
+
+        return fit_network(case, frf=frf, drop_unrealizable=drop_unrealizable, plot=plot, write_case=write_case,
+                           node_map=node_map, pairs=pairs, notes=notes)
     dof = check_optional_int("dof", dof, 1)
     if combine is not None:
         check_choice("combine", combine, ("coupled", "driving"))
