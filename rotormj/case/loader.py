@@ -554,7 +554,7 @@ def _parse_support(t: Any, bearings: list[Bearing], base_dir: Path | None) -> Su
         if pairs not in PAIRS:
             raise CaseError(f"{p}.pairs", f"expected one of {', '.join(PAIRS)}, got {pairs!r}")
         return SupportSpec(src, frf_file=paths[0], frf_files=tuple(paths[1:]), combine=combine, n_dof=n_dof,
-                           drop_unrealizable=drop, nodes=nodes, pairs=pairs)
+                           drop_unrealizable=drop, nodes=nodes, pairs=pairs, equivalent=equivalent)
     elif src == "modal":
         mt = _check_keys(t.get("modal", {}), f"{p}.modal",
                          ("frequency_hz", "damping_ratio", "shapes", "dofs", "residual_flexibility_m_per_n"),

@@ -116,9 +116,10 @@ def cache_dir(case: Case) -> Path:
     if env:
         return Path(env)
     src = case.source_path
+    pkg = Path(__file__).resolve().parents[1]   # the installed rotormj package: never store there
     if src and Path(src).is_file():
         d = Path(src).resolve().parent
-        if os.access(d, os.W_OK):
+        if os.access(d, os.W_OK) and d != pkg and pkg not in d.parents:
             return d / ".rotormj-cache"
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "rotormj"

@@ -36,7 +36,8 @@ def support_file(path, scale=1.0):
 def case_file(tmp_path):
     support_file(tmp_path / "support.csv")
     p = tmp_path / "pump.toml"
-    p.write_text(reference_rotor_case_text() + '\n[support]\nsource = "frf"\nfile = "support.csv"\ncombine = "driving"\n')
+    p.write_text(reference_rotor_case_text() + '\n[support]\nsource = "frf"\nfile = "support.csv"\ncombine = "driving"\n'
+                 'equivalent = "chains"\n')
     return p
 
 
@@ -59,7 +60,8 @@ def test_second_command_uses_the_stored_fit_and_refit_forces_one(tmp_path, monke
     monkeypatch.delenv("ROTORMJ_CACHE_DIR")
     p = case_file(tmp_path)
     r1 = CliRunner().invoke(cli, ["modal", str(p), "--json", "--modes", "4"], catch_exceptions=False)
-    assert r1.exit_code == 0, r1.output and len(counting) == 1
+    assert r1.exit_code == 0, r1.output
+    assert len(counting) == 1
     stored = list((tmp_path / ".rotormj-cache").glob("support-fit-*.json"))   # lives with the case
     assert len(stored) == 1
     cache._MEMO.clear()                                                       # a new process
@@ -109,3 +111,14 @@ def test_model_builds_fit_once_per_process(tmp_path, monkeypatch, counting):
     for n in (6, 7, 8):
         gen.build_spec(c, n, unbalance=False, visual=False).compile()
     assert len(counting) == 1
+
+
+def test_case_files_inside_the_package_store_in_the_user_cache(tmp_path, monkeypatch):
+    """The built-in cases' TOML files live in the package: their fits must not land there."""
+    from rotormj.case.loader import loads_case
+
+    monkeypatch.delenv("ROTORMJ_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    pkg_case = Path(rotormj.__file__).parent / "case" / "data" / "reference_pump.toml"
+    c = loads_case(pkg_case.read_text(), source_path=str(pkg_case))
+    assert cache.cache_dir(c) == tmp_path / "xdg" / "rotormj"
