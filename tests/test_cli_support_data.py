@@ -114,8 +114,9 @@ def test_impact_test_files_through_the_cli(tmp_path):
     same = [(o, i) for o in nz.outputs for i in nz.inputs if o[-1] == i[-1]]
     write_test_system_uff(tmp_path / "imp.uff", nz, {"ib": 11, "ob": 12}, pairs=same, negative=("ob.z",))
     uff = ("--frf", tmp_path / "imp.uff", "--node-map", "11=ib,12=ob")
-    a = json.loads(run("fit-support", *uff, "--drop-unrealizable", "--json").stdout)
-    b = json.loads(run("fit-support", "--frf", tmp_path / "imp.csv", "--drop-unrealizable", "--json").stdout)
+    a = json.loads(run("fit-support", *uff, "--drop-unrealizable", "--equivalent", "chains", "--json").stdout)
+    b = json.loads(run("fit-support", "--frf", tmp_path / "imp.csv", "--drop-unrealizable", "--equivalent", "chains",
+                       "--json").stdout)
     assert set(a["chains"]) == {"ib.y", "ob.y", "ib.z", "ob.z"} == set(b["chains"])
     for lab in a["chains"]:
         for key in ("mass_kg", "stiffness_n_per_m"):
