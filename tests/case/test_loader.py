@@ -170,7 +170,8 @@ _coef = st.floats(1e6, 1e9, allow_nan=False)
 
 
 @settings(max_examples=25, deadline=None)
-@given(speeds=st.lists(st.floats(0.0, 2e4, allow_nan=False), min_size=1, max_size=6, unique=True),
+# speeds in 0.1 rpm steps: distinct rpm values stay distinct in rad/s (5e-324 rpm did not)
+@given(speeds=st.lists(st.integers(0, 200000).map(lambda i: i / 10), min_size=1, max_size=6, unique=True),
        data=st.data(), hold=st.booleans())
 def test_round_trip_bearing_tables(speeds, data, hold):
     speeds = sorted(speeds)
