@@ -44,7 +44,8 @@ def main(argv=None):
     dofs = [f"{case.disks[0].name}.y", f"{case.disks[0].name}.z"]
 
     coupled = rotormj.couple(case, support_frf=support, outputs=dofs, inputs=dofs, to_hz=to_hz, lines=lines)
-    fit = rotormj.fit_support(case, frf=support, drop_unrealizable=True, write_case=a.write_case)
+    # the paper's chains (one per bearing direction); equivalent="network" fits the multi-port network
+    fit = rotormj.fit_support(case, frf=support, drop_unrealizable=True, write_case=a.write_case, equivalent="chains")
     for lab, ch in fit.chains.items():
         e = fit.fit_error_db[lab]
         print(f"chain {lab}: {ch.mass_kg.size} masses; fit error max {e['max']:.2f} dB, rms {e['rms']:.2f} dB")
