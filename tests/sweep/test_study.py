@@ -76,7 +76,7 @@ def test_support_chain_scaling(tmp_path):
     s = load_study(tmp_path / "study.toml")
     pts = s.points()
     assert pts[0].applied['support.chains."ib.y".stiffness_n_per_m'] == pytest.approx([3.12e8, 3.115e8, 1.035e9, 6.15e8, 4.82e9, 2.34e10])
-    assert "stiffness_n_per_m = [1248000000.0" in pts[1].case_toml
+    assert "stiffness_n_per_m = [1.248e9" in pts[1].case_toml  # the writer keeps 1.248e9 (issue 16)
 
 
 @pytest.mark.parametrize("body, match", [
