@@ -16,6 +16,7 @@ from rotormj.analysis.campbell import campbell
 from rotormj.analysis.frf import receptance
 from rotormj.analysis.unbalance import unbalance_response
 from rotormj.case.loader import load_reference_case
+from rotormj.models import build_system
 from rotormj.rotor.assembly import rotor_system
 
 RPM = np.pi / 30
@@ -30,9 +31,24 @@ def best(fn, n=5):
     return min(t)
 
 
+def campbell_paths(n=5):
+    """Issue 17: today's Campbell path (method="general": a general eigensolve per speed, all
+    synchronous roots from the full pencil) against the fast one, same run, both models."""
+    case = load_reference_case()
+    print("Campbell, 50 speeds 0-6000 rpm, 8 modes (target 0.09 s); general = the previous path")
+    for model in ("rotor", "auto"):
+        s = build_system(case, model)
+        sp = np.linspace(0, 6000, 50) * RPM
+        t = best(lambda: campbell(s, sp), n)
+        tg = best(lambda: campbell(s, sp, method="general"), n)
+        print(f"  {s.name:60s} n={s.n:4d}  fast {t:7.4f} s  general {tg:7.4f} s  ratio {tg / t:5.2f}  "
+              f"{'OK' if t <= 0.09 else 'MISSED'}")
+
+
 def main():
     case = load_reference_case()
     s = rotor_system(case)
+    si = build_system(case, "auto")
     f = np.linspace(0.3, 300, 1000)
     speeds = np.linspace(6, 6000, 1000) * RPM
     out = ["impeller.y", "impeller.z"]
@@ -43,6 +59,9 @@ def main():
         ("Campbell, 50 speeds, 8 modes", 0.3, 4.5,
          lambda: campbell(s, np.linspace(0, 6000, 50) * RPM, n_modes=8),
          lambda: campbell(s, np.linspace(0, 6000, 50) * RPM, n_modes=8, n_basis=0)),
+        ("Campbell, 50 speeds, 8 modes, improved model", 0.3, 4.5,
+         lambda: campbell(si, np.linspace(0, 6000, 50) * RPM, n_modes=8),
+         lambda: campbell(si, np.linspace(0, 6000, 50) * RPM, n_modes=8, method="general")),
         ("unbalance response, 1000 speeds, 3 stations", 0.05, 9.7,
          lambda: unbalance_response(s, case.unbalances, speeds, ["impeller", "ib", "ob"]),
          lambda: unbalance_response(s, case.unbalances, speeds, ["impeller", "ib", "ob"], method="direct")),
@@ -59,4 +78,8 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    campbell_paths()
+    if "--campbell" not in sys.argv:
+        main()

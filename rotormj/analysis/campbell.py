@@ -9,14 +9,18 @@ interpolated between grid speeds and then refined on the synchronous eigenproble
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+import scipy.linalg as sl
 from scipy.optimize import linear_sum_assignment
 
-from rotormj.analysis.modal import modal_analysis, modal_basis
+from rotormj.analysis.modal import (OVERDAMPED_ZETA, _state, gyroscopic_hermitian, hermitian_modes, modal_analysis,
+                                    modal_basis, modal_result)
 from rotormj.analysis.pencil import synchronous_pencil
+from rotormj.errors import RotormjError
 from rotormj.system import LinearSystem
 from rotormj.arrays import readonly as _ro
 
@@ -162,7 +166,7 @@ def synchronous_roots(system: LinearSystem, max_speed_rad_s: float, n_grid: int 
 
 
 def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n_basis: int | None = None,
-             progress: Callable[[int, int], None] | None = None) -> CampbellResult:
+             progress: Callable[[int, int], None] | None = None, method: str = "auto") -> CampbellResult:
     """Campbell diagram: ``n_modes`` tracked branches at each speed.
 
     Parameters
@@ -176,12 +180,22 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
         Size of the pseudo-modal basis (real modes at rest) the eigenproblems are solved in;
         default ``max(6 n_modes, 48)``; ``0`` solves the full system at every speed.  With the
         default the tracked frequencies of the reference pump agree with the full solution to
-        better than 1e-6 relative (tests/analysis/test_campbell.py).  The critical speeds are
+        better than 1e-6 relative (tests/analysis/test_modal_campbell.py).  The critical speeds are
         refined on the full synchronous problem either way.  Speed-dependent bearings are
         taken at each speed (and the basis is rebuilt at each speed); the 1x crossings are
         refined with the coefficients following the speed (:func:`synchronous_roots`).
     progress : callable(done, total), optional
+    method : {"auto", "general"}
+        ``"auto"``: with constant coefficients the reduced matrices are formed once; an
+        undamped gyroscopic system (C = 0) is solved as one batched Hermitian eigenproblem
+        over all speeds (:func:`rotormj.analysis.modal.gyroscopic_hermitian`), and each 1x
+        crossing is refined by Newton's method on the full synchronous problem
+        P(w) = K + j w C - w^2 (M - j G), started from the tracked shape.  ``"general"``: the
+        previous path, a general eigensolve per speed and every synchronous root from the
+        full-size pencil (kept as the reference; benchmarks/bench_rotor.py).
     """
+    if method not in ("auto", "general"):
+        raise RotormjError(f"campbell: method must be 'auto' or 'general', got {method!r}")
     speeds = np.asarray(speeds_rad_s, dtype=float)
     ns = speeds.size
     n_cand = min(2 * n_modes + 4, system.n)
@@ -189,15 +203,22 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
     zeta = np.full((ns, n_modes), np.nan)
     ratio = np.full((ns, n_modes), np.nan)
     whirl = []
+    shapes_k = []
     prev = None
     nb = max(6 * n_modes, 48) if n_basis is None else n_basis
     use_basis = 0 < nb < system.n
     basis = modal_basis(system, nb, speeds[0] if speeds.size else 0.0) if use_basis and speeds.size else None
+    solve = None
+    if method == "auto" and use_basis and not system.speed_dependent and ns:
+        solve = _constant_solver(system, basis, speeds, n_cand)
     for k, w in enumerate(speeds):
-        if use_basis and system.speed_dependent and k > 0:
-            # the bearings change with speed: a basis of the real modes at this speed
-            basis = modal_basis(system, nb, w)
-        r = modal_analysis(system, w, n_modes=n_cand, basis=basis)
+        if solve is not None:
+            r = solve(k, w)
+        else:
+            if use_basis and system.speed_dependent and k > 0:
+                # the bearings change with speed: a basis of the real modes at this speed
+                basis = modal_basis(system, nb, w)
+            r = modal_analysis(system, w, n_modes=n_cand, basis=basis)
         shapes = r.shapes
         if prev is None:
             pick = np.arange(min(n_modes, shapes.shape[1]))
@@ -213,11 +234,105 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
         ratio[k, :m] = r.whirl_ratio[pick]
         whirl.append(tuple(r.whirl[i] for i in pick) + ("",) * (n_modes - m))
         prev = shapes[:, pick]
+        shapes_k.append(prev)
         if progress:
             progress(k + 1, ns)
-    crit = _crossings(speeds, freq, zeta, whirl, system)
+    if method == "auto" and not system.speed_dependent:
+        crit = _crossings_newton(speeds, freq, zeta, whirl, shapes_k, system)
+    else:
+        crit = _crossings(speeds, freq, zeta, whirl, system)
     return CampbellResult(_ro(speeds), _ro(freq), _ro(zeta), _ro(ratio), tuple(whirl), tuple(crit),
                           _onset(system, speeds, zeta, n_cand))
+
+
+def _constant_solver(system: LinearSystem, basis: np.ndarray, speeds: np.ndarray, n_cand: int,
+                     min_frequency_hz: float = 1e-3):
+    """Per-speed modes of a constant-coefficient system in ``basis``: the same modes as
+    ``modal_analysis(system, w, n_cand, basis=basis)``, with the reduction formed once (and,
+    undamped, one batched Hermitian solve for all speeds)."""
+    herm = gyroscopic_hermitian(system, basis)
+    if herm is not None:
+        D, Gr, B = herm
+        wk, Y = hermitian_modes(D, Gr, speeds, n_cand, min_frequency_hz)
+        return lambda k, w: modal_result(system, w, 1j * wk[k], B @ Y[k])
+    red = [basis.T @ X @ basis for X in (system.M, system.C, system.G, system.K)]
+
+    def solve(k, w):
+        A = _state(*red, w)
+        lam, V = sl.eig(A, overwrite_a=True, check_finite=False)
+        nq = A.shape[0] // 2
+        keep = (lam.imag > 2 * np.pi * min_frequency_hz) & (-lam.real < OVERDAMPED_ZETA * np.abs(lam))
+        lam, V = lam[keep], basis @ V[:nq, keep]
+        order = np.argsort(lam.imag)
+        return modal_result(system, w, lam[order], V[:, order], n_cand)
+    return solve
+
+
+# Newton refinement of a 1x crossing on the full synchronous problem: relative step below
+# which the root is converged, and the iteration budget (it converges quadratically from the
+# interpolated crossing and the tracked shape, in 3-5 steps on the reference pump).
+_NEWTON_RTOL = 1e-13
+_NEWTON_ITER = 30
+
+
+def _synchronous_newton(system: LinearSystem, w: float, x: np.ndarray) -> complex | None:
+    """Root mu of det P(mu) = 0, P(w) = K + j w C - w^2 (M - j G), nearest the guess (w, x).
+
+    Newton's method on P(mu) x = 0, c^H x = 1 (inverse iteration for nonlinear eigenproblems,
+    Ruhe 1973): u = P(mu)^-1 P'(mu) x, mu <- mu - c^H x / c^H u, x <- u / c^H u.  None if it
+    does not converge.
+    """
+    K, C, Mp = system.K, system.C.astype(complex), system.M - 1j * system.G
+    x = np.asarray(x, complex)
+    c = x / np.vdot(x, x)
+    mu = complex(w)
+    for _ in range(_NEWTON_ITER):
+        P = K + 1j * mu * C - mu**2 * Mp
+        dP = 1j * C - 2 * mu * Mp
+        try:
+            with warnings.catch_warnings():
+                # P is singular at the root by construction: near convergence it is ill-conditioned
+                warnings.simplefilter("ignore", sl.LinAlgWarning)
+                u = sl.solve(P, dP @ x, check_finite=False)
+        except (sl.LinAlgError, ValueError):
+            return mu  # P singular to working precision: mu is a root
+        cu = np.vdot(c, u)
+        if not np.isfinite(cu) or cu == 0:
+            return None
+        step = np.vdot(c, x) / cu
+        mu = mu - step
+        x = u / cu
+        if abs(step) <= _NEWTON_RTOL * max(abs(mu), 1.0):
+            return mu
+    return None
+
+
+def _crossings_newton(speeds, freq, zeta, whirl, shapes, system) -> list[CriticalSpeed]:
+    """1x crossings of constant-coefficient systems, each refined by Newton's method on the full
+    synchronous problem; the same roots the full pencil gives (:func:`_crossings`) at the cost of
+    a few solves per crossing."""
+    out = []
+    g = freq - speeds[:, None] / (2 * np.pi)
+    for b in range(freq.shape[1]):
+        for k in range(speeds.size - 1):
+            g0, g1 = g[k, b], g[k + 1, b]
+            if not (np.isfinite(g0) and np.isfinite(g1)) or g0 * g1 > 0 or g0 == g1 or g1 == 0:
+                continue
+            t = g0 / (g0 - g1)
+            w = speeds[k] + t * (speeds[k + 1] - speeds[k])
+            x = shapes[k][:, b] if t < 0.5 else shapes[k + 1][:, b]
+            mu = _synchronous_newton(system, w, x)
+            # the same acceptance as the pencil path: a lightly damped root (|Im| < 20 % Re) in
+            # range, near the interpolated crossing
+            if (mu is not None and mu.real > 0 and mu.real <= speeds[-1] * 1.0000001
+                    and abs(mu.imag) < 0.2 * abs(mu.real)
+                    and abs(mu.real - w) <= max(0.02 * w, speeds[k + 1] - speeds[k])):
+                w = mu.real
+            out.append(CriticalSpeed(float(w * 30 / np.pi), float(w), float(w / (2 * np.pi)), b,
+                                     whirl[k][b] if t < 0.5 else whirl[k + 1][b],
+                                     float(zeta[k, b] + t * (zeta[k + 1, b] - zeta[k, b]))))
+    out.sort(key=lambda c: c.speed_rad_s)
+    return out
 
 
 def _onset(system, speeds, zeta, n_modes) -> float | None:

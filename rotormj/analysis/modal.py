@@ -163,6 +163,12 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
             V = basis @ V
     order = np.argsort(lam.imag)
     lam, V = lam[order], V[:, order]
+    return modal_result(system, speed_rad_s, lam, V, n_modes)
+
+
+def modal_result(system: LinearSystem, speed_rad_s: float, lam: np.ndarray, V: np.ndarray,
+                 n_modes: int | None = None) -> ModalResult:
+    """Damping, whirl and normalised shapes of eigenpairs ``lam`` (ascending Im), ``V`` (n, m)."""
     if n_modes is not None:
         lam, V = lam[:n_modes], V[:, :n_modes]
     wn = np.abs(lam)
@@ -177,3 +183,71 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
     whirl, ratio = whirl_of(V, system, lam.imag)
     return ModalResult(float(speed_rad_s), _ro(lam), _ro(lam.imag / (2 * np.pi)), _ro(zeta), _ro(logdec),
                        whirl, _ro(ratio), _ro(V))
+
+
+def gyroscopic_hermitian(system: LinearSystem, basis: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The undamped gyroscopic system in ``basis`` as a Hermitian problem, or None if it is not one.
+
+    For C = 0, K = K^T, G = -G^T and a mass-normalised basis of real modes (:func:`modal_basis`,
+    phi^T M phi = I, phi^T K phi = D^2 with D > 0), y = [D q; q'] obeys y' = S(Omega) y with the
+    real skew-symmetric S = [[0, D], [-D, -Omega G_r]], so the roots lambda = j w are the real
+    eigenvalues w of the Hermitian H = -j S: a Hermitian eigensolve (about 3x cheaper than the
+    general one) gives the same modes as :func:`modal_analysis` with this basis.
+
+    Returns
+    -------
+    (D, G_r, B) : the square roots of the modal stiffnesses (rad/s, shape (nb,)), the reduced
+        gyroscopic matrix (nb, nb) and ``basis`` with its columns divided by D (q = B y[:nb]),
+        or None if the conditions do not hold (then solve the general problem).
+    """
+    if system.speed_dependent or np.any(system.C):
+        return None
+    K, G, M = system.K, system.G, system.M
+    scale = np.max(np.abs(K))
+    if not np.allclose(K, K.T, rtol=0, atol=1e-12 * scale):
+        return None
+    if np.any(G) and not np.allclose(G, -G.T, rtol=0, atol=1e-12 * np.max(np.abs(G))):
+        return None
+    Mr = basis.T @ M @ basis
+    Kr = basis.T @ K @ basis
+    d2 = np.diag(Kr).copy()
+    nb = d2.size
+    # the basis must diagonalise (K, M) to round-off, else the transformation is not exact
+    off = 1e-9 * max(float(np.max(np.abs(d2))), 1e-300)
+    if (np.any(d2 <= 0) or np.max(np.abs(Mr - np.eye(nb))) > 1e-9
+            or np.max(np.abs(Kr - np.diag(d2))) > off):
+        return None
+    Gr = basis.T @ G @ basis
+    Gr = 0.5 * (Gr - Gr.T)
+    D = np.sqrt(d2)
+    return D, Gr, basis / D
+
+
+def hermitian_modes(D: np.ndarray, Gr: np.ndarray, speeds_rad_s: np.ndarray, n_modes: int,
+                    min_frequency_hz: float = 1e-3):
+    """Lowest ``n_modes`` positive frequencies of H(Omega) = -j [[0, D], [-D, -Omega G_r]] at every speed.
+
+    One batched Hermitian eigensolve for all speeds.
+
+    Returns
+    -------
+    w : ndarray, shape (ns, m), rad/s, ascending per speed (m <= n_modes)
+    Y : complex ndarray, shape (ns, nb, m), the D q part of the eigenvectors
+    """
+    nb = D.size
+    speeds = np.asarray(speeds_rad_s, float)
+    H = np.zeros((speeds.size, 2 * nb, 2 * nb), dtype=complex)
+    H[:, :nb, nb:] = -1j * np.diag(D)
+    H[:, nb:, :nb] = 1j * np.diag(D)
+    H[:, nb:, nb:] = 1j * speeds[:, None, None] * Gr[None]
+    w, Z = np.linalg.eigh(H)
+    # the spectrum of a real skew-symmetric matrix is symmetric (+/- w): the positive half is
+    # the upper nb eigenvalues, ascending
+    w, Z = w[:, nb:], Z[:, :nb, nb:]
+    keep = w > 2 * np.pi * min_frequency_hz
+    m = min(n_modes, int(keep.sum(1).min()))
+    first = np.argmax(keep, axis=1)
+    idx = first[:, None] + np.arange(m)[None]
+    w = np.take_along_axis(w, idx, 1)
+    Z = np.take_along_axis(Z, idx[:, None, :], 2)
+    return w, Z

@@ -93,3 +93,39 @@ def test_reduced_basis_matches_full(pump):
     # compare the sorted spectra at each speed (tracking of degenerate pairs at rest is arbitrary)
     np.testing.assert_allclose(np.sort(a.frequency_hz, 1), np.sort(b.frequency_hz, 1), rtol=1e-6)
     np.testing.assert_allclose([c.speed_rpm for c in a.critical_speeds], [c.speed_rpm for c in b.critical_speeds], rtol=1e-9)
+
+
+@pytest.mark.parametrize("model", ["rotor", "auto"])
+def test_fast_campbell_matches_general_and_full_solve(model):
+    """The fast path (one reduction, batched Hermitian solve when undamped, Newton-refined 1x
+    crossings) against the general per-speed eigensolve on the same basis, and against the
+    independent references: the full-size state-space eigensolve at a few speeds and every
+    root of the full synchronous pencil.  Tolerances: 1e-6 relative is the basis truncation
+    bar of the docstring (the fast and general paths solve the same reduced problem, so they
+    agree to ~1e-12); critical speeds are roots of the same full problem, 1e-9."""
+    from rotormj.case.loader import load_reference_case
+    from rotormj.models import build_system
+
+    s = build_system(load_reference_case(), model)
+    speeds = np.linspace(0, 6000, 50) * np.pi / 30
+    fast = campbell(s, speeds)
+    old = campbell(s, speeds, method="general")
+    # branch labels inside a degenerate pair at rest are arbitrary: compare sorted spectra
+    np.testing.assert_allclose(np.sort(fast.frequency_hz, 1), np.sort(old.frequency_hz, 1), rtol=1e-10)
+    np.testing.assert_allclose(np.sort(fast.damping_ratio, 1), np.sort(old.damping_ratio, 1), atol=1e-10)
+    for k in (7, 25, 49):
+        full = modal_analysis(s, speeds[k], n_modes=8)
+        np.testing.assert_allclose(np.sort(fast.frequency_hz[k]), full.frequency_hz, rtol=1e-6)
+    crit = [c.speed_rad_s for c in fast.critical_speeds]
+    assert crit, "the reference pump has 1x crossings below 6000 rpm"
+    np.testing.assert_allclose(crit, [c.speed_rad_s for c in old.critical_speeds], rtol=1e-9)
+    roots = synchronous_roots(s, speeds[-1])
+    for w in crit:
+        assert np.min(np.abs(roots - w)) <= 1e-9 * w
+
+
+def test_campbell_rejects_unknown_method(pump):
+    from rotormj.errors import RotormjError
+
+    with pytest.raises(RotormjError, match="method"):
+        campbell(pump, np.array([0.0, 10.0]), method="fast")
