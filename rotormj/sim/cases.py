@@ -1,5 +1,6 @@
 """Ready-made cases for the simulator's tests and benchmarks: the reference pump on the
-paper's Table 4 chains (../shared/reference/README.md, masses in t -> kg, N/mm -> N/m)."""
+paper's Table 4 chains (Kim, "An improved rotor model with equivalent dynamic effects of the
+support structure"; the table's masses read in t -> kg, stiffnesses in N/mm -> N/m)."""
 
 from __future__ import annotations
 

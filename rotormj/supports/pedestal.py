@@ -421,7 +421,7 @@ def pedestal_support(params: PedestalParams | None = None) -> StructureModel:
 
     Tuning (defaults).  Target: the out-board combined FRF ``H_ob,ob + H_ob,ib`` (eq. 12,
     m = 1) should have its first resonance at the published support's, 101.7 Hz in y and
-    212 Hz in z (Table 4 chains, ``/work/shared/reference/README.md``), and a static
+    212 Hz in z (the seed paper's Table 4 chains, read in t and N/mm), and a static
     compliance near the chains' (sum of 1/k_i, aimed at 4.3e-9 m/N in y, 8.7e-10 m/N in z).  The
     geometry and steel were fixed by judgement; ``scipy.optimize.least_squares`` on log
     errors (frequencies weighted 10x) then chose the leg depth, saddle height, leg spacing
