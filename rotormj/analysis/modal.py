@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,13 +74,21 @@ def _state(M, C, G, K, speed_rad_s):
 
 def _yz_pairs(system: LinearSystem):
     """Indices of (y, z) translation pairs of every node that has both."""
-    idx = {lab: i for i, lab in enumerate(system.labels)}
+    return _label_indices(tuple(system.labels))[:2]
+
+
+@functools.lru_cache(maxsize=64)
+def _label_indices(labels: tuple):
+    """(iy, iz, translational mask) of a label tuple; cached because a Campbell diagram asks
+    for them at every speed of one system."""
+    idx = {lab: i for i, lab in enumerate(labels)}
     iy, iz = [], []
     for lab, i in idx.items():
         if lab.endswith(".y") and lab[:-2] + ".z" in idx:
             iy.append(i)
             iz.append(idx[lab[:-2] + ".z"])
-    return np.array(iy, dtype=int), np.array(iz, dtype=int)
+    trans = np.array([lab.endswith((".y", ".z")) for lab in labels])
+    return _ro(np.array(iy, dtype=int)), _ro(np.array(iz, dtype=int)), _ro(trans)
 
 
 def whirl_ratio(vy, vz) -> np.ndarray:
@@ -176,7 +185,7 @@ def modal_result(system: LinearSystem, speed_rad_s: float, lam: np.ndarray, V: n
     with np.errstate(divide="ignore", invalid="ignore"):
         logdec = np.where(zeta < 1, 2 * np.pi * zeta / np.sqrt(np.maximum(1 - zeta**2, 1e-300)), np.inf)
     # normalise each shape: largest translation = 1 at phase 0
-    trans = np.array([lab.endswith((".y", ".z")) for lab in system.labels])
+    trans = _label_indices(tuple(system.labels))[2]
     k = np.argmax(np.abs(V[trans]), axis=0)
     piv = V[trans][k, np.arange(V.shape[1])]
     V = V / piv
@@ -225,9 +234,14 @@ def gyroscopic_hermitian(system: LinearSystem, basis: np.ndarray) -> tuple[np.nd
 
 def hermitian_modes(D: np.ndarray, Gr: np.ndarray, speeds_rad_s: np.ndarray, n_modes: int,
                     min_frequency_hz: float = 1e-3):
-    """Lowest ``n_modes`` positive frequencies of H(Omega) = -j [[0, D], [-D, -Omega G_r]] at every speed.
+    """Lowest ``n_modes`` positive frequencies of H(Omega) = -j S, S = [[0, D], [-D, -Omega G_r]], at every speed.
 
-    One batched Hermitian eigensolve for all speeds.
+    S is real skew-symmetric, so S^T S is real symmetric with the eigenvalues w^2, each twice
+    (the real and imaginary parts of the eigenvector of +j w span an invariant plane of S).
+    One batched real symmetric eigensolve of S^T S (about 4x cheaper than the complex Hermitian
+    one) gives the invariant subspace of the lowest planes; the modes are then the exact
+    eigenpairs of S in that subspace (Rayleigh-Ritz on a small Hermitian matrix).  The subspace
+    is cut at a gap of the spectrum, so no plane is split; its accuracy is eps ||S^T S|| / gap.
 
     Returns
     -------
@@ -236,14 +250,23 @@ def hermitian_modes(D: np.ndarray, Gr: np.ndarray, speeds_rad_s: np.ndarray, n_m
     """
     nb = D.size
     speeds = np.asarray(speeds_rad_s, float)
-    H = np.zeros((speeds.size, 2 * nb, 2 * nb), dtype=complex)
-    H[:, :nb, nb:] = -1j * np.diag(D)
-    H[:, nb:, :nb] = 1j * np.diag(D)
-    H[:, nb:, nb:] = 1j * speeds[:, None, None] * Gr[None]
-    w, Z = np.linalg.eigh(H)
-    # the spectrum of a real skew-symmetric matrix is symmetric (+/- w): the positive half is
-    # the upper nb eigenvalues, ascending
-    w, Z = w[:, nb:], Z[:, :nb, nb:]
+    S = np.zeros((speeds.size, 2 * nb, 2 * nb))
+    S[:, :nb, nb:] = np.diag(D)
+    S[:, nb:, :nb] = -np.diag(D)
+    S[:, nb:, nb:] = -speeds[:, None, None] * Gr[None]
+    w2, U = np.linalg.eigh(np.swapaxes(S, 1, 2) @ S)
+    # the lowest planes, plus two, cut where the spectrum has a gap at every speed
+    p = min(2 * (n_modes + 2), 2 * nb)
+    while p < 2 * nb and np.any(w2[:, p] - w2[:, p - 1] <= 1e-6 * w2[:, p]):
+        p += 2
+    U = U[:, :, :p]
+    T = np.swapaxes(U, 1, 2) @ S @ U
+    w, Z = np.linalg.eigh(-1j * 0.5 * (T - np.swapaxes(T, 1, 2)))
+    # the spectrum of the skew-symmetric Ritz matrix is symmetric (+/- w): the positive half is
+    # the upper p/2 eigenvalues, ascending
+    h = p // 2
+    w, Z = w[:, h:], U @ Z[:, :, h:]
+    Z = Z[:, :nb]
     keep = w > 2 * np.pi * min_frequency_hz
     m = min(n_modes, int(keep.sum(1).min()))
     first = np.argmax(keep, axis=1)
