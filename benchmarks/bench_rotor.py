@@ -5,7 +5,10 @@ Prints wall times (best of 5) and the ratio to ROSS 2.3's figures on this machin
 speeds 4.5 s, run_unbalance_response 1000 speeds 9.7 s) and, measured in the same run, to
 the batched direct solve the modal method replaces.  Targets: 0.05 s, 0.3 s, 0.05 s.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_rotor.py
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_rotor.py [--campbell]
+
+The first lines (issue 17, target 0.09 s) time ``campbell`` on the reference case's rotor
+model and its default improved model against ``method="general"`` (the previous path).
 """
 
 import time
@@ -74,7 +77,7 @@ def main():
         print(f"{name:48s} {t:8.4f} {target:7.2f} {ta:8.3f} {ta / t:7.1f} {ross / t:8.0f}   "
               f"{'OK' if t <= target else 'MISSED'}")
     print("alt = the same result by batched direct solves (receptance, unbalance) or the full-size "
-          "eigenproblem at every speed (Campbell); ROSS figures from findings.md, not rerun here")
+          "eigenproblem at every speed (Campbell), the previous method='general' path (improved model); ROSS figures from findings.md, not rerun here")
 
 
 if __name__ == "__main__":

@@ -192,7 +192,11 @@ def campbell(system: LinearSystem, speeds_rad_s: np.ndarray, n_modes: int = 8, n
         crossing is refined by Newton's method on the full synchronous problem
         P(w) = K + j w C - w^2 (M - j G), started from the tracked shape.  ``"general"``: the
         previous path, a general eigensolve per speed and every synchronous root from the
-        full-size pencil (kept as the reference; benchmarks/bench_rotor.py).
+        full-size pencil (kept as the reference; benchmarks/bench_rotor.py).  Both give the
+        same spectra at each speed (the fast one exactly zero damping when undamped) and the
+        same critical speeds to round-off; only the branch labels of the degenerate pairs at
+        rest (forward and backward at equal frequency, any combination a mode) may differ.
+        A damped system keeps a general eigensolve per speed: that solve bounds its cost.
     """
     if method not in ("auto", "general"):
         raise RotormjError(f"campbell: method must be 'auto' or 'general', got {method!r}")
