@@ -326,6 +326,7 @@ SWEEP_STUDY = """
 name = "kill"
 [vary]
 "bearing[ib].k_yy_n_per_m" = {scale = [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8]}
+"bearing[ob].k_yy_n_per_m" = {scale = [0.8, 0.9, 1.0, 1.1, 1.2]}
 [run]
 analyses = ["modal", "campbell", "unbalance"]
 model = "rotor"
@@ -400,7 +401,9 @@ def test_killed_and_interrupted_sweeps_leave_nothing_running(tmp_path, how):
     # nothing recorded is lost, and the recorded points are complete JSON
     assert all(after[k] == v for k, v in before.items())
     if how == "SIGINT":
-        assert proc.returncode == 130, err.decode()
+        # 70 points: a sweep that ends before the signal (returncode 0, every point done) would
+        # mean the test never interrupted it; say so rather than pass or fail obscurely
+        assert proc.returncode == 130, f"returncode {proc.returncode}, points {len(before)} -> {len(after)} of 70: {err.decode()}"
         assert b"Traceback" not in err and b"interrupted:" in err, err.decode()
         # no queued point ran: at most the two running ones were added
         assert len(after) <= len(before) + 2, (len(before), len(after))
