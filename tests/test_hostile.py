@@ -351,6 +351,13 @@ def _group(pgid):
     return out
 
 
+def _default_sigint():
+    # A child inherits an ignored SIGINT (as under nohup or a non-interactive shell's `&`, and
+    # as some library in this test process leaves it), and Python then keeps it ignored: the
+    # Ctrl-C under test is that of a terminal, so the sweep starts with the default disposition.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start_sweep(tmp_path, name):
     study = tmp_path / "study.toml"
     study.write_text(SWEEP_STUDY)
@@ -358,7 +365,7 @@ def _start_sweep(tmp_path, name):
     env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
     proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "sweep", str(study), "--workers", "2", "--out",
                              str(out), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_default_sigint)
     t0 = time.monotonic()
     while time.monotonic() - t0 < 120:
         pts = list((out / "points").glob("*.json")) if (out / "points").exists() else []
