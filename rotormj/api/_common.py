@@ -136,3 +136,36 @@ def slug(name: str) -> str:
     import re  # noqa: PLC0415
 
     return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_").lower() or "case"
+
+
+def read_user_support(c: Case, files, node_map=None, pairs: str | None = None, notes=None):
+    """Support FRF files a user passes to a command, read as the case's own support would be.
+
+    Parameters
+    ----------
+    c : Case
+        Gives the node map and pair rule when the call does not (only a ``source = "frf"`` support).
+    files : path or sequence of paths
+    node_map : str ``"11=de,12=pe"``, mapping int -> str, or None
+    pairs : ``"fill"`` | ``"strict"`` | None (the case's, else ``"fill"``)
+    notes : callable(str) or None
+        Receives what was filled, skipped or averaged.
+
+    Returns
+    -------
+    rotormj.frf.assemble.SupportData
+    """
+    from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
+    from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
+
+    files = [files] if isinstance(files, (str, Path)) else list(files)
+    sp = c.support if c.support is not None and c.support.source == "frf" else None
+    if node_map:
+        nodes = parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)
+    else:
+        nodes = dict(sp.nodes) if sp else {}
+    sd = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill"))
+    if notes is not None:
+        for n in sd.notes:
+            notes(n)
+    return sd

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case
+from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
@@ -113,17 +113,7 @@ def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dro
         if isinstance(frf, FRF):
             data = frf
         else:
-            from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
-            from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
-
-            files = [frf] if isinstance(frf, (str, Path)) else list(frf)
-            sp = c.support if c.support is not None and c.support.source == "frf" else None
-            nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
-                else (dict(sp.nodes) if sp else {})
-            sd = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill"))
-            for n in sd.notes:
-                if notes is not None:
-                    notes(n)
+            sd = read_user_support(c, frf, node_map, pairs, notes)
             data = sd.frf
         missing = [p for p in ports if p not in data.outputs or p not in data.inputs]
         if missing:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_choice, check_optional_int
+from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_choice, check_optional_int, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
@@ -113,14 +113,7 @@ def _frf_has_transfer(frf, c: Case, node_map, pairs) -> bool:
     if isinstance(frf, FRF):
         data = frf
     else:
-        from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
-        from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
-
-        files = [frf] if isinstance(frf, (str, Path)) else list(frf)
-        sp = c.support if c.support is not None and c.support.source == "frf" else None
-        nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
-            else (dict(sp.nodes) if sp else {})
-        data = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill")).frf
+        data = read_user_support(c, frf, node_map, pairs).frf
     ports = port_labels(c)
     if any(p not in data.outputs or p not in data.inputs for p in ports):
         return False
@@ -228,17 +221,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         fit = fit_support_chains(data, [b.name for b in c.bearings], combine or "coupled", dof, bool(drop_unrealizable),
                                  progress=progress)
     elif frf is not None:
-        from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
-        from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
-
-        files = [frf] if isinstance(frf, (str, Path)) else list(frf)
-        sp = c.support if c.support is not None and c.support.source == "frf" else None
-        nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
-            else (dict(sp.nodes) if sp else {})
-        sd = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill"))
-        for n in sd.notes:
-            if notes is not None:
-                notes(n)
+        sd = read_user_support(c, frf, node_map, pairs, notes)
         # the bearings are the case's; without a case, the file's own stations (not the pump's)
         fit = fit_support_data(sd, [b.name for b in c.bearings] if case is not None else None, combine or "coupled", dof,
                                bool(drop_unrealizable), progress=progress)

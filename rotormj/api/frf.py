@@ -10,6 +10,7 @@ import numpy as np
 
 from rotormj.api._common import (
     RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
+    read_user_support,
 )
 from rotormj.errors import FRFError, RotormjError
 from rotormj.frf.core import FRF
@@ -223,17 +224,8 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
         data = support_frf
         ports = port_labels(c)
         if not isinstance(data, FRF):
-            from rotormj.frf.assemble import parse_node_map  # noqa: PLC0415
-            from rotormj.supports.sources import read_support_cached  # noqa: PLC0415
-
             files = [data] if isinstance(data, (str, Path)) else list(data)
-            sp = c.support if c.support is not None and c.support.source == "frf" else None
-            nodes = (parse_node_map(node_map) if isinstance(node_map, str) else dict(node_map)) if node_map \
-                else (dict(sp.nodes) if sp else {})
-            sd = read_support_cached(files, nodes, pairs or (sp.pairs if sp else "fill"))
-            for n in sd.notes:
-                if notes is not None:
-                    notes(n)
+            sd = read_user_support(c, files, node_map, pairs, notes)
             data = sd.require(ports, "couple: support_frf")
             try:
                 sup = data.select(ports, ports).interpolate(freq)
