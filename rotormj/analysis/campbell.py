@@ -311,11 +311,9 @@ def _synchronous_newton(system: LinearSystem, w: float, x: np.ndarray) -> comple
     return None
 
 
-def _crossings_newton(speeds, freq, zeta, whirl, shapes, system) -> list[CriticalSpeed]:
-    """1x crossings of constant-coefficient systems, each refined by Newton's method on the full
-    synchronous problem; the same roots the full pencil gives (:func:`_crossings`) at the cost of
-    a few solves per crossing."""
-    out = []
+def _bracketed_1x(speeds, freq):
+    """Grid intervals where branch ``b`` crosses the 1x line: ``(b, k, t, w)`` with the crossing
+    interpolated at fraction ``t`` of ``speeds[k] .. speeds[k + 1]``, speed ``w`` (rad/s)."""
     g = freq - speeds[:, None] / (2 * np.pi)
     for b in range(freq.shape[1]):
         for k in range(speeds.size - 1):
@@ -323,18 +321,26 @@ def _crossings_newton(speeds, freq, zeta, whirl, shapes, system) -> list[Critica
             if not (np.isfinite(g0) and np.isfinite(g1)) or g0 * g1 > 0 or g0 == g1 or g1 == 0:
                 continue
             t = g0 / (g0 - g1)
-            w = speeds[k] + t * (speeds[k + 1] - speeds[k])
-            x = shapes[k][:, b] if t < 0.5 else shapes[k + 1][:, b]
-            mu = _synchronous_newton(system, w, x)
-            # the same acceptance as the pencil path: a lightly damped root (|Im| < 20 % Re) in
-            # range, near the interpolated crossing
-            if (mu is not None and mu.real > 0 and mu.real <= speeds[-1] * 1.0000001
-                    and abs(mu.imag) < 0.2 * abs(mu.real)
-                    and abs(mu.real - w) <= max(0.02 * w, speeds[k + 1] - speeds[k])):
-                w = mu.real
-            out.append(CriticalSpeed(float(w * 30 / np.pi), float(w), float(w / (2 * np.pi)), b,
-                                     whirl[k][b] if t < 0.5 else whirl[k + 1][b],
-                                     float(zeta[k, b] + t * (zeta[k + 1, b] - zeta[k, b]))))
+            yield b, k, t, speeds[k] + t * (speeds[k + 1] - speeds[k])
+
+
+def _crossings_newton(speeds, freq, zeta, whirl, shapes, system) -> list[CriticalSpeed]:
+    """1x crossings of constant-coefficient systems, each refined by Newton's method on the full
+    synchronous problem; the same roots the full pencil gives (:func:`_crossings`) at the cost of
+    a few solves per crossing."""
+    out = []
+    for b, k, t, w in _bracketed_1x(speeds, freq):
+        x = shapes[k][:, b] if t < 0.5 else shapes[k + 1][:, b]
+        mu = _synchronous_newton(system, w, x)
+        # the same acceptance as the pencil path: a lightly damped root (|Im| < 20 % Re) in
+        # range, near the interpolated crossing
+        if (mu is not None and mu.real > 0 and mu.real <= speeds[-1] * 1.0000001
+                and abs(mu.imag) < 0.2 * abs(mu.real)
+                and abs(mu.real - w) <= max(0.02 * w, speeds[k + 1] - speeds[k])):
+            w = mu.real
+        out.append(CriticalSpeed(float(w * 30 / np.pi), float(w), float(w / (2 * np.pi)), b,
+                                 whirl[k][b] if t < 0.5 else whirl[k + 1][b],
+                                 float(zeta[k, b] + t * (zeta[k + 1, b] - zeta[k, b]))))
     out.sort(key=lambda c: c.speed_rad_s)
     return out
 
@@ -362,21 +368,14 @@ def _onset(system, speeds, zeta, n_modes) -> float | None:
 def _crossings(speeds, freq, zeta, whirl, system) -> list[CriticalSpeed]:
     roots = synchronous_roots(system, speeds[-1]) if speeds.size else np.array([])
     out = []
-    g = freq - speeds[:, None] / (2 * np.pi)
-    for b in range(freq.shape[1]):
-        for k in range(speeds.size - 1):
-            g0, g1 = g[k, b], g[k + 1, b]
-            if not (np.isfinite(g0) and np.isfinite(g1)) or g0 * g1 > 0 or g0 == g1 or g1 == 0:
-                continue
-            t = g0 / (g0 - g1)
-            w = speeds[k] + t * (speeds[k + 1] - speeds[k])
-            # refine on the exact synchronous root nearest the interpolated crossing
-            if roots.size:
-                j = int(np.argmin(np.abs(roots - w)))
-                if abs(roots[j] - w) <= max(0.02 * w, speeds[k + 1] - speeds[k]):
-                    w = roots[j]
-            out.append(CriticalSpeed(float(w * 30 / np.pi), float(w), float(w / (2 * np.pi)), b,
-                                     whirl[k][b] if t < 0.5 else whirl[k + 1][b],
-                                     float(zeta[k, b] + t * (zeta[k + 1, b] - zeta[k, b]))))
+    for b, k, t, w in _bracketed_1x(speeds, freq):
+        # refine on the exact synchronous root nearest the interpolated crossing
+        if roots.size:
+            j = int(np.argmin(np.abs(roots - w)))
+            if abs(roots[j] - w) <= max(0.02 * w, speeds[k + 1] - speeds[k]):
+                w = roots[j]
+        out.append(CriticalSpeed(float(w * 30 / np.pi), float(w), float(w / (2 * np.pi)), b,
+                                 whirl[k][b] if t < 0.5 else whirl[k + 1][b],
+                                 float(zeta[k, b] + t * (zeta[k + 1, b] - zeta[k, b]))))
     out.sort(key=lambda c: c.speed_rad_s)
     return out
