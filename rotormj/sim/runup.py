@@ -165,6 +165,362 @@ def _metadata(case, profile, m, h, n, rate, kv) -> dict:
     }}
 
 
+# ----------------------------------------------------------------------------- set-up
+@dataclass(frozen=True)
+class RunPlan:
+    """Everything fixed before the first step: the model, its step and the sample grid.
+
+    Built by :func:`plan_run`; shared by the single run (:func:`run_profile`) and the batched
+    one (:mod:`rotormj.sim.batch`).
+
+    Attributes
+    ----------
+    case, profile, chains : what is simulated
+    model : MjModel, with ``opt.timestep = timestep_s``
+    spec : the MjSpec the model was compiled from (None if the caller passed a model)
+    segments : shaft segments of the model
+    record_rate_hz : sample rate; ``substeps`` RK4 steps of ``timestep_s`` per sample
+    n_samples : samples of the profile
+    spin_qpos, spin_dof, servo : addresses of the spin joint and its velocity servo
+    servo_kv_n_m_s : the servo's gain
+    spin_inertia_kg_m2 : the spin DOF's diagonal mass-matrix entry (feed-forward of the ramp)
+    """
+
+    case: Case
+    profile: SpeedProfile
+    chains: object
+    model: mujoco.MjModel
+    spec: object
+    segments: int
+    record_rate_hz: float
+    timestep_s: float
+    substeps: int
+    n_samples: int
+    spin_qpos: int
+    spin_dof: int
+    servo: int
+    servo_kv_n_m_s: float
+    spin_inertia_kg_m2: float
+
+    @property
+    def sample_interval_s(self) -> float:
+        return 1.0 / self.record_rate_hz
+
+
+def _step_size(case: Case, model, profile: SpeedProfile, rate: float, timestep_s, safety: float) -> tuple[float, int]:
+    """The RK4 step (s) and the steps per sample: the given or automatic step, rounded down to
+    divide the record interval."""
+    if not rate > 0:
+        raise SimulationError(f"record_rate_hz: must be > 0, got {rate:g}")
+    given = timestep_s or case.simulation.timestep_s
+    h_max = given if given is not None else stable_timestep(model, profile.max_rpm * RPM, safety)
+    dt_rec = 1.0 / rate
+    if given is not None and given > dt_rec * (1 + 1e-9):
+        # an explicit step is never changed without a word (the automatic one is an upper bound)
+        from rotormj.errors import CaseError
+
+        raise CaseError("timestep_s", f"{given:g} s is longer than the record interval {dt_rec:g} s "
+                        f"(record_rate_hz {rate:g}); give a timestep_s <= {dt_rec:g} s or a lower record rate")
+    k = max(1, int(math.ceil(dt_rec / h_max - 1e-9)))
+    return dt_rec / k, k
+
+
+def plan_run(case: Case, profile: SpeedProfile | None = None, segments: int | None = None,
+             timestep_s: float | None = None, record_rate_hz: float | None = None, *, chains=None,
+             gravity: bool | None = None, rotating_damping: float = 0.0, safety: float = DEFAULT_SAFETY,
+             model: mujoco.MjModel | None = None) -> RunPlan:
+    """Build (or take) the model, check the bearing tables against the profile's speeds and
+    choose the step (see :func:`run_profile` for the parameters)."""
+    profile = profile or SpeedProfile.from_case(case)
+    chains = resolve_chains(case, chains)
+    spec = None
+    if model is None:
+        from rotormj.sim.segments import resolve_segments
+
+        spec = build_spec(case, resolve_segments(case, segments, chains), gravity, chains, rotating_damping)
+        model = spec.compile()
+    n_seg = sum(1 for i in range(model.nbody) if model.body(i).name.startswith("seg"))
+    for g in general_bearings(model):  # refuse before running, naming the bearing and the speed
+        for rpm in (float(np.min(profile.rpm)), float(np.max(profile.rpm))):
+            g.check_speed(rpm * RPM)
+    rate = float(record_rate_hz or case.simulation.record_rate_hz)
+    h, k = _step_size(case, model, profile, rate, timestep_s, safety)
+    model.opt.timestep = h
+    spin = model.joint("spin")
+    aid = model.actuator("spin_servo").id
+    d = mujoco.MjData(model)
+    mujoco.mj_forward(model, d)
+    Mfull = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, Mfull)
+    sv = int(spin.dofadr[0])
+    return RunPlan(case, profile, chains, model, spec, n_seg, rate, h, k,
+                   int(math.floor(profile.duration_s * rate + 1e-9)), int(spin.qposadr[0]), sv, aid,
+                   float(model.actuator_gainprm[aid, 0]), float(Mfull[sv, sv]))
+
+
+def initial_data(plan: RunPlan, initial_qpos: dict | None = None) -> mujoco.MjData:
+    """A fresh MjData at the reference pose (plus ``initial_qpos`` offsets), spinning at the
+    profile's first speed with the servo holding it."""
+    model = plan.model
+    d = mujoco.MjData(model)
+    mujoco.mj_forward(model, d)
+    if initial_qpos:
+        for jn, val in initial_qpos.items():
+            try:
+                jid = model.joint(jn).id
+            except KeyError:
+                raise SimulationError(f"initial_qpos: no joint {jn!r} in the model") from None
+            d.qpos[model.jnt_qposadr[jid]] += float(val)
+    w0 = float(plan.profile.speed_rad_s(0.0))
+    d.qvel[plan.spin_dof] = w0
+    d.ctrl[plan.servo] = w0
+    mujoco.mj_forward(model, d)
+    return d
+
+
+# ----------------------------------------------------------------------------- speed profile
+@dataclass(frozen=True)
+class Schedule:
+    """The spin servo's input per sample interval, precomputed from the profile.
+
+    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``): the profile's speed at the
+    interval's middle plus the feed-forward ``J alpha / kv`` of the ramp, so the servo tracks
+    without lag.  ``target_rpm[i]`` is the profile's speed at the sample time.
+    """
+
+    t_end_s: np.ndarray
+    target_rpm: np.ndarray
+    ctrl: np.ndarray
+
+
+def control_schedule(plan: RunPlan) -> Schedule:
+    p, dt = plan.profile, plan.sample_interval_s
+    t_end = (np.arange(plan.n_samples) + 1) * dt
+    t_mid = t_end - 0.5 * dt
+    ctrl = p.speed_rad_s(t_mid) + plan.spin_inertia_kg_m2 * p.accel_rad_s2(t_mid) / plan.servo_kv_n_m_s
+    return Schedule(_ro(t_end), _ro(p.speed_rpm(t_end)), _ro(ctrl))
+
+
+def block_bounds(n_samples: int, block: int = BLOCK_SAMPLES) -> list[tuple[int, int]]:
+    """Sample ranges of the recorder blocks.  A short first block: the recorder flushes it at
+    once, so a run killed during its first seconds still leaves samples to recover."""
+    b = [0, *range(min(FIRST_BLOCK_SAMPLES, n_samples), n_samples, block), n_samples]
+    return [(b0, b1) for b0, b1 in zip(b[:-1], b[1:])]
+
+
+# ----------------------------------------------------------------------------- stepping
+def bad_warnings(d: mujoco.MjData) -> int:
+    """Count of MuJoCo's bad-state warnings (``mj_step`` resets a diverged state by itself, so
+    the counters are the reliable signal)."""
+    w = d.warning
+    return w[_BAD[0]].number + w[_BAD[1]].number + w[_BAD[2]].number
+
+
+def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: int, sd_out: np.ndarray,
+               warn0: int, stop_flag=None) -> tuple[int, str]:
+    """Step samples ``b0 .. b1`` (``plan.substeps`` RK4 steps each, the servo input held),
+    writing each sample's ``sensordata`` into ``sd_out[0 ..]``.
+
+    Returns (samples written, status): ``"completed"``; ``"diverged"`` when MuJoCo flagged a
+    bad state (the reset state is not written); ``"interrupted"`` when ``stop_flag`` turned true.
+    """
+    model, k, aid = plan.model, plan.substeps, plan.servo
+    step = mujoco.mj_step
+    warn = d.warning
+    nb = 0
+    for i in range(b0, b1):
+        d.ctrl[aid] = ctrl[i]
+        step(model, d, nstep=k)
+        if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn0:
+            return nb, "diverged"  # MuJoCo reset the state: not a sample
+        sd_out[nb] = d.sensordata
+        nb += 1
+        if stop_flag is not None and stop_flag:
+            return nb, "interrupted"
+    return nb, "completed"
+
+
+# ----------------------------------------------------------------------------- checks and events
+def first_bad_sample(sd: np.ndarray, pos_cols: np.ndarray) -> int | None:
+    """Index of the first sensordata row that is non-finite or has a displacement beyond
+    ``DIVERGED_LIMIT``, or None."""
+    if not len(sd):
+        return None
+    big = ~np.all(np.isfinite(sd), axis=1) | np.any(np.abs(sd[:, pos_cols]) > DIVERGED_LIMIT, axis=1)
+    return int(np.argmax(big)) if big.any() else None
+
+
+class Keyphasor:
+    """Once-per-revolution events: the spin angle passing multiples of 2 pi, the time
+    interpolated linearly between samples."""
+
+    def __init__(self, angle0_rad: float, t0_s: float = 0.0):
+        self.ang_prev, self.t_prev = float(angle0_rad), float(t0_s)
+
+    def crossings(self, t_s: np.ndarray, angle_rad: np.ndarray) -> list[tuple[float, int]]:
+        """(time s, revolution number) of the crossings in this block (continues the last)."""
+        if not len(t_s):
+            return []
+        ang = np.r_[self.ang_prev, angle_rad]
+        tt = np.r_[self.t_prev, t_s]
+        revs = np.floor(ang / (2 * np.pi))
+        kp = []
+        for j in np.flatnonzero(np.diff(revs) > 0):
+            for r in range(int(revs[j]) + 1, int(revs[j + 1]) + 1):
+                a = 2 * np.pi * r
+                kp.append((tt[j] + (a - ang[j]) / (ang[j + 1] - ang[j]) * (tt[j + 1] - tt[j]), r))
+        self.ang_prev, self.t_prev = float(ang[-1]), float(tt[-1])
+        return kp
+
+
+class GrowthWindow:
+    """The largest orbit radius over the stations in the last ``RECENT_S`` seconds (for the
+    growth-rate diagnosis of a diverging run)."""
+
+    def __init__(self, pairs: list[tuple[int, int]]):
+        self.pairs = pairs
+        self.t: list[np.ndarray] = []
+        self.r: list[np.ndarray] = []
+
+    def add(self, t_s: np.ndarray, sd: np.ndarray) -> None:
+        if not len(t_s) or not self.pairs:
+            return
+        self.t.append(t_s)
+        self.r.append(np.max([np.hypot(sd[:, a], sd[:, b]) for a, b in self.pairs], axis=0))
+        while len(self.t) > 1 and self.t[-1][-1] - self.t[1][0] > RECENT_S:
+            self.t.pop(0)
+            self.r.pop(0)
+
+    def diagnosis(self, plan: RunPlan, rpm_stop: float) -> str:
+        if not self.t:
+            return "use a smaller timestep_s"
+        from rotormj.sim.stability import diagnose_growth
+
+        tr, rr = np.concatenate(self.t), np.concatenate(self.r)
+        keep = (rr > 0) & (tr >= tr[-1] - RECENT_S)
+        p = plan.profile
+        return diagnose_growth(plan.case, plan.chains, tr[keep], rr[keep], rpm_stop, float(np.min(p.rpm)), float(np.max(p.rpm)))
+
+
+# ----------------------------------------------------------------------------- recorder feed
+class RunFeed:
+    """Takes each block's sensordata and does the rest: the state check, conversion to the
+    recorded fields, keyphasor events, the log file, the kept arrays, progress; and at the end
+    the :class:`RunResult` (or the :class:`SimulationError` of a diverged run).
+
+    Used as a context manager: on an exception the log file is closed with it.
+    """
+
+    def __init__(self, plan: RunPlan, d0: mujoco.MjData, out=None, progress=None, keep_arrays: bool = True):
+        self.plan = plan
+        self.schedule = control_schedule(plan)
+        model, case = plan.model, plan.case
+        self.sig = sig = _Signals(model, case, plan.chains)
+        self.meta = _metadata(case, plan.profile, model, plan.timestep_s, plan.segments, plan.record_rate_hz,
+                              plan.servo_kv_n_m_s)
+        self.rec = None
+        self.path = None
+        if out is not None:
+            from rotormj.record import Recorder
+            from rotormj.record.scene import scene_geometry
+
+            att = {"model.xml": plan.spec.to_xml().encode()} if plan.spec is not None else {}
+            if case.source_text:
+                att["case.toml"] = case.source_text.encode()
+            self.path = str(out)
+            # the 3D view: scene frames 5 times per simulated second (rotormj.record.scene)
+            self.rec = Recorder(self.path, sig.fields, metadata=self.meta, attachments=att, scene=scene_geometry(case))
+        self.progress, self.keep_arrays = progress, keep_arrays
+        # sensordata columns that are displacements (station and support positions)
+        self.pos_cols = np.array(sorted({sig.idx[j] for j, f in enumerate(sig.fields)
+                                         if f.endswith((".y", ".z")) and ".support." not in f and sig.cols[j] is not None}),
+                                 dtype=int)
+        self.growth = GrowthWindow([(sig.idx[sig.fields.index(f"{st}.y")], sig.idx[sig.fields.index(f"{st}.z")])
+                                    for st in case.named_positions()])
+        self.keyphasor = Keyphasor(float(d0.qpos[plan.spin_qpos]))
+        self.kept_t, self.kept_v, self.kp_all = [], [], []
+        self.max_err = 0.0
+        self.status = "completed"
+        self.err_msg = None
+        self.steps = 0
+        self.t_last_s = 0.0
+
+    def feed(self, b0: int, sd: np.ndarray, status: str = "completed") -> str:
+        """Samples ``b0 .. b0 + len(sd)`` (their sensordata rows) and the stepping's status
+        (``"diverged"``: the stepping stopped after these samples on MuJoCo's warning).
+        Returns the run's status: anything but ``"completed"`` ends the run."""
+        plan, sched = self.plan, self.schedule
+        nb = len(sd)
+        # steps taken: a diverged block also took the steps of the sample that was reset
+        self.steps += plan.substeps * (nb + (1 if status == "diverged" else 0))
+        bad = first_bad_sample(sd, self.pos_cols)
+        if bad is not None:  # the first sample out of bounds ends the record
+            status, nb = "diverged", bad
+            sd = sd[:nb]
+        self.growth.add(sched.t_end_s[b0:b0 + nb], sd)
+        if status == "diverged":
+            n = plan.n_samples
+            t_stop = sched.t_end_s[min(b0 + nb, n - 1)]
+            rpm_stop = float(plan.profile.speed_rpm(t_stop))
+            self.err_msg = (f"simulation diverged at t = {t_stop:.6g} s ({rpm_stop:.0f} rpm): the lateral motion passed "
+                            f"{DIVERGED_LIMIT:g} m or MuJoCo flagged a bad state (RK4 step {plan.timestep_s:.3g} s, "
+                            f"{plan.segments} segments)")
+            self._rpm_stop = rpm_stop  # growth rate and FE onset: in finish (not in the wall time)
+        if nb:
+            tb = sched.t_end_s[b0:b0 + nb]
+            vb = self.sig.convert(sd, sched.target_rpm[b0:b0 + nb])
+            self.max_err = max(self.max_err, float(np.max(np.abs(vb[:, 0] - vb[:, 2]))))
+            kp = self.keyphasor.crossings(tb, vb[:, 3])
+            self.kp_all += [t for t, _ in kp]
+            if self.rec is not None:
+                # events go with their block: the log stays in time order across channels
+                self.rec.write_block(tb, vb, events=[(float(t), "keyphasor", {"revolution": int(r)}) for t, r in kp])
+            if self.keep_arrays:
+                self.kept_t.append(tb)
+                self.kept_v.append(vb)
+            self.t_last_s = float(tb[-1])
+            if self.progress is not None:
+                self.progress(float(tb[-1]), float(vb[-1, 0]), float(b0 + nb) / max(plan.n_samples, 1))
+        self.status = status
+        return status
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, et, e, tb):
+        if e is not None and self.rec is not None:
+            self.rec.__exit__(et, e, tb)
+            self.rec = None
+        return False
+
+    def finish(self, wall_s: float, time_s: float) -> RunResult:
+        """Close the log (with an error entry for a diverged or interrupted run) and return the
+        result; raise :class:`SimulationError` (``.result`` set) for a diverged run.
+
+        ``time_s`` is the simulation time reached (the log's error entries carry it)."""
+        plan = self.plan
+        if self.err_msg:
+            self.err_msg += "; " + self.growth.diagnosis(plan, self._rpm_stop)
+        if self.rec is not None:
+            if self.err_msg:
+                self.rec.write_error(float(time_s), self.err_msg)
+            elif self.status == "interrupted":
+                self.rec.write_error(float(time_s), "run interrupted by a stop request", level="WARNING")
+            self.rec.finish()
+            self.rec = None
+        nf = len(self.sig.fields)
+        res = RunResult(_ro(np.concatenate(self.kept_t) if self.kept_t else np.zeros(0)), tuple(self.sig.fields),
+                        _ro(np.concatenate(self.kept_v) if self.kept_v else np.zeros((0, nf))), _ro(np.array(self.kp_all)),
+                        self.status, plan.timestep_s, plan.segments, plan.record_rate_hz, self.max_err, wall_s, self.steps,
+                        self.path, {k2: dict(v) for k2, v in self.meta.items()})
+        if self.err_msg:
+            e = SimulationError(self.err_msg)
+            e.result = res
+            raise e
+        return res
+
+
+# ----------------------------------------------------------------------------- the single run
 def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segments: int | None = None,
                 timestep_s: float | None = None, record_rate_hz: float | None = None,
                 progress: Callable[[float, float, float], None] | None = None, *, chains=None,
@@ -204,6 +560,10 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     callback (:mod:`rotormj.sim.bearing_forces`), installed for the run; the profile's speeds
     must lie inside their coefficient tables unless these hold their end values.
 
+    The pieces (:func:`plan_run`, :func:`initial_data`, :func:`control_schedule`,
+    :func:`step_block`, :class:`RunFeed`) are shared with the batched run of many points
+    (:mod:`rotormj.sim.batch`).
+
     Raises
     ------
     SimulationError
@@ -211,192 +571,17 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         gives the growth rate of the lateral vibration before the stop and the FE model's onset
         of instability (a self-excited rotor, e.g. on cross-coupled bearings, grows like this).
     """
-    profile = profile or SpeedProfile.from_case(case)
-    chains = resolve_chains(case, chains)
-    spec = None
-    if model is None:
-        from rotormj.sim.segments import resolve_segments
-
-        spec = build_spec(case, resolve_segments(case, segments, chains), gravity, chains, rotating_damping)
-        model = spec.compile()
-    n_seg = sum(1 for i in range(model.nbody) if model.body(i).name.startswith("seg"))
-    for g in general_bearings(model):  # refuse before running, naming the bearing and the speed
-        for rpm in (float(np.min(profile.rpm)), float(np.max(profile.rpm))):
-            g.check_speed(rpm * RPM)
-    rate = float(record_rate_hz or case.simulation.record_rate_hz)
-    if not rate > 0:
-        raise SimulationError(f"record_rate_hz: must be > 0, got {rate:g}")
-    h_max = timestep_s or case.simulation.timestep_s
-    if h_max is None:
-        h_max = stable_timestep(model, profile.max_rpm * RPM, safety)
-    dt_rec = 1.0 / rate
-    given = timestep_s or case.simulation.timestep_s
-    if given is not None and given > dt_rec * (1 + 1e-9):
-        # an explicit step is never changed without a word (the automatic one is an upper bound)
-        from rotormj.errors import CaseError
-
-        raise CaseError("timestep_s", f"{given:g} s is longer than the record interval {dt_rec:g} s "
-                        f"(record_rate_hz {rate:g}); give a timestep_s <= {dt_rec:g} s or a lower record rate")
-    k = max(1, int(math.ceil(dt_rec / h_max - 1e-9)))
-    h = dt_rec / k
-    model.opt.timestep = h
-    n_samples = int(math.floor(profile.duration_s * rate + 1e-9))
-    d = mujoco.MjData(model)
-    spin = model.joint("spin")
-    sq, sv = int(spin.qposadr[0]), int(spin.dofadr[0])
-    aid = model.actuator("spin_servo").id
-    kv = float(model.actuator_gainprm[aid, 0])
-    mujoco.mj_forward(model, d)
-    Mfull = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, d, Mfull)
-    j_spin = Mfull[sv, sv]
-    if initial_qpos:
-        for jn, val in initial_qpos.items():
-            try:
-                jid = model.joint(jn).id
-            except KeyError:
-                raise SimulationError(f"initial_qpos: no joint {jn!r} in the model") from None
-            d.qpos[model.jnt_qposadr[jid]] += float(val)
-    w0 = float(profile.speed_rad_s(0.0))
-    d.qvel[sv] = w0
-    d.ctrl[aid] = w0
-    mujoco.mj_forward(model, d)
-
-    sig = _Signals(model, case, chains)
-    nf = len(sig.fields)
-    # targets and controls per sample interval
-    t_end = (np.arange(n_samples) + 1) * dt_rec
-    t_mid = t_end - 0.5 * dt_rec
-    target_rpm = profile.speed_rpm(t_end)
-    ctrl = profile.speed_rad_s(t_mid) + j_spin * profile.accel_rad_s2(t_mid) / kv
-
-    rec = None
-    path = None
-    meta = _metadata(case, profile, model, h, n_seg, rate, kv)
-    if out is not None:
-        from rotormj.record import Recorder
-
-        att = {"model.xml": spec.to_xml().encode()} if spec is not None else {}
-        if case.source_text:
-            att["case.toml"] = case.source_text.encode()
-        path = str(out)
-        from rotormj.record.scene import scene_geometry
-
-        # the 3D view: scene frames 5 times per simulated second (rotormj.record.scene)
-        rec = Recorder(path, sig.fields, metadata=meta, attachments=att, scene=scene_geometry(case))
-
-    kept_t, kept_v, kp_all = [], [], []
-    sd_buf = np.empty((BLOCK_SAMPLES, model.nsensordata))
-    warn_sum0 = sum(d.warning[w].number for w in _BAD)
-    # sensordata columns that are displacements (station and support positions)
-    pos_cols = np.array(sorted({sig.idx[j] for j, f in enumerate(sig.fields)
-                                if f.endswith((".y", ".z")) and ".support." not in f and sig.cols[j] is not None}), dtype=int)
-    status = "completed"
-    err_msg = None
-    max_err = 0.0
-    rev_last = math.floor(d.qpos[sq] / (2 * np.pi))
-    ang_prev, t_prev = float(d.qpos[sq]), 0.0
-    steps = 0
-    # the largest orbit radius over the stations, last RECENT_S seconds (growth-rate diagnosis)
-    st_pairs = [(sig.idx[sig.fields.index(f"{st}.y")], sig.idx[sig.fields.index(f"{st}.z")]) for st in case.named_positions()]
-    recent_t, recent_r = [], []
-    diagnose = None
-    forces = bearing_forces(model, d)
-    forces.__enter__()
-    wall0 = time.perf_counter()
-    try:
-        # A short first block: the recorder flushes it at once, so a run killed during its
-        # first seconds still leaves samples to recover.
-        bounds = [0, *range(min(FIRST_BLOCK_SAMPLES, n_samples), n_samples, BLOCK_SAMPLES), n_samples]
-        for b0, b1 in zip(bounds[:-1], bounds[1:]):
-            nb = 0
-            step = mujoco.mj_step
-            warn = d.warning
-            for i in range(b0, b1):
-                d.ctrl[aid] = ctrl[i]
-                step(model, d, nstep=k)
-                sd_buf[nb] = d.sensordata
-                nb += 1
-                if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn_sum0:
-                    status = "diverged"
-                    nb -= 1  # MuJoCo reset the state: not a sample
-                    break
-                if stop_flag is not None and stop_flag:
-                    status = "interrupted"
-                    break
-            steps += k * (nb + (1 if status == "diverged" else 0))
-            # state check per block: the first sample out of bounds ends the record
-            if nb:
-                big = ~np.all(np.isfinite(sd_buf[:nb]), axis=1) | np.any(np.abs(sd_buf[:nb, pos_cols]) > DIVERGED_LIMIT, axis=1)
-                if big.any():
-                    status = "diverged"
-                    nb = int(np.argmax(big))
-            if nb and st_pairs:
-                rr = np.max([np.hypot(sd_buf[:nb, a], sd_buf[:nb, b]) for a, b in st_pairs], axis=0)
-                recent_t.append(t_end[b0:b0 + nb])
-                recent_r.append(rr)
-                while len(recent_t) > 1 and recent_t[-1][-1] - recent_t[1][0] > RECENT_S:
-                    recent_t.pop(0)
-                    recent_r.pop(0)
-            if status == "diverged":
-                t_stop = t_end[min(b0 + nb, n_samples - 1)]
-                rpm_stop = float(profile.speed_rpm(t_stop))
-                err_msg = (f"simulation diverged at t = {t_stop:.6g} s ({rpm_stop:.0f} rpm): the lateral motion passed "
-                           f"{DIVERGED_LIMIT:g} m or MuJoCo flagged a bad state (RK4 step {h:.3g} s, {n_seg} segments)")
-                diagnose = rpm_stop  # growth rate and FE onset: after the loop (not in the wall time)
-            tb = t_end[b0:b0 + nb]
-            vb = sig.convert(sd_buf[:nb], target_rpm[b0:b0 + nb])
-            if nb:
-                max_err = max(max_err, float(np.max(np.abs(vb[:, 0] - vb[:, 2]))))
-                # keyphasor: spin angle crossing multiples of 2 pi
-                ang = np.r_[ang_prev, vb[:, 3]]
-                tt = np.r_[t_prev, tb]
-                revs = np.floor(ang / (2 * np.pi))
-                kp = []
-                for j in np.flatnonzero(np.diff(revs) > 0):
-                    for r in range(int(revs[j]) + 1, int(revs[j + 1]) + 1):
-                        a = 2 * np.pi * r
-                        kp.append((tt[j] + (a - ang[j]) / (ang[j + 1] - ang[j]) * (tt[j + 1] - tt[j]), r))
-                ang_prev, t_prev = float(ang[-1]), float(tt[-1])
-                kp_all += [t for t, _ in kp]
-                if rec is not None:
-                    # events go with their block: the log stays in time order across channels
-                    rec.write_block(tb, vb, events=[(float(t), "keyphasor", {"revolution": int(r)}) for t, r in kp])
-                if keep_arrays:
-                    kept_t.append(tb)
-                    kept_v.append(vb)
-            if progress is not None and nb:
-                progress(float(tb[-1]), float(vb[-1, 0]), float(b0 + nb) / max(n_samples, 1))
-            if status != "completed":
+    plan = plan_run(case, profile, segments, timestep_s, record_rate_hz, chains=chains, gravity=gravity,
+                    rotating_damping=rotating_damping, safety=safety, model=model)
+    d = initial_data(plan, initial_qpos)
+    sd_buf = np.empty((BLOCK_SAMPLES, plan.model.nsensordata))
+    warn0 = bad_warnings(d)
+    with RunFeed(plan, d, out, progress, keep_arrays) as feed, bearing_forces(plan.model, d):
+        ctrl = feed.schedule.ctrl
+        wall0 = time.perf_counter()
+        for b0, b1 in block_bounds(plan.n_samples):
+            nb, status = step_block(plan, d, ctrl, b0, b1, sd_buf, warn0, stop_flag)
+            if feed.feed(b0, sd_buf[:nb], status) != "completed":
                 break
-    except BaseException as e:
-        forces.__exit__(None, None, None)
-        if rec is not None:
-            rec.__exit__(type(e), e, e.__traceback__)
-        raise
-    wall = time.perf_counter() - wall0
-    forces.__exit__(None, None, None)
-    if err_msg and diagnose is not None:
-        if recent_t:
-            from rotormj.sim.stability import diagnose_growth
-
-            tr, rr = np.concatenate(recent_t), np.concatenate(recent_r)
-            keep = (rr > 0) & (tr >= tr[-1] - RECENT_S)
-            err_msg += "; " + diagnose_growth(case, chains, tr[keep], rr[keep], diagnose,
-                                              float(np.min(profile.rpm)), float(np.max(profile.rpm)))
-        else:
-            err_msg += "; use a smaller timestep_s"
-    if rec is not None:
-        if err_msg:
-            rec.write_error(float(d.time), err_msg)
-        elif status == "interrupted":
-            rec.write_error(float(d.time), "run interrupted by a stop request", level="WARNING")
-        rec.finish()
-    res = RunResult(_ro(np.concatenate(kept_t) if kept_t else np.zeros(0)), tuple(sig.fields),
-                    _ro(np.concatenate(kept_v) if kept_v else np.zeros((0, nf))), _ro(np.array(kp_all)), status, h,
-                    n_seg, rate, max_err, wall, steps, path, {k2: dict(v) for k2, v in meta.items()})
-    if err_msg:
-        e = SimulationError(err_msg)
-        e.result = res
-        raise e
-    return res
+        wall = time.perf_counter() - wall0
+    return feed.finish(wall, float(d.time))
