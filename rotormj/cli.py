@@ -689,9 +689,12 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
 @click.option("--scheduler", metavar="tcp://HOST:8786", help="Run on this Dask distributed scheduler instead.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), help="Output directory (default: logs/<study file stem>).")
 @click.option("--retry-failed", is_flag=True, help="Compute the points that failed last time again.")
+@click.option("--batch/--no-batch", default=None,
+              help="Step run-ups of points sharing a model structure together (mujoco.rollout on --workers threads); "
+                   "default: with run-ups and more than one worker. --no-batch: one process per point.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @json_option
-def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
+def sweep(study, workers, scheduler, out_dir, retry_failed, batch, quiet, as_json):
     """Run a parameter study (docs/sweeps.md): one row per point in OUT/results.csv."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -702,8 +705,9 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
         with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
                       TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet or as_json) as p:
             task = p.add_task(f"sweep {Path(study).stem}", total=None)
-            res = run(study, workers=workers, scheduler=scheduler, out=out_dir, retry_failed=retry_failed,
-                      progress=lambda done, total, eta_s: p.update(task, completed=done, total=total))
+            res = run(study, workers=workers, scheduler=scheduler, out=out_dir, retry_failed=retry_failed, batch=batch,
+                      progress=lambda done, total, eta_s: p.update(task, completed=done, total=total),
+                      messages=None if as_json else _note)
     except KeyboardInterrupt as e:
         r = e.args[0] if e.args else None
         if r is not None:

@@ -68,7 +68,9 @@ class SweepResult(CommandResult):
         return {"study": self.study, "out_dir": str(r.out_dir), "table": str(r.table_path),
                 "parquet": str(r.parquet_path) if r.parquet_path else None, "plots": [str(p) for p in r.plots],
                 "total": r.total, "computed": r.computed, "skipped": r.skipped, "failed": r.failed,
-                "interrupted": r.interrupted, "wall_s": r.wall_s, "rows": [_finite(row) for row in r.rows]}
+                "interrupted": r.interrupted, "wall_s": r.wall_s, "batched_runups": r.batched_runups,
+                "batches": r.batches, "pooled_runups": r.pooled_runups, "engine_notes": list(r.notes),
+                "rows": [_finite(row) for row in r.rows]}
 
 
 def _finite(row: dict) -> dict:
@@ -77,7 +79,9 @@ def _finite(row: dict) -> dict:
 
 
 def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str | None = None, out: PathLike | None = None,
-          retry_failed: bool = False, progress: Callable[[int, int, float | None], None] | None = None) -> SweepResult:
+          retry_failed: bool = False, batch: bool | None = None,
+          progress: Callable[[int, int, float | None], None] | None = None,
+          messages: Callable[[str], None] | None = None) -> SweepResult:
     """Run a parameter study (docs/sweeps.md): one row per point in ``OUT/results.csv``
     (``rotormj sweep``).
 
@@ -94,8 +98,15 @@ def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str
         Points already computed there are kept (a study resumes).
     retry_failed : bool, default False
         Compute the points that failed last time again.
+    batch : bool, optional
+        Step the run-ups of points that share a model structure together (``mujoco.rollout``
+        on ``workers`` threads, docs/sweeps.md "Batched run-ups"); default: when the study has
+        run-ups and more than one worker.  False: one process per point.
     progress : callable(done, total, eta_s), optional
         Called after every point (eta None until known).
+    messages : callable(str), optional
+        Called with what the engine wants shown: how many run-ups were batched, which went to
+        the process pool and why.
 
     Returns
     -------
@@ -123,5 +134,8 @@ def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str
     if out is None:
         stem = Path(st.source_path).stem if st.source_path and not st.source_path.startswith("<") else slug(st.name)
         out = Path("logs") / stem
-    r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress)
+    if batch and scheduler:
+        raise RotormjError("--batch runs on this machine; it cannot be combined with --scheduler")
+    r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress,
+                  batch=batch, messages=messages)
     return SweepResult(st.name, r)

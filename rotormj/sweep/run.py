@@ -26,6 +26,7 @@ import math
 import os
 import time
 import traceback
+from contextlib import contextmanager
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -124,16 +125,9 @@ def _margins(res, crits, afs, opts):
     res["separation_pass"] = bool(ok)
 
 
-def evaluate_point(case_toml: str, opts: dict, base_dir: str | None = None, mcap_path: str | None = None) -> tuple[dict, dict]:
-    """Run the analyses of ``opts`` (RunOptions.as_dict()) on one point's case.
-
-    Returns (results: flat dict of numbers, bools and strings; curves: speed -> amplitude
-    lists for the envelope plots).  Raises on failure (the caller records the error).
-    """
-    from rotormj.analysis.campbell import synchronous_roots
-    from rotormj.analysis.modal import modal_analysis
-    from rotormj.models import build_system
-
+def point_setup(case_toml: str, opts: dict, base_dir: str | None = None):
+    """The point's case, its options with the defaults resolved (``_mcs``, ``_min_op``, ``to_rpm``,
+    ``_amp_limit``) and the stations of its responses and run-ups."""
     import tomllib
 
     from rotormj.case.loader import case_from_dict
@@ -143,9 +137,19 @@ def evaluate_point(case_toml: str, opts: dict, base_dir: str | None = None, mcap
     opts = dict(opts)
     opts["_mcs"] = opts["max_continuous_rpm"] if opts["max_continuous_rpm"] is not None else rated
     opts["_min_op"] = opts["min_operating_rpm"] if opts["min_operating_rpm"] is not None else opts["_mcs"]
-    to_rpm = opts["to_rpm"] if opts["to_rpm"] is not None else max(2.0 * opts["_mcs"], 1000.0)
+    opts["to_rpm"] = opts["to_rpm"] if opts["to_rpm"] is not None else max(2.0 * opts["_mcs"], 1000.0)
     opts["_amp_limit"] = opts["amplitude_limit_um"] if opts["amplitude_limit_um"] is not None else api684_amplitude_limit_um(opts["_mcs"])
     stations = list(opts["stations"] or [d.name for d in case.disks] + [b.name for b in case.bearings])
+    return case, opts, stations
+
+
+def linear_analyses(case, opts: dict, stations: list[str]) -> tuple[dict, dict]:
+    """The analyses of ``opts`` but the run-up (opts from :func:`point_setup`): results and curves."""
+    from rotormj.analysis.campbell import synchronous_roots
+    from rotormj.analysis.modal import modal_analysis
+    from rotormj.models import build_system
+
+    to_rpm = opts["to_rpm"]
     an = opts["analyses"]
     res: dict = {}
     curves: dict = {}
@@ -201,34 +205,70 @@ def evaluate_point(case_toml: str, opts: dict, base_dir: str | None = None, mcap
         for c, af in enumerate(afs):
             res[f"crit{c + 1}_af"] = _num(af)
         _margins(res, crits, afs, opts)
-    if "runup" in an:
-        from rotormj.sim.profile import SpeedProfile
-        from rotormj.sim.runup import run_profile
+    return res, curves
 
-        ro = opts["runup"]
-        r0 = case.runup
-        prof = SpeedProfile.ramp(float(ro.get("start_rpm", r0.start_rpm)), float(ro.get("stop_rpm", r0.stop_rpm)),
-                                 float(ro.get("rate_rpm_per_s", r0.rate_rpm_per_s)), float(ro.get("dwell_s", r0.dwell_s)))
-        out = mcap_path if ro.get("keep_log", True) else None
-        if out:
-            Path(out).parent.mkdir(parents=True, exist_ok=True)
-        rr = run_profile(case, prof, out=out, segments=ro.get("segments"), timestep_s=ro.get("timestep_s"),
-                         record_rate_hz=ro.get("record_rate_hz"))
-        res["runup_status"] = rr.status
-        res["runup_wall_s"] = _num(rr.wall_s)
-        res["runup_timestep_s"] = _num(rr.timestep_s)
-        res["runup_segments"] = int(rr.segments)
-        spd = rr["speed_rpm"]
-        for s in stations:
-            rad = np.hypot(rr[f"{s}.y"], rr[f"{s}.z"])
-            k = int(np.argmax(rad))
-            res[f"runup_peak_{s}_um"] = _num(1e6 * rad[k])
-            res[f"runup_peak_{s}_rpm"] = _num(spd[k])
-        if out:
-            res["log"] = f"points/{Path(out).name}"
+
+def runup_request(case, opts: dict, mcap_path: str | None) -> tuple:
+    """The point's run-up: (profile, keyword arguments of run_profile / plan_run, log path or None)."""
+    from rotormj.sim.profile import SpeedProfile
+
+    ro = opts["runup"]
+    r0 = case.runup
+    prof = SpeedProfile.ramp(float(ro.get("start_rpm", r0.start_rpm)), float(ro.get("stop_rpm", r0.stop_rpm)),
+                             float(ro.get("rate_rpm_per_s", r0.rate_rpm_per_s)), float(ro.get("dwell_s", r0.dwell_s)))
+    out = mcap_path if ro.get("keep_log", True) else None
+    if out:
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+    return prof, {"segments": ro.get("segments"), "timestep_s": ro.get("timestep_s"),
+                  "record_rate_hz": ro.get("record_rate_hz")}, out
+
+
+def runup_results(rr, stations: list[str], out: str | None) -> dict:
+    """The table columns of a finished run-up (:class:`rotormj.sim.runup.RunResult`)."""
+    res = {"runup_status": rr.status, "runup_wall_s": _num(rr.wall_s), "runup_timestep_s": _num(rr.timestep_s),
+           "runup_segments": int(rr.segments)}
+    spd = rr["speed_rpm"]
+    for s in stations:
+        rad = np.hypot(rr[f"{s}.y"], rr[f"{s}.z"])
+        k = int(np.argmax(rad))
+        res[f"runup_peak_{s}_um"] = _num(1e6 * rad[k])
+        res[f"runup_peak_{s}_rpm"] = _num(spd[k])
+    if out:
+        res["log"] = f"points/{Path(out).name}"
+    return res
+
+
+def verdict(res: dict) -> dict:
+    """``api684_pass`` (the last column) from the separation and amplitude checks."""
+    res.pop("api684_pass", None)
     ok = [res[k] for k in ("separation_pass", "amplitude_pass") if k in res]
     res["api684_pass"] = bool(all(ok)) if ok else None
-    return res, curves
+    return res
+
+
+def evaluate_point(case_toml: str, opts: dict, base_dir: str | None = None, mcap_path: str | None = None) -> tuple[dict, dict]:
+    """Run the analyses of ``opts`` (RunOptions.as_dict()) on one point's case.
+
+    Returns (results: flat dict of numbers, bools and strings; curves: speed -> amplitude
+    lists for the envelope plots).  Raises on failure (the caller records the error).
+    """
+    case, opts, stations = point_setup(case_toml, opts, base_dir)
+    res, curves = linear_analyses(case, opts, stations)
+    if "runup" in opts["analyses"]:
+        from rotormj.sim.runup import run_profile
+
+        prof, kw, out = runup_request(case, opts, mcap_path)
+        res.update(runup_results(run_profile(case, prof, out=out, **kw), stations, out))
+    return verdict(res), curves
+
+
+#: What makes a point fail (recorded in its row; the sweep goes on).
+POINT_ERRORS = (RotormjError, ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError, KeyError, IndexError)
+
+
+def point_error(e: BaseException) -> str:
+    """The ``error`` column of a failed point."""
+    return str(e) if isinstance(e, RotormjError) else f"{type(e).__name__}: {e}"
 
 
 def run_task(task: dict) -> dict:
@@ -241,10 +281,12 @@ def run_task(task: dict) -> dict:
         try:
             res, curves = evaluate_point(task["case_toml"], task["options"], task.get("base_dir"), task.get("mcap_path"))
             rec["results"], rec["curves"] = res, curves
-        except (RotormjError, ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError, KeyError, IndexError) as e:
-            rec.update(status="failed", error=f"{type(e).__name__}: {e}" if not isinstance(e, RotormjError) else str(e))
+        except POINT_ERRORS as e:
+            rec.update(status="failed", error=point_error(e))
             rec["traceback"] = traceback.format_exc(limit=4)
     rec["wall_s"] = time.perf_counter() - t0
+    if task.get("part"):
+        rec["part"] = task["part"]  # one part of a batched point (rotormj.sweep.batched)
     if task.get("write") and task.get("json_path"):
         write_point(rec, task["json_path"])
     return rec
@@ -282,6 +324,10 @@ class SweepRun:
     interrupted: bool
     wall_s: float
     rows: list
+    batched_runups: int = 0
+    batches: int = 0
+    pooled_runups: int = 0
+    notes: tuple = ()
 
 
 def _tasks(study: Study, points: list[Point], out: Path, write: bool) -> dict[str, dict]:
@@ -368,7 +414,8 @@ class _Progress:
 
 def run_study(study: Study, out: str | Path, *, workers: int | None = None, scheduler: str | None = None,
               client=None, progress: Callable[[int, int, float | None], None] | None = None,
-              retry_failed: bool = False, plots: bool = True) -> SweepRun:
+              retry_failed: bool = False, plots: bool = True, batch: bool | None = None,
+              messages: Callable[[str], None] | None = None) -> SweepRun:
     """Run every point of ``study`` not yet in ``out/points`` and assemble the table.
 
     Parameters
@@ -379,9 +426,14 @@ def run_study(study: Study, out: str | Path, *, workers: int | None = None, sche
     client : a ``dask.distributed.Client`` to use (instead of ``scheduler``).
     progress : callable(done, total, eta_s) after every point (eta None until known).
     retry_failed : compute failed points again (default: they count as done).
+    batch : step the run-ups of points that share a model structure together with
+        ``mujoco.rollout`` (:mod:`rotormj.sweep.batched`); None (default): when the study has
+        run-ups and more than one worker; False: one process per point.
+    messages : callable(str), optional
+        What the engine wants shown (which run-ups were batched, which went to the pool and why).
 
-    On KeyboardInterrupt the finished points are kept, the table is written from them, and
-    the interrupt is raised again.
+    On KeyboardInterrupt (and SIGTERM, while a local engine runs in the main thread) the
+    finished points are kept, the table is written from them, and the interrupt is raised again.
     """
     from rotormj.sweep.results import write_results
 
@@ -407,18 +459,27 @@ def run_study(study: Study, out: str | Path, *, workers: int | None = None, sche
         done[rec["key"]] = rec
         prog.step()
 
+    info: dict = {}
+    has_runup = "runup" in study.run.analyses
+    if batch and not has_runup and messages is not None:
+        messages("batch: the study has no run-ups; nothing to batch")
     try:
         if not todo:
             pass
         elif remote:
             _run_dask(todo, finished, scheduler, client)
         else:
-            n = min(workers or default_workers(), len(todo))
-            if n <= 1:
-                for t in todo:
-                    finished(run_task(t))
-            else:
-                _run_pool(todo, finished, n)
+            with _sigterm_as_interrupt():
+                n = min(workers or default_workers(), len(todo))
+                if has_runup and (batch if batch is not None else n > 1):
+                    from rotormj.sweep.batched import run_batched
+
+                    info = run_batched(todo, finished, max(1, workers or default_workers()), messages)
+                elif n <= 1:
+                    for t in todo:
+                        finished(run_task(t))
+                else:
+                    _run_pool(todo, finished, n)
     except KeyboardInterrupt:
         interrupted = True
         # points that were running finished after the interrupt and wrote their own files
@@ -430,22 +491,47 @@ def run_study(study: Study, out: str | Path, *, workers: int | None = None, sche
     computed = len(done) - skipped
     table, parquet, plot_paths, rows = write_results(study, points, done, out, plots=plots and not interrupted)
     run = SweepRun(out, table, parquet, tuple(plot_paths), len(tasks), computed, skipped,
-                   sum(1 for r in done.values() if r["status"] != "ok"), interrupted, time.perf_counter() - t0, rows)
+                   sum(1 for r in done.values() if r["status"] != "ok"), interrupted, time.perf_counter() - t0, rows,
+                   info.get("batched", 0), info.get("batches", 0), info.get("pooled", 0), info.get("notes", ()))
     if interrupted:
         raise KeyboardInterrupt(run)
     return run
 
 
-def _run_pool(todo, finished, n):
+def _mp_context():
     import multiprocessing as mp
 
     if "forkserver" in mp.get_all_start_methods():
         ctx = mp.get_context("forkserver")
         # workers fork from a server that has imported the analyses once (MuJoCo, scipy)
         ctx.set_forkserver_preload(["rotormj.sweep.run", "rotormj.models", "rotormj.sim.runup", "rotormj.analysis.unbalance"])
-    else:
-        ctx = mp.get_context("spawn")
-    ex = ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_worker_init, initargs=(os.getpid(),))
+        return ctx
+    return mp.get_context("spawn")
+
+
+@contextmanager
+def _sigterm_as_interrupt():
+    """SIGTERM stops a local sweep as Ctrl-C does (finished points and the logs written so far
+    are kept), when the sweep runs in the main thread and nobody else handles SIGTERM."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGTERM) != signal.SIG_DFL:
+        yield
+        return
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt("SIGTERM")
+
+    signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _run_pool(todo, finished, n):
+    ex = ProcessPoolExecutor(max_workers=n, mp_context=_mp_context(), initializer=_worker_init, initargs=(os.getpid(),))
     queue = list(todo)
     pending: set = set()
     try:

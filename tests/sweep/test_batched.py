@@ -1,0 +1,122 @@
+"""The batched engine of studies with run-ups: the same table and logs as one point at a time,
+structure groups and the process-pool fallback, Ctrl-C in the middle of a batch."""
+
+import threading
+import time
+import _thread
+
+import numpy as np
+import pytest
+
+from rotormj.record import read_log
+from rotormj.case.loader import reference_case_text
+from rotormj.sweep import load_study, loads_study, run_study
+from rotormj.sweep.results import read_table
+
+# Four points (zipped): two sampled at 2 kHz (5 RK4 steps per sample: one batch), one at 1 kHz
+# (10 steps per sample: alone in its structure, the process pool), one whose case the loader
+# refuses (recorded as failed at once).
+STUDY = """
+[study]
+name = "batched"
+case = "pump.toml"
+combine = "zip"
+[vary]
+"simulation.record_rate_hz" = {values = [2000, 2000, 1000, 2000]}
+"unbalance[0].phase_deg" = {values = [0, 120, 240, 60]}
+"bearing[ib].k_yy_n_per_m" = {values = [1e8, 2e8, 1e8, -1]}
+[run]
+analyses = ["campbell", "runup"]
+to_rpm = 6000
+criticals = 2
+[run.runup]
+start_rpm = 500
+stop_rpm = 3000
+rate_rpm_per_s = 25000
+segments = 6
+"""
+
+_TIMING = ("wall_s", "runup_wall_s")
+
+
+def _table(path):
+    return [{k: v for k, v in r.items() if k not in _TIMING} for r in read_table(path)]
+
+
+def _study(tmp_path):
+    # the built-in pump with a [simulation] table, so that the record rate can vary
+    text = reference_case_text()
+    (tmp_path / "pump.toml").write_text(text.replace("\n[support]", "\n[simulation]\nrecord_rate_hz = 2000\n\n[support]", 1))
+    (tmp_path / "study.toml").write_text(STUDY)
+    return load_study(tmp_path / "study.toml")
+
+
+def test_batched_study_gives_the_single_worker_table_and_logs(tmp_path):
+    notes = []
+    serial = run_study(_study(tmp_path), tmp_path / "serial", workers=1, plots=False)
+    batched = run_study(_study(tmp_path), tmp_path / "batched", workers=2, batch=True, plots=False,
+                        messages=notes.append)
+    assert serial.computed == batched.computed == 4 and serial.failed == batched.failed == 1
+    rows = _table(batched.table_path)
+    assert rows == _table(serial.table_path)
+    assert [r["status"] for r in rows] == ["ok", "ok", "ok", "failed"]
+    assert "bearing[0].k_yy_n_per_m" in rows[3]["error"]
+    # two run-ups in one batch, the 1 kHz one on the pool, and the sweep says so
+    assert (batched.batched_runups, batched.batches, batched.pooled_runups) == (2, 1, 1)
+    assert any("2 run-ups batched in 1 batches" in n for n in notes), notes
+    assert any("1 run-up on the process pool" in n and "structure" in n for n in notes), notes
+    assert tuple(notes) == batched.notes
+    for r in rows[:3]:
+        a, b = read_log(tmp_path / "serial" / r["log"]), read_log(tmp_path / "batched" / r["log"])
+        assert a.n_samples == b.n_samples == 0.1 * float(r["simulation.record_rate_hz"])
+        for f in ("impeller.y", "impeller.z", "speed_rpm"):
+            np.testing.assert_allclose(b[f], a[f], rtol=1e-12, atol=1e-18)
+    # the two 6-segment points are different runs (not one result copied)
+    assert rows[0]["runup_peak_impeller_um"] != rows[1]["runup_peak_impeller_um"]
+
+
+LONG = """
+[study]
+name = "long"
+[vary]
+"unbalance[0].phase_deg" = {values = [0, 180]}
+[run]
+analyses = ["runup"]
+[run.runup]
+stop_rpm = 3000
+rate_rpm_per_s = 1000
+segments = 6
+record_rate_hz = 1000
+"""
+
+
+def test_ctrl_c_in_a_batch_keeps_the_logs_and_resumes(tmp_path):
+    """Ctrl-C while the batch steps (3 s simulated per point): the logs hold what was recorded
+    and say the run was interrupted; the points are not in the table; running the study again
+    computes them."""
+    logs = [tmp_path / "points"]
+
+    def interrupt_when_logging():
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 60:
+            ms = list(logs[0].glob("*.mcap")) if logs[0].exists() else []
+            if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
+                time.sleep(0.3)
+                _thread.interrupt_main()
+                return
+            time.sleep(0.05)
+
+    threading.Thread(target=interrupt_when_logging, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt) as ei:
+        run_study(loads_study(LONG), tmp_path, workers=2, batch=True, plots=False)
+    run = ei.value.args[0]
+    assert run.interrupted and run.computed == 0
+    for m in logs[0].glob("*.mcap"):
+        log = read_log(m)
+        assert 0 < log.n_samples < 3000
+        assert any("interrupted" in e.message for e in log.errors)
+    again = run_study(loads_study(LONG), tmp_path, workers=2, batch=True, plots=False)
+    assert again.computed == 2 and again.failed == 0
+    for r in read_table(again.table_path):
+        log = read_log(tmp_path / r["log"])
+        assert log.n_samples == 3000 and not log.errors
