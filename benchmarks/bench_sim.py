@@ -1,21 +1,22 @@
 """Step cost and realtime factor of the MuJoCo run loop (reference pump on the Table 4 chains,
-dwell at the rated speed, automatic RK4 step, 10 kHz recording in memory).
+chain dampers 3e-4 k, bearing dashpots 3e5 N s/m, dwell at the rated 1800 rpm, automatic RK4
+step, 10 kHz recording in memory), today's model against the one before issue 17 in the same run.
 
-Side by side in one run, at 20 segments:
-- the chain without shear on plain bearings (`[simulation] shear = false`: the code path before
-  issue 11; constant, uncoupled bearings as tendon springs, no callback);
-- the shaft with shear (the default: the condensed Timoshenko hinge stiffness in fixed
-  tendons) on the same plain bearings;
-- the shaft with shear on cross-coupled, speed-dependent bearing tables (the forces set in
-  every RK4 stage by the control callback, rotormj.sim.bearing_forces: compiled C when a
-  compiler is available, else Python; ROTORMJ_PYTHON_BEARING_FORCES=1 forces Python), with
-  the plain case's bearing dashpots (3e5 N s/m) so that the automatic step is the same.
-The runs alternate and each figure is the best of ``repeats`` (the machine is shared); wall
-time and process CPU time are both reported.  Then 40 segments, without and with shear.
+- "old": ``[simulation] zigzag_inertia = false``, the hinge chain without the zig-zag inertia
+  tendons (the code path before issue 17; stable step set by the zig-zag modes);
+- "new": the default, with the zig-zag inertia (:func:`rotormj.mjcf.generator.zigzag_armature`).
+
+Side by side at 20 segments: the shaft with shear (the default) and without
+(``[simulation] shear = false``), both old and new, and the new model on cross-coupled,
+speed-dependent bearing tables (forces set in every RK4 stage by the compiled callback, with the
+plain case's dashpots so that the step is comparable); then 40 segments with shear, old and new,
+and the ratio of wall time per simulated second 40 / 20 segments.  The runs alternate and each
+figure is the best of ``repeats`` (the machine is shared); wall and process CPU time are both given.
 
 Run: python benchmarks/bench_sim.py [duration_s] [repeats]
-Targets: realtime factor >= 0.3 at 20 segments; with shear, and with cross-coupled bearings,
-no more than 20 % below the no-shear plain-bearing figure (ratio >= 0.8).
+Targets (issue 17): realtime factor >= 1.0 at 20 segments with shear (or >= 0.6 with the limit
+documented in docs/simulation-speed.md); 40 segments no more than 3x the wall time per simulated
+second of 20 segments.
 """
 
 import sys
@@ -30,41 +31,40 @@ from rotormj.sim.runup import run_profile
 def _run(case, n, duration_s):
     c0 = time.process_time()
     r = run_profile(case, SpeedProfile.dwell(1800, duration_s), segments=n, record_rate_hz=10000)
-    cpu = time.process_time() - c0
-    return r, cpu
+    return r, r.duration_s / (time.process_time() - c0)
 
 
-def _no_shear(case):
-    return replace(case, simulation=replace(case.simulation, shear=False))
+def _sim(case, **kw):
+    return replace(case, simulation=replace(case.simulation, **kw))
 
 
 def main(duration_s: float = 0.5, repeats: int = 3):
     plain = table4_case(3e-4, bearing_c_n_s_per_m=3e5)
-    runs = (("no shear, plain bearings", _no_shear(plain)), ("shear, plain bearings", plain),
-            ("shear, cross-coupled tables", table4_cross_coupled_case(3e-4, direct_damping_n_s_per_m=3e5)))
+    cross = table4_cross_coupled_case(3e-4, direct_damping_n_s_per_m=3e5)
+    runs = {(20, "shear", "old"): _sim(plain, zigzag_inertia=False), (20, "shear", "new"): plain,
+            (20, "no shear", "old"): _sim(plain, shear=False, zigzag_inertia=False),
+            (20, "no shear", "new"): _sim(plain, shear=False),
+            (20, "shear, cross-coupled tables", "new"): cross,
+            (40, "shear", "old"): _sim(plain, zigzag_inertia=False), (40, "shear", "new"): plain}
     best = {}
     for _ in range(repeats):
-        for label, case in runs:
-            r, cpu = _run(case, 20, duration_s)
-            rtf_cpu = r.duration_s / cpu
-            b = best.get(label)
-            if b is None or r.realtime_factor > b[0].realtime_factor:
-                best[label] = (r, max(rtf_cpu, b[1] if b else 0.0))
-            elif rtf_cpu > b[1]:
-                best[label] = (b[0], rtf_cpu)
-    for label, (r, rtf_cpu) in best.items():
-        print(f"segments 20, {label:28s}: step {r.timestep_s * 1e6:6.2f} us (auto), {r.us_per_step:7.1f} us per step "
-              f"(recording included), realtime factor {r.realtime_factor:5.3f} (wall), {rtf_cpu:5.3f} (CPU), "
-              f"max speed tracking error {r.max_speed_error_rpm:.2e} rpm")
-    r0, c0 = best["no shear, plain bearings"]
-    for label in ("shear, plain bearings", "shear, cross-coupled tables"):
-        r, c = best[label]
-        print(f"{label} / no shear, plain bearings: realtime factor {r.realtime_factor / r0.realtime_factor:.3f} (wall), "
-              f"{c / c0:.3f} (CPU); cost per step {r.us_per_step / r0.us_per_step:.3f}x")
-    for label, case in (("no shear, plain bearings", _no_shear(plain)), ("shear, plain bearings", plain)):
-        r, _ = _run(case, 40, duration_s)
-        print(f"segments 40, {label:28s}: step {r.timestep_s * 1e6:6.2f} us (auto), {r.us_per_step:7.1f} us per step, "
-              f"realtime factor {r.realtime_factor:5.3f}")
+        for key, case in runs.items():
+            r, rtf_cpu = _run(case, key[0], duration_s)
+            b = best.get(key)
+            best[key] = (r if b is None or r.realtime_factor > b[0].realtime_factor else b[0],
+                         max(rtf_cpu, b[1] if b else 0.0))
+    for (n, what, path), (r, rtf_cpu) in best.items():
+        print(f"segments {n}, {what:28s} {path}: step {r.timestep_s * 1e6:6.2f} us (auto), {r.us_per_step:7.1f} us per step "
+              f"(recording included), realtime factor {r.realtime_factor:6.3f} (wall), {rtf_cpu:6.3f} (CPU)")
+    for n, what in ((20, "shear"), (20, "no shear"), (40, "shear")):
+        (ro, co), (rn, cn) = best[(n, what, "old")], best[(n, what, "new")]
+        print(f"segments {n}, {what}: new / old realtime factor {rn.realtime_factor / ro.realtime_factor:.2f}x (wall), "
+              f"{cn / co:.2f}x (CPU); step {rn.timestep_s / ro.timestep_s:.2f}x, cost per step {rn.us_per_step / ro.us_per_step:.2f}x")
+    for path in ("old", "new"):
+        r20, c20 = best[(20, "shear", path)]
+        r40, c40 = best[(40, "shear", path)]
+        print(f"{path}: wall time per simulated second, 40 / 20 segments (shear): {r20.realtime_factor / r40.realtime_factor:.2f}x "
+              f"(wall), {c20 / c40:.2f}x (CPU)")
 
 
 if __name__ == "__main__":

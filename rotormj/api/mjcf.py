@@ -25,7 +25,9 @@ class MJCFResult(CommandResult):
         Why this segment count, when it was chosen automatically.
     shear : bool
         Whether the shaft carries shear (``[simulation] shear``); with it, ``ntendon`` also
-        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge).
+        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge).  With ``[simulation]
+        zigzag_inertia`` (the default) it also counts the zig-zag inertia tendons
+        ``zz{k}.ry|rz`` (2 per pair of neighbouring hinges).
     """
 
     case: str

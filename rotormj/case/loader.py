@@ -446,16 +446,18 @@ def case_from_dict(data: dict, base_dir: Path | None = None) -> Case:
     sim = SimulationSpec()
     if "simulation" in data:
         t = _check_keys(data["simulation"], "simulation", ("segments", "timestep_s", "record_rate_hz", "gravity", "shear",
-                                                           "omit_shaft_damping"))
+                                                           "omit_shaft_damping", "zigzag_inertia"))
         flags = {}
-        for key, default in (("gravity", False), ("shear", True), ("omit_shaft_damping", False)):
+        for key, default in (("gravity", False), ("shear", True), ("omit_shaft_damping", False),
+                             ("zigzag_inertia", True)):
             flags[key] = t.get(key, default)
             if not isinstance(flags[key], bool):
                 raise CaseError(f"simulation.{key}", f"expected true or false, got {flags[key]!r}")
         sim = SimulationSpec(_int(t, "segments", "simulation", minimum=2),
                              _num(t, "timestep_s", "simulation", positive=True),
                              _num(t, "record_rate_hz", "simulation", default=sim.record_rate_hz, positive=True),
-                             gravity=flags["gravity"], shear=flags["shear"], omit_shaft_damping=flags["omit_shaft_damping"])
+                             gravity=flags["gravity"], shear=flags["shear"], omit_shaft_damping=flags["omit_shaft_damping"],
+                             zigzag_inertia=flags["zigzag_inertia"])
 
     case = Case(name=name, rated_speed_rpm=rated, materials=materials, shaft=tuple(sections), disks=tuple(disks),
                 bearings=tuple(bearings), unbalances=tuple(unbalances), stations=tuple(stations), damping=damping,

@@ -305,6 +305,9 @@ class SimulationSpec:
     record_rate_hz: float = 10000.0
     gravity: bool = False
     shear: bool = True  # shear compliance (kappa G A) in the MuJoCo shaft; False: the no-shear hinge chain
+    # inertia on the hinge chain's zig-zag patterns (rotormj.mjcf.generator.ZIGZAG_CAP_FACTOR):
+    # a 2-3x longer stable step; False: the chain without it (the code path before issue 17)
+    zigzag_inertia: bool = True
     # The MuJoCo model cannot carry [damping] (stationary shaft damping): simulate without it
     # only when the user says so (rotormj.mjcf.generator.check_shaft_damping).
     omit_shaft_damping: bool = False

@@ -109,7 +109,8 @@ def case_to_toml(case: Case) -> str:
         out += _table("[runup]", items)
     s = case.simulation
     out += _table("[simulation]", {"segments": s.segments, "timestep_s": s.timestep_s, "record_rate_hz": s.record_rate_hz,
-                                   "gravity": s.gravity, "shear": s.shear, "omit_shaft_damping": s.omit_shaft_damping or None})
+                                   "gravity": s.gravity, "shear": s.shear, "omit_shaft_damping": s.omit_shaft_damping or None,
+                                   "zigzag_inertia": None if s.zigzag_inertia else False})
     return "\n".join(out)
 
 

@@ -193,6 +193,47 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
     return 0.5 * (K + K.T)
 
 
+# Zig-zag inertia (issue 17): the stable RK4 step is set by the hinge chain's zig-zag modes
+# (neighbouring hinges turning against each other: 16 kHz at N = 20 on the reference pump, far
+# above any frequency of interest, growing as N^2).  A fixed tendon on the first difference of
+# neighbouring hinge angles, (theta_k - theta_{k+1}) / 2, with tendon armature a_k adds the
+# kinetic energy a_k (theta_k' - theta_{k+1}')^2 / 8: it weighs a zig-zag fully and a smooth
+# bending mode with hinge angles l kappa^2 phi only to order (kappa l)^6 (measured: the modes
+# below 1.5x the top speed move by < 3e-5 relative on the acceptance cases).  a_k = EI / l of
+# the span over omega_cap^2 puts the zig-zag near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band,
+# f_band = 1.5 x the case's top speed, whatever N.  Measured in docs/simulation-speed.md.
+ZIGZAG_CAP_FACTOR = 20.0
+
+
+def band_top_hz(case: Case) -> float:
+    """The top of the frequency band the model must reproduce: 1.5 x the top speed (Hz), the
+    top speed being max([runup] stop_rpm, rated speed) as in :mod:`rotormj.sim.segments`."""
+    top_rpm = max(case.runup.stop_rpm, case.rated_speed_rpm)
+    if not top_rpm > 0:
+        from rotormj.case.defaults import top_speed_rpm
+
+        top_rpm = top_speed_rpm(case)
+    return 1.5 * top_rpm / 60.0
+
+
+def zigzag_armature(case: Case, xb) -> np.ndarray:
+    """Tendon armature (kg m^2) of the zig-zag tendons ``zz{k}.<ry|rz>`` over the hinges k, k + 1
+    (k = 1..N-2): the bending stiffness ``EI / l`` of the two spans (mean) over omega_cap^2."""
+    xb = np.asarray(xb, float)
+    xc = 0.5 * (xb[:-1] + xb[1:])
+    kb = np.array([1.0 / flexibility_integral(case, xc[j - 1], xc[j]) for j in range(1, xc.size)])
+    w_cap = 2 * np.pi * ZIGZAG_CAP_FACTOR * band_top_hz(case)
+    return 0.5 * (kb[:-1] + kb[1:]) / w_cap**2
+
+
+def _add_zigzag_tendons(spec: mujoco.MjSpec, armature: np.ndarray) -> None:
+    for ax in ("ry", "rz"):
+        for k, a in enumerate(armature, start=1):
+            t = spec.add_tendon(name=f"zz{k}.{ax}", armature=float(a))
+            t.wrap_joint(f"seg{k}_{ax}", 0.5)
+            t.wrap_joint(f"seg{k + 1}_{ax}", -0.5)
+
+
 def segment_boundaries(case: Case, n: int) -> np.ndarray:
     """N + 1 boundaries from 0 to L with every disk and bearing at the centre of a segment.
 
@@ -323,7 +364,7 @@ def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float) 
 def build_spec(case: Case, segments: int | None = None, gravity: bool | None = None, chains: Mapping | None = None,
                rotating_damping: float = 0.0, *, timestep_s: float | None = None, unbalance: bool = True,
                lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True,
-               shear: bool | None = None) -> mujoco.MjSpec:
+               shear: bool | None = None, zigzag_inertia: bool | None = None) -> mujoco.MjSpec:
     """Build the MuJoCo model of ``case``.
 
     Parameters
@@ -355,6 +396,10 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         Shear compliance of the sections in the hinge chain (default ``case.simulation.shear``,
         True): the hinge stiffness of :func:`hinge_stiffness`, carried by fixed tendons
         ``bend{k}.ry``, ``bend{k}.rz``.  False: today's chain without shear, hinges EI / l.
+    zigzag_inertia : bool, optional
+        Tendons ``zz{k}.<ry|rz>`` with armature on the zig-zag hinge patterns
+        (:func:`zigzag_armature`; default ``case.simulation.zigzag_inertia``, True): a longer
+        stable step with the modes in the band unchanged.  False: the chain before issue 17.
     """
     check_shaft_damping(case)
     n = int(segments or case.simulation.segments or DEFAULT_SEGMENTS)
@@ -427,6 +472,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
 
     if shear:
         _add_shear_tendons(spec, k_hinge, rotating_damping)
+    zigzag_inertia = case.simulation.zigzag_inertia if zigzag_inertia is None else bool(zigzag_inertia)
+    if zigzag_inertia and n > 2:
+        _add_zigzag_tendons(spec, zigzag_armature(case, xb))
 
     def seg_of(x: float) -> int:
         return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))

@@ -1,5 +1,6 @@
 """The MjSpec generator: geometry, mass bookkeeping, XML round trip, checked-in models."""
 
+import importlib
 from pathlib import Path
 
 import mujoco
@@ -66,8 +67,9 @@ def test_total_mass_and_structure(make):
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
     assert np.all(m.opt.gravity == 0)
     assert m.neq == 0  # bearings are true springs (tendons), no soft equality constraints
-    # bearings, and the bending tendons of the shear chain (one per hinge and plane)
-    assert m.ntendon == 2 * len(case.bearings) + 2 * 11
+    # bearings, the bending tendons of the shear chain (one per hinge and plane) and the
+    # zig-zag inertia tendons (one per pair of neighbouring hinges and plane)
+    assert m.ntendon == 2 * len(case.bearings) + 2 * 11 + 2 * 10
     names = [m.site(i).name for i in range(m.nsite)]
     for st in case.named_positions():
         assert st in names
@@ -218,3 +220,52 @@ def test_generator_does_not_import_the_simulator():
     code = "import sys, rotormj.mjcf.generator; print(sorted(m for m in sys.modules if m.startswith('rotormj.sim')))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]", out
+
+
+def test_zigzag_inertia_adds_the_designed_mass_matrix():
+    """Issue 17: the zig-zag tendons add exactly sum_k a_k d_k d_k^T to the joint-space mass
+    matrix, d_k = (e_k - e_{k+1}) / 2 on the hinges k, k + 1 of each plane, with a_k from
+    zigzag_armature (direct assembly against MuJoCo's own mass matrix), and nothing else."""
+    g = importlib.import_module("rotormj.mjcf.generator")
+    case = load_reference_case()
+    n = 8
+    full = {}
+    for zz in (True, False):
+        m = build_spec(case, n, unbalance=False, visual=False, zigzag_inertia=zz).compile()
+        d = mujoco.MjData(m)
+        d.qpos[:] = m.qpos0 + 1e-3 * np.sin(np.arange(m.nq))  # a deformed pose: fixed tendons are linear
+        mujoco.mj_forward(m, d)
+        full[zz] = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, full[zz])
+    a = g.zigzag_armature(case, g.segment_boundaries(case, n))
+    assert a.shape == (n - 2,) and np.all(a > 0)
+    expected = np.zeros_like(full[True])
+    for ax in ("ry", "rz"):
+        for k, ak in enumerate(a, start=1):
+            dk = np.zeros(m.nv)
+            dk[m.joint(f"seg{k}_{ax}").dofadr[0]], dk[m.joint(f"seg{k + 1}_{ax}").dofadr[0]] = 0.5, -0.5
+            expected += ak * np.outer(dk, dk)
+    np.testing.assert_allclose(full[True] - full[False], expected, atol=1e-12 * np.abs(full[False]).max())
+
+
+def test_zigzag_inertia_caps_the_fastest_mode_and_keeps_the_band():
+    """Issue 17: on the reference pump (grounded bearings, 20 segments) the zig-zag inertia puts
+    the fastest eigenvalue near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band (from 9.8e4 to 2.0e4
+    1/s; the RK4 step grows in proportion) while the modes below f_band (1.5x the top speed)
+    move by < 1e-4 relative, at rest and at the top speed (measured 7e-6 and 2.9e-5)."""
+    from rotormj.sim.linearize import linearize
+
+    g = importlib.import_module("rotormj.mjcf.generator")
+    case = load_reference_case()
+    f_band = g.band_top_hz(case)
+    w_cap = 2 * np.pi * g.ZIGZAG_CAP_FACTOR * f_band
+    on = build_spec(case, 20, unbalance=False, visual=False).compile()
+    off = build_spec(case, 20, unbalance=False, visual=False, zigzag_inertia=False).compile()
+    for w in (0.0, f_band / 1.5 * 2 * np.pi):
+        lin_on, lin_off = linearize(on, w), linearize(off, w)
+        top_on, top_off = np.abs(lin_on.eigenvalues()).max(), np.abs(lin_off.eigenvalues()).max()
+        assert top_on < 1.2 * w_cap and top_off > 4 * top_on, (w, top_on, top_off, w_cap)
+        f_on, f_off = lin_on.frequencies_hz(), lin_off.frequencies_hz()
+        k = int(np.sum(f_off < f_band))
+        assert k >= 2
+        np.testing.assert_allclose(f_on[:k], f_off[:k], rtol=1e-4)
