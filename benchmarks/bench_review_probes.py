@@ -6,7 +6,11 @@ The measured log is written with the Foxglove SDK (foxglove-sdk, the `test` extr
 would: one protobuf message per sample on /daq/proximity with four probes in mils (45 degrees
 left and right of top at two stations) and the keyphasor voltage, a Jeffcott rotor through a
 3000 rpm critical, 2 % noise, runout, one missing keyphasor pulse.  The keyphasor-on-JSON
-variant (a second topic, one JSON message per sample) is timed too.
+variant (a second topic, one JSON message per sample) is timed too, with the JSON messages cut
+out of their chunks and parsed the new way (`rotormj.record.topics._bodies`: record heads read
+with numpy; `msgspec` decoding only the wanted field) and the old way (`_messages`: a struct unpack
+per message, then the standard `json` module building every object: the path before), in the
+same run.
 
 Run: python benchmarks/bench_review_probes.py [duration_s]
 """
@@ -23,6 +27,8 @@ import numpy as np
 warnings.simplefilter("ignore", DeprecationWarning)
 import foxglove  # noqa: E402
 
+import rotormj.record.topics as topics  # noqa: E402
+from rotormj.record.reader import _messages  # noqa: E402
 from rotormj.review import review_log  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -130,6 +136,12 @@ def write_measured(path, duration_s, fs=10_000.0, json_kp=False):
     return t.size
 
 
+def _bodies_old(pieces):
+    """The JSON path before: every record head unpacked with struct (reader._messages)."""
+    msgs = _messages(pieces)
+    return np.array([m[0] for m in msgs], np.uint64), [b",".join(m[1] for m in msgs)]
+
+
 def best_of(f, k=3):
     """(result, best wall s, best CPU s of this process): CPU time is the steadier figure on a
     shared machine."""
@@ -158,6 +170,14 @@ def main(duration_s=60.0):
                           .replace("KP_FIELD", "volts" if json_kp else "kp_volts"))
             r, t_rev, c_rev = best_of(lambda: review_log(p, probes=pm))
             res[json_kp] = (t_rev, c_rev)
+            if json_kp:
+                new = topics._bodies
+                topics._bodies, topics.JSON_PARSER = _bodies_old, "json"
+                try:
+                    r_old, t_old, c_old = best_of(lambda: review_log(p, probes=pm))
+                finally:
+                    topics._bodies, topics.JSON_PARSER = new, "msgspec"
+                assert r_old.critical_speeds[0].speed_rpm == r.critical_speeds[0].speed_rpm
             g = r.critical_speeds
             kpd = r.summary["keyphasor"]
             print(f"measured log ({'keyphasor on a JSON topic' if json_kp else 'one protobuf topic'}): {n} samples "
@@ -165,6 +185,9 @@ def main(duration_s=60.0):
             print(f"  review with the probe map (no plots): {t_rev:.2f} s wall, {c_rev:.2f} s CPU, best of 3; critical "
                   f"{g[0].speed_rpm:.0f} rpm AF {g[0].amplification_factor:.2f}; keyphasor {kpd['pulses']} pulses, "
                   f"{kpd['missing']} missing; slow roll {r.slow_roll.from_rpm:.0f}-{r.slow_roll.to_rpm:.0f} rpm")
+            if json_kp:
+                print(f"  the same the old way (struct per message, json): {t_old:.2f} s wall, "
+                      f"{c_old:.2f} s CPU; old / new: {t_old / t_rev:.2f} (wall), {c_old / c_rev:.2f} (CPU)")
         print(f"rotormj's own log of the same length (batched channel): review {t_own:.2f} s wall, {c_own:.2f} s CPU")
         print(f"ratio probe-map review / own-log review (wall): {res[False][0] / t_own:.2f} (protobuf), "
               f"{res[True][0] / t_own:.2f} (keyphasor on JSON); (CPU): {res[False][1] / c_own:.2f}, "
