@@ -372,7 +372,8 @@ class _JsonDecoder:
             for i, (k, v) in enumerate(node.items()):
                 g = getters + (f"f{i}",)
                 if isinstance(v, dict):
-                    walk(v, g)
+                    if not walk(v, g):
+                        return False
                     continue
                 vals = objs
                 for a in g:
@@ -481,7 +482,8 @@ def _samples(req: FieldRequest, topic: str, t_ns: np.ndarray, value, times) -> F
     if back.size:
         j = int(back[0]) + 1
         msg = int(order[np.searchsorted(np.cumsum(n[order]), j, side="right")])
-        hint = "check rate_hz and block_time" if not tarr else "the time arrays must increase"
+        hint = ("the time arrays must increase" if tarr else "check rate_hz, block_time"
+                + (" and time_units" if req.time_field else ""))
         raise RecordError(f"{req.label}: the sample times of field {req.field!r} on {topic} do not increase at "
                           f"message {msg} ({t[j]:.9g} s after {t[j - 1]:.9g} s): {hint}")
     per = int(np.median(n)) if n.size else 0

@@ -36,8 +36,9 @@ ROTATIONS = ("cw", "ccw")
 KEYPHASOR_KINDS = ("pulse", "events")
 MIN_SIN = 0.2  # two probes closer than ~11.5 deg (or anti-parallel) do not resolve an orbit
 
-_PROBE_KEYS = {"name", "station", "topic", "field", "angle_deg", "angle_convention", "units", "sign"}
-_KP_KEYS = {"kind", "topic", "field", "edge", "threshold", "hysteresis", "tolerance_rev"}
+_TIMING_KEYS = {"rate_hz", "time_field", "time_units", "block_time"}
+_PROBE_KEYS = {"name", "station", "topic", "field", "angle_deg", "angle_convention", "units", "sign"} | _TIMING_KEYS
+_KP_KEYS = {"kind", "topic", "field", "edge", "threshold", "hysteresis", "tolerance_rev"} | _TIMING_KEYS
 _MACHINE_KEYS = {"name", "rotation", "rated_speed_rpm"}
 _SLOW_ROLL_KEYS = {"from_rpm", "to_rpm", "auto", "orders"}
 _TOP_KEYS = {"machine", "probe", "keyphasor", "slow_roll"}
@@ -45,6 +46,23 @@ _TOP_KEYS = {"machine", "probe", "keyphasor", "slow_roll"}
 
 class ProbeMapError(ReviewError):
     """A probe map that cannot be used (names the probe and the key)."""
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Where the sample times of a field are (docs/probe-maps.md, "Arrays"): the message log
+    time (all defaults), ``time_field`` (per-sample times, or a block's time with ``rate_hz``),
+    ``rate_hz`` for an array field, ``time_units`` of a numeric time field, and ``block_time``:
+    which sample of an array the message's time belongs to."""
+
+    rate_hz: float | None = None
+    time_field: str | None = None
+    time_units: str = "s"
+    block_time: str = "first_sample"
+
+    def to_dict(self) -> dict:
+        return {"rate_hz": self.rate_hz, "time_field": self.time_field, "time_units": self.time_units,
+                "block_time": self.block_time}
 
 
 @dataclass(frozen=True)
@@ -60,11 +78,13 @@ class Probe:
     units: str
     sign: float
     direction_rad: float
+    timing: Timing = Timing()
 
     def to_dict(self) -> dict:
         return {"name": self.name, "station": self.station, "topic": self.topic, "field": self.field,
                 "angle_deg": self.angle_deg, "angle_convention": self.angle_convention, "units": self.units,
-                "sign": self.sign, "direction_deg_from_y_to_z": math.degrees(self.direction_rad)}
+                "sign": self.sign, "direction_deg_from_y_to_z": math.degrees(self.direction_rad),
+                **self.timing.to_dict()}
 
 
 @dataclass(frozen=True)
@@ -76,6 +96,7 @@ class Keyphasor:
     threshold: float = 0.0
     hysteresis: float = 0.0
     tolerance_rev: float = 0.25
+    timing: Timing = Timing()
 
 
 @dataclass(frozen=True)
@@ -104,7 +125,8 @@ class ProbeMap:
         if self.keyphasor is not None:
             k = self.keyphasor
             kp = {"kind": k.kind, "topic": k.topic, "field": k.field or None, "edge": k.edge,
-                  "threshold": k.threshold, "hysteresis": k.hysteresis, "tolerance_rev": k.tolerance_rev}
+                  "threshold": k.threshold, "hysteresis": k.hysteresis, "tolerance_rev": k.tolerance_rev,
+                  **k.timing.to_dict()}
         return {"source": self.source, "machine": self.machine_name or None, "rotation_seen_from_driver": self.rotation,
                 "probes": [p.to_dict() for p in self.probes], "keyphasor": kp, "stations": list(self.stations)}
 
@@ -145,6 +167,20 @@ def _str(where: str, d: dict, key: str, default=None, choices=None):
     if choices is not None and v not in choices:
         raise ProbeMapError(f"{where}.{key}: {v!r} is not one of {', '.join(choices)}")
     return v
+
+
+def _timing(where: str, d: dict) -> Timing:
+    from rotormj.record.topics import LOG_TIME_AT, TIME_UNITS_S
+
+    rate = _num(where, d, "rate_hz", 0.0, positive="rate_hz" in d) or None
+    tf = _str(where, d, "time_field", "") or None
+    units = _str(where, d, "time_units", "s", tuple(TIME_UNITS_S))
+    block = _str(where, d, "block_time", "first_sample", LOG_TIME_AT)
+    if "time_units" in d and tf is None:
+        raise ProbeMapError(f"{where}.time_units: only with time_field (log times are ns on the MCAP clock)")
+    if "block_time" in d and rate is None:
+        raise ProbeMapError(f"{where}.block_time: only with rate_hz (an array field's sample rate)")
+    return Timing(rate, tf, units, block)
 
 
 def direction_rad(angle_deg: float, convention: str, rotation: str) -> float:
@@ -192,7 +228,7 @@ def parse_probe_map(data: dict, source: str = "<probe map>") -> ProbeMap:
             raise ProbeMapError(f"{where}.sign: expected 1 (reading grows towards the probe) or -1, got {sign:g}")
         ang = _num(where, p, "angle_deg")
         probes.append(Probe(name, station, _str(where, p, "topic"), _str(where, p, "field"), ang, conv, units, sign,
-                            direction_rad(ang, conv, rotation)))
+                            direction_rad(ang, conv, rotation), _timing(where, p)))
     stations = list(dict.fromkeys(p.station for p in probes))
     for s in stations:
         ps = [p for p in probes if p.station == s]
@@ -220,9 +256,10 @@ def parse_probe_map(data: dict, source: str = "<probe map>") -> ProbeMap:
         if kind == "pulse":
             kp = Keyphasor("pulse", _str("keyphasor", k, "topic"), _str("keyphasor", k, "field"),
                            _str("keyphasor", k, "edge", "rising", ("rising", "falling")),
-                           _num("keyphasor", k, "threshold"), abs(_num("keyphasor", k, "hysteresis", 0.0)), tol)
+                           _num("keyphasor", k, "threshold"), abs(_num("keyphasor", k, "hysteresis", 0.0)), tol,
+                           _timing("keyphasor", k))
         else:
-            for key in ("field", "edge", "threshold", "hysteresis"):
+            for key in ("field", "edge", "threshold", "hysteresis", *sorted(_TIMING_KEYS)):
                 if key in k:
                     raise ProbeMapError(f"keyphasor.{key}: only for kind = \"pulse\" (events are message times)")
             kp = Keyphasor("events", _str("keyphasor", k, "topic"), tolerance_rev=tol)
@@ -264,6 +301,19 @@ def load_probe_map(path) -> ProbeMap:
     return parse_probe_map(data, str(path))
 
 
+def _same_clock(label, t, base_label, t_base):
+    """Refuse sample times that cover less than half of the time base's span: two clocks
+    (a time field in another unit or epoch than the log times) rather than a shorter record."""
+    if label == base_label or t.size == 0:
+        return
+    lo, hi = max(t[0], t_base[0]), min(t[-1], t_base[-1])
+    span = t_base[-1] - t_base[0]
+    if span > 0 and (hi - lo) < 0.5 * span:
+        raise ProbeMapError(f"{label}: its samples ({t[0]:.9g} to {t[-1]:.9g} s) cover "
+                            f"{max(hi - lo, 0) / span:.0%} of {base_label}'s ({t_base[0]:.9g} to {t_base[-1]:.9g} s): "
+                            "check time_field, time_units and rate_hz (all on one clock)")
+
+
 def _on_base(t_base, t, v, label):
     if t.size == t_base.size and np.array_equal(t, t_base):
         return v
@@ -288,10 +338,13 @@ def read_probe_log(path, pmap: ProbeMap):
     from rotormj.record.topics import FieldRequest, log_metadata, read_fields
     from rotormj.review.keyphasor import angle_from_pulses, clean_pulses, pulse_edges
 
-    reqs = [FieldRequest(f"probe {p.name!r}", p.topic, p.field) for p in pmap.probes]
+    def request(label, topic, fld, tm: Timing):
+        return FieldRequest(label, topic, fld, tm.rate_hz, tm.time_field, tm.time_units, tm.block_time)
+
+    reqs = [request(f"probe {p.name!r}", p.topic, p.field, p.timing) for p in pmap.probes]
     kp = pmap.keyphasor
     if kp is not None and kp.kind == "pulse":
-        reqs.append(FieldRequest("keyphasor", kp.topic, kp.field))
+        reqs.append(request("keyphasor", kp.topic, kp.field, kp.timing))
     try:
         data = read_fields(path, reqs)
         events_t = None
@@ -307,6 +360,7 @@ def read_probe_log(path, pmap: ProbeMap):
     reading = {}
     for p, r in zip(pmap.probes, reqs):
         fd = data[r.label]
+        _same_clock(r.label, fd.t_s, reqs[0].label, t)
         reading[p.name] = _on_base(t, fd.t_s, fd.values, r.label) * (p.sign * UNITS_M[p.units])
         if not np.all(np.isfinite(reading[p.name])):
             raise ProbeMapError(f"probe {p.name!r}: field {p.field!r} has non-finite values")
@@ -321,6 +375,7 @@ def read_probe_log(path, pmap: ProbeMap):
     if kp is not None:
         if kp.kind == "pulse":
             fd = data["keyphasor"]
+            _same_clock("keyphasor", fd.t_s, reqs[0].label, t)
             edges = pulse_edges(fd.t_s, fd.values, kp.threshold, kp.edge, kp.hysteresis)
             source = f"pulses on {kp.topic} {kp.field} ({kp.edge} edge at {kp.threshold:g})"
         else:
@@ -366,5 +421,5 @@ def _event_times(path, topic: str) -> np.ndarray:
     return np.sort(np.concatenate(ts)).astype(float) / 1e9 if ts else np.empty(0)
 
 
-__all__ = ["Probe", "Keyphasor", "SlowRoll", "ProbeMap", "ProbeMapError", "load_probe_map", "parse_probe_map",
+__all__ = ["Probe", "Timing", "Keyphasor", "SlowRoll", "ProbeMap", "ProbeMapError", "load_probe_map", "parse_probe_map",
            "read_probe_log", "direction_rad", "UNITS_M"]

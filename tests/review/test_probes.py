@@ -295,10 +295,12 @@ def test_cli_review_with_a_probe_map(measured, tmp_path):
     assert r.exit_code == 2 and "probe 'disk X'.units: 'inch' is not one of m, mm, um, mil" in r.output
 
 
-def test_keyphasor_event_channel_and_probes_in_the_machine_frame(tmp_path):
+@pytest.mark.parametrize("topic", ["/rotor/state", "/rotor/state_batch"])
+def test_keyphasor_event_channel_and_probes_in_the_machine_frame(tmp_path, topic):
     """A probe map over one of rotormj's own logs: probes along +y and +z in metres (the
-    `y_to_z` convention), the keyphasor an event channel (/rotor/keyphasor, message times). The
-    review through the map equals the plain review of the same log."""
+    `y_to_z` convention), the keyphasor an event channel (/rotor/keyphasor, message times), the
+    probes read from the per-sample channel or from the batched one (packed arrays of 500
+    samples with their times in the array `t_s`). The review through the map matches the model."""
     from rotormj.record import Recorder
 
     fs, r0, r1, rate = 2000.0, 1500.0, 4500.0, 150.0
@@ -312,7 +314,7 @@ def test_keyphasor_event_channel_and_probes_in_the_machine_frame(tmp_path):
     n = np.arange(1, int(th[-1] / (2 * np.pi)) + 1)
     w0, a = r0 * RPM, rate * RPM
     kp = (-w0 + np.sqrt(w0**2 + 4 * np.pi * a * n)) / a
-    with Recorder(path, ["speed_rpm", "rotor.y", "rotor.z"], batched=False) as rec:
+    with Recorder(path, ["speed_rpm", "rotor.y", "rotor.z"], batched=topic.endswith("_batch")) as rec:
         for lo in range(0, t.size, 5000):
             tb = t[lo:lo + 5000]
             rec.write_block(tb, np.column_stack([rpm, y, z])[lo:lo + 5000],
@@ -322,7 +324,7 @@ def test_keyphasor_event_channel_and_probes_in_the_machine_frame(tmp_path):
 [[probe]]
 name = "H"
 station = "rotor"
-topic = "/rotor/state"
+topic = "TOPIC"
 field = "rotor_y"
 angle_deg = 0
 angle_convention = "y_to_z"
@@ -330,7 +332,7 @@ units = "m"
 [[probe]]
 name = "V"
 station = "rotor"
-topic = "/rotor/state"
+topic = "TOPIC"
 field = "rotor_z"
 angle_deg = 90
 angle_convention = "y_to_z"
@@ -338,10 +340,157 @@ units = "m"
 [keyphasor]
 kind = "events"
 topic = "/rotor/keyphasor"
-""")
+""".replace('topic = "TOPIC"', f'topic = "{topic}"' + ('\ntime_field = "t_s"' if topic.endswith("_batch") else "")))
     via_map = review_log(path, probes=pm)
     assert via_map.summary["keyphasor"]["missing"] == 0 and via_map.summary["keyphasor"]["source"].startswith("events")
     (g,) = via_map.critical_speeds
     assert g.speed_rpm == pytest.approx(WN_RPM / math.sqrt(1 - 2 * ZETA**2), rel=2e-3) and g.whirl == "forward"
     x1 = via_map.track.get("rotor", "y")
     np.testing.assert_allclose(np.abs(x1), np.abs(20 * jeffcott(via_map.track.speed_rpm)), rtol=0.01)
+
+
+# --- arrays per message: blocks of samples (a DAQ's usual output, and rotormj's own batched channel)
+
+BLOCK = 200  # samples a message
+
+
+def _block_class():
+    """daq.ProximityBlock: a stamp of the block's first sample and one packed array per probe."""
+    T = descriptor_pb2.FieldDescriptorProto
+    fdp = descriptor_pb2.FileDescriptorProto(name="daq/block.proto", package="daq", syntax="proto3")
+    stamp = fdp.message_type.add(name="Time")
+    stamp.field.add(name="sec", number=1, type=T.TYPE_UINT32, label=T.LABEL_OPTIONAL)
+    stamp.field.add(name="nsec", number=2, type=T.TYPE_UINT32, label=T.LABEL_OPTIONAL)
+    msg = fdp.message_type.add(name="ProximityBlock")
+    msg.field.add(name="start", number=1, type=T.TYPE_MESSAGE, type_name=".daq.Time", label=T.LABEL_OPTIONAL)
+    for i, name in enumerate(RUNOUT_MIL, start=2):
+        msg.field.add(name=f"{name}_mil", number=i, type=T.TYPE_DOUBLE, label=T.LABEL_REPEATED)
+    pool = descriptor_pool.DescriptorPool()
+    pool.Add(fdp)
+    fds = descriptor_pb2.FileDescriptorSet(file=[fdp]).SerializeToString()
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName("daq.ProximityBlock")), fds
+
+
+T0_NS = 1_700_000_000 * 10**9
+
+
+def write_block_log(path, rng):
+    """The same run-up as `write_measured_log`, in blocks of 200 samples (Foxglove SDK): the
+    probes in packed arrays with a {sec, nsec} stamp of the block's FIRST sample, logged when the
+    block is complete; the keyphasor voltage as a JSON array logged at its LAST sample's time."""
+    t, rpm, theta, read, kp = probe_signals(rng)
+    cls, fds = _block_class()
+    ctx = foxglove.Context()
+    writer = foxglove.open_mcap(str(path), allow_overwrite=True, context=ctx)
+    probes = foxglove.Channel("/daq/proximity_block", schema=foxglove.Schema(name="daq.ProximityBlock",
+                                                                            encoding="protobuf", data=fds),
+                              message_encoding="protobuf", context=ctx)
+    kp_ch = foxglove.Channel("/daq/keyphasor_block", schema={"type": "object"}, message_encoding="json", context=ctx)
+    ns = np.rint(t * 1e9).astype(np.int64) + T0_NS
+    for lo in range(0, t.size, BLOCK):
+        hi = min(lo + BLOCK, t.size)
+        m = cls(**{f"{k}_mil": read[k][lo:hi].tolist() for k in RUNOUT_MIL})
+        m.start.sec, m.start.nsec = divmod(int(ns[lo]), 10**9)
+        last = int(ns[hi - 1])
+        probes.log(m.SerializeToString(), log_time=last + 1000)  # written a microsecond after its last sample
+        kp_ch.log({"volts": kp[lo:hi].tolist()}, log_time=last)
+    writer.close()
+    return t
+
+
+BLOCK_PROBES_TOML = "\n".join(
+    f"""
+[[probe]]
+name = "{st} {p.upper()}"
+station = "{st}"
+topic = "/daq/proximity_block"
+field = "{st}_{p}_mil"
+time_field = "start"
+rate_hz = {FS_HZ}
+angle_deg = 45
+angle_convention = "{'right_of_top' if p == 'x' else 'left_of_top'}"
+units = "mil"
+""" for st in ("disk", "ob") for p in ("x", "y")) + f"""
+[machine]
+rotation = "ccw"
+
+[keyphasor]
+topic = "/daq/keyphasor_block"
+field = "volts"
+rate_hz = {FS_HZ}
+block_time = "last_sample"
+edge = "falling"
+threshold = -14.0
+hysteresis = 1.0
+
+[slow_roll]
+auto = true
+"""
+
+
+@pytest.fixture(scope="module")
+def block_log(tmp_path_factory):
+    d = tmp_path_factory.mktemp("blocks")
+    log = d / "blocks.mcap"
+    t = write_block_log(log, np.random.default_rng(14))  # the same signals as the per-sample fixture
+    pm = d / "probes.toml"
+    pm.write_text(BLOCK_PROBES_TOML)
+    return log, pm, t
+
+
+def test_array_fields_give_the_same_samples_and_review_as_one_message_per_sample(block_log, measured,
+                                                                               measured_review):
+    """Blocks of 200 samples (protobuf packed arrays stamped at their first sample, a JSON array
+    logged at its last) read back to exactly the per-sample log's times and values, so the review
+    is the same; and it meets the acceptance bounds by itself."""
+    from rotormj.record.topics import FieldRequest, read_fields
+
+    log, pm, t = block_log
+    got = read_fields(log, [FieldRequest("x", "/daq/proximity_block", "disk_x_mil", FS_HZ, "start"),
+                            FieldRequest("kp", "/daq/keyphasor_block", "volts", FS_HZ, block_time="last_sample")])
+    ref = read_fields(measured[0], [FieldRequest("x", "/daq/proximity", "disk_x_mil"),
+                                    FieldRequest("kp", "/daq/keyphasor", "volts")])
+    for k in ("x", "kp"):
+        assert got[k].per_message == BLOCK and ref[k].per_message == 1
+        np.testing.assert_allclose(got[k].t_s, ref[k].t_s, rtol=0, atol=5e-7)  # 2 ulp of float64 at 1.7e9 s
+        np.testing.assert_array_equal(got[k].values, ref[k].values)
+    r = review_log(log, probes=pm)
+    (g,) = r.critical_speeds
+    (g0,) = measured_review.critical_speeds
+    # the same up to the ulp-level time differences (the keyphasor's times differ from the probes' by
+    # an ulp, so they are interpolated onto them, where the per-sample log's were taken as they are)
+    assert g.speed_rpm == pytest.approx(g0.speed_rpm, rel=1e-5)  # measured 1.0e-6
+    assert g.amplification_factor == pytest.approx(g0.amplification_factor, rel=1e-4)  # measured 3.2e-5
+    assert g.speed_rpm == pytest.approx(WN_RPM / math.sqrt(1 - 2 * ZETA**2), rel=0.005)
+    assert g.amplification_factor == pytest.approx(exact_af(ZETA), rel=0.10)
+    assert r.summary["keyphasor"]["missing"] == 1
+    d = r.to_dict()["summary"]["probe_map"]
+    assert d["probes"][0]["rate_hz"] == FS_HZ and d["probes"][0]["time_field"] == "start"
+
+
+@pytest.mark.parametrize("edit, match", [
+    # an array without its sample times
+    (("time_field = \"start\"\nrate_hz = 4000.0\n", "", 1),
+     r"probe 'disk X': field 'disk_x_mil' on /daq/proximity_block is an array \(200 values a message\): give rate_hz"),
+    # half the true rate: each block spans twice its spacing, the next one starts inside it
+    (("rate_hz = 4000.0\n", "rate_hz = 2000.0\n", 1),
+     r"probe 'disk X': the sample times of field 'disk_x_mil' on /daq/proximity_block do not increase at message 1 .*check rate_hz, block_time and time_units"),
+    # a time field in the wrong units: its samples are not on the other topics' clock
+    (("time_field = \"start\"\nrate_hz = 4000.0\n", "time_field = \"start\"\nrate_hz = 4e6\ntime_units = \"ms\"\n", 1),
+     r"probe 'disk Y': its samples .* cover 0% of probe 'disk X''s .*: check time_field, time_units and rate_hz"),
+    (("field = \"volts\"\nrate_hz = 4000.0\nblock_time = \"last_sample\"\n", "field = \"volts\"\n", 1),
+     r"keyphasor: field 'volts' on /daq/keyphasor_block is an array"),
+    (("time_field = \"start\"", "time_field = \"begin\"", 1),
+     r"probe 'disk X': time_field 'begin' is not in daq.ProximityBlock on /daq/proximity_block \(fields: start, "),
+    (("time_field = \"start\"", "time_field = \"disk_y_mil\"", 1),
+     r"probe 'disk X': give rate_hz or a time_field array \('disk_y_mil' on /daq/proximity_block is one\), not both"),
+    (("rate_hz = 4000.0\n", "rate_hz = 0\n", 1), r"probe 'disk X'\.rate_hz: must be > 0, got 0"),
+    (("block_time = \"last_sample\"", "block_time = \"last\"", 1),
+     r"keyphasor\.block_time: 'last' is not one of first_sample, last_sample"),
+])
+def test_array_field_errors_name_the_probe_and_the_field(block_log, tmp_path, edit, match):
+    log, pm, _ = block_log
+    bad = tmp_path / "bad.toml"
+    bad.write_text(BLOCK_PROBES_TOML.replace(*edit))
+    with pytest.raises(ProbeMapError, match=match):
+        review_log(log, probes=load_probe_map(bad))
