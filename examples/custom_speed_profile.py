@@ -43,13 +43,14 @@ def main(argv=None):
     ap.add_argument("--settle-s", type=float, default=0.5, help="dwell time left out (transient of the ramp)")
     ap.add_argument("--segments", type=int, help="shaft segments (default: automatic)")
     ap.add_argument("-o", "--output", default="logs/custom_profile.mcap")
+    ap.add_argument("--force", action="store_true", help="overwrite an existing output (as the CLI's --force)")
     a = ap.parse_args(argv)
 
     case = rotormj.load_case(a.case)
     rated = case.rated_speed_rpm
     profile, (t_dwell, t_end_dwell) = profile_with_dwell(rated, a.start_rpm, a.top_rpm or 1.2 * rated,
                                                          a.rate_rpm_per_s, a.dwell_s)
-    run = rotormj.run_up(case, profile=profile, segments=a.segments, output=a.output, messages=print)
+    run = rotormj.run_up(case, profile=profile, segments=a.segments, output=a.output, messages=print, force=a.force)
     print(f"{run.status}: {run.log}, {run.duration_s:.2f} s simulated, {run.run.segments} segments, "
           f"speed tracking error {run.run.max_speed_error_rpm:.3g} rpm")
     log = run.read_log()

@@ -26,6 +26,7 @@ def main(argv=None):
     ap.add_argument("--lines", type=int, default=600, help="frequency lines of the FRFs compared")
     ap.add_argument("--write-case", default="pump_on_own_support.toml", help="the case with the fitted chains")
     ap.add_argument("--plot", help="also plot the coupled and improved-model FRFs here (PNG)")
+    ap.add_argument("--force", action="store_true", help="overwrite existing outputs (as the CLI's --force)")
     a = ap.parse_args(argv)
 
     kw = {}
@@ -45,7 +46,7 @@ def main(argv=None):
 
     coupled = rotormj.couple(case, support_frf=support, outputs=dofs, inputs=dofs, to_hz=to_hz, lines=lines)
     # the paper's chains (one per bearing direction); equivalent="network" fits the multi-port network
-    fit = rotormj.fit_support(case, frf=support, drop_unrealizable=True, write_case=a.write_case, equivalent="chains")
+    fit = rotormj.fit_support(case, frf=support, drop_unrealizable=True, write_case=a.write_case, equivalent="chains", force=a.force)
     for lab, ch in fit.chains.items():
         e = fit.fit_error_db[lab]
         print(f"chain {lab}: {ch.mass_kg.size} masses; fit error max {e['max']:.2f} dB, rms {e['rms']:.2f} dB")

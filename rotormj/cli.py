@@ -93,26 +93,12 @@ force_option = click.option("--force", is_flag=True,
                             help="Overwrite existing output files (an input file is never overwritten).")
 
 
-def _check_range(lo, hi, lo_name: str, hi_name: str):
-    """A speed/frequency range must increase (a reversed one would give descending axes)."""
-    if lo is not None and hi is not None and not lo < hi:
-        _err(f"{lo_name} {lo:g} must be below {hi_name} {hi:g}")
-
-
 def _check_outputs(force: bool = False, files=(), dirs=(), inputs=()):
-    """Check every output path before any work (rotormj.outputs: the one overwrite rule).
+    """Check every output path before loading anything (the API function checks them again
+    with the same rule and message, :func:`rotormj.api._common.check_outputs`)."""
+    from rotormj.api._common import check_outputs
 
-    ``files`` and ``dirs`` are (option name, path or None) pairs; ``inputs`` the input paths.
-    """
-    from rotormj.outputs import check_output_dir, check_output_file
-
-    ins = [i for i in inputs if i]
-    for what, path in files:
-        if path:
-            check_output_file(path, overwrite=force, inputs=ins, what=what)
-    for what, path in dirs:
-        if path:
-            check_output_dir(path, inputs=ins, what=what)
+    check_outputs(force=force, files=files, dirs=dirs, inputs=inputs)
 
 
 model_option = click.option("--model", default="auto", show_default=True,
@@ -250,11 +236,11 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_jso
     """Campbell diagram with tracked modes and 1x critical speeds."""
     from rotormj.api.campbell import campbell as run
 
-    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
     _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     with _progress("Campbell", as_json) as cb:
-        r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb)
+        r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb,
+                force=force)
     if as_json:
         _emit(r.to_dict())
         return
@@ -281,7 +267,7 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case])
 
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
-                    synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
+                    synchronous=synchronous, plot=plot, csv=csv_path, model=model, force=force), as_json)
 
 def _report_frf(res, as_json):
     """The shared tail of ``frf`` and ``couple``: JSON or text."""
@@ -312,10 +298,10 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
     from rotormj.api.unbalance import unbalance as run
 
-    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
     _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
-    r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)
+    r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model,
+            force=force)
     doc = r.to_dict()
     if as_json:
         _emit(doc)
@@ -356,14 +342,12 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
     """The support's equivalent: a multi-port network, or chains per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
-    if not frf_files and (node_map or pairs):
-        _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_to)],
                    inputs=[case, *frf_files])
     with _progress("fitting the support's equivalent", as_json) as cb:
         res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
                   plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, progress=cb,
-                  plot_entries=plot_entries, equivalent=equivalent)
+                  plot_entries=plot_entries, equivalent=equivalent, force=force)
     from rotormj.api.fit_network import NetworkFitResult
 
     if isinstance(res, NetworkFitResult):
@@ -426,17 +410,15 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
 
-    if not support_frf and (node_map or pairs):
-        _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case, *support_frf])
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
-                    node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
+                    node_map=node_map, pairs=pairs, notes=_echo_note, force=force), as_json)
 
 @cli.command()
 @case_argument
 @refit_option
-@click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
+@click.option("--plot-dir", type=click.Path(), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
@@ -483,7 +465,7 @@ def mjcf_cmd(case, segments, out, gravity, force, as_json):
         out = str(Path("mjcf") / (slug(_load(case).name) + ".xml"))
     _check_outputs(force, files=[("-o", out)], inputs=[case])
 
-    r = run(case, segments=segments, output=out, gravity=gravity, messages=None if as_json else _note)
+    r = run(case, segments=segments, output=out, gravity=gravity, messages=None if as_json else _note, force=force)
     if as_json:
         _emit(r.to_dict())
     else:
@@ -522,7 +504,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         try:
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
-                          output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
+                          output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note,
+                          force=force)
         except KeyboardInterrupt as e:
             res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
@@ -569,7 +552,7 @@ def _sim_progress(duration_s: float, quiet: bool):
 # --------------------------------------------------------------------------- review
 @cli.command()
 @click.argument("log", required=False, type=click.Path(dir_okay=False))
-@click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the PNG plots there.")
+@click.option("--plot-dir", type=click.Path(), help="Write the PNG plots there.")
 @click.option("--orbit-rpm", "orbit_rpm", multiple=True, type=click.FloatRange(min=0, min_open=True),
               help="Speed(s) for orbit plots (filtered 1x and raw), e.g. --orbit-rpm 1800 5900.")
 @click.option("--predict", is_flag=True,
@@ -595,8 +578,6 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
     """
     from rotormj.api.review import review as run
 
-    if broken and not fixed:
-        _err("--recover BROKEN.mcap needs -o FIXED.mcap")
     _check_outputs(force, files=[("-o", fixed), ("--extract-case", extract_to)], dirs=[("--plot-dir", plot_dir)],
                    inputs=[log, broken])
     if slow_roll_rpm and slow_roll_auto:
@@ -604,7 +585,7 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
     slow_roll = "auto" if slow_roll_auto else (tuple(slow_roll_rpm) if slow_roll_rpm else None)
     with _progress("review", quiet or as_json) as cb:
         res = run(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, extract_case=extract_to,
-                  recover=broken, output=fixed, progress=cb, probes=probes, slow_roll=slow_roll)
+                  recover=broken, output=fixed, progress=cb, probes=probes, slow_roll=slow_roll, force=force)
     rep = res.recovery
     if rep is not None:
         last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
@@ -687,7 +668,7 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
 @click.argument("study", type=click.Path(dir_okay=False, exists=True))
 @click.option("--workers", type=click.IntRange(1), help="Local worker processes (default: the usable cores).")
 @click.option("--scheduler", metavar="tcp://HOST:8786", help="Run on this Dask distributed scheduler instead.")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), help="Output directory (default: logs/<study file stem>).")
+@click.option("--out", "out_dir", type=click.Path(), help="Output directory (default: logs/<study file stem>).")
 @click.option("--retry-failed", is_flag=True, help="Compute the points that failed last time again.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @json_option
@@ -723,7 +704,7 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
 # --------------------------------------------------------------------------- demo
 @cli.command()
 @case_argument
-@click.option("--out", "out_dir", default="logs/demo", show_default=True, type=click.Path(file_okay=False))
+@click.option("--out", "out_dir", default="logs/demo", show_default=True, type=click.Path())
 @click.option("--quick", is_flag=True, help="Coarser model and faster ramp (under a minute; used by the tests).")
 @json_option
 def demo(case, out_dir, quick, as_json):

@@ -92,7 +92,7 @@ def check_output_file(path, *, overwrite: bool = False, inputs: Iterable = (), w
         raise OutputError(f"{what} {p}: is a directory, expected a file path")
     if p.exists() or p.is_symlink():
         if not overwrite:
-            raise OutputError(f"{what} {p}: exists; give --force to overwrite it")
+            raise OutputError(f"{what} {p}: exists; give --force (force=True) to overwrite it")
         if not p.exists():
             raise OutputError(f"{what} {p}: is a broken symbolic link")
         try:

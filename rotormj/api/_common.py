@@ -110,11 +110,57 @@ def check_choice(name: str, v, choices: Sequence[str]) -> str:
     return v
 
 
-def speed_range(from_rpm: float, to_rpm: float) -> tuple[float, float]:
+def check_force(force) -> bool:
+    if not isinstance(force, bool):
+        raise RotormjError(f"force: expected True or False, got {force!r}")
+    return force
+
+
+def case_inputs(case) -> list:
+    """The input files of a case argument (a path): never overwritten by an output."""
+    return [case] if isinstance(case, (str, Path)) and "\n" not in str(case) and Path(case).is_file() else []
+
+
+def check_outputs(*, force: bool = False, files: Sequence = (), dirs: Sequence = (), inputs: Sequence = ()) -> None:
+    """Check every output path before any work (:mod:`rotormj.outputs`: the one overwrite rule).
+
+    The API functions call this first, and the CLI calls it before it parses more than its
+    options, so a script and the command line get the same :class:`~rotormj.outputs.OutputError`.
+
+    Parameters
+    ----------
+    force : bool
+        Overwrite existing output files (``--force``); an input is never overwritten.
+    files, dirs : sequence of (name, path or None)
+        Output files and directories, named as the CLI option (``"--plot"``): the message the
+        CLI prints.
+    inputs : sequence of path
+        The command's input files.
+    """
+    from rotormj.outputs import check_output_dir, check_output_file  # noqa: PLC0415
+
+    force = check_force(force)
+    ins = [i for i in inputs if i]
+    for what, path in files:
+        if path is not None and path is not False:
+            check_output_file(path, overwrite=force, inputs=ins, what=what)
+    for what, path in dirs:
+        if path is not None:
+            check_output_dir(path, inputs=ins, what=what)
+
+
+def speed_range(from_rpm: float, to_rpm: float, to_defaulted: bool = False) -> tuple[float, float]:
+    """An increasing speed range, rpm (a reversed one would give descending axes).
+
+    ``to_defaulted``: ``to_rpm`` is the case's default top speed, not the caller's (the
+    message says so).  The CLI prints the same message (it does not check the range itself).
+    """
     lo = check_number("from_rpm", from_rpm, minimum=0.0)
     hi = check_number("to_rpm", to_rpm, minimum=0.0, open_min=True)
     if hi <= lo:
-        raise RotormjError(f"to_rpm: must exceed from_rpm ({lo:g} rpm), got {hi:g}")
+        why = (" (the case's default top speed: [runup] stop_rpm, at least 1.25 x the maximum continuous speed; "
+               "give --to-rpm)") if to_defaulted else ""
+        raise RotormjError(f"to_rpm: must exceed from_rpm ({lo:g} rpm), got {hi:g}{why}")
     return lo, hi
 
 

@@ -10,6 +10,7 @@ import numpy as np
 
 from typing import TYPE_CHECKING
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, speed_range
 
 if TYPE_CHECKING:
@@ -83,7 +84,7 @@ class CampbellResult(CommandResult):
 
 def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: float = 0.0, speeds: int = 50,
              modes: int = 8, plot: PathLike | None = None, model: str = "auto",
-             progress: Callable[[int, int], None] | None = None) -> CampbellResult:
+             progress: Callable[[int, int], None] | None = None, force: bool = False) -> CampbellResult:
     """Campbell diagram with tracked modes and 1x critical speeds (``rotormj campbell``).
 
     Parameters
@@ -106,6 +107,9 @@ def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: fl
     progress : callable(done, total), optional
         Called after each speed.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     CampbellResult
@@ -114,12 +118,14 @@ def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: fl
     from rotormj.analysis.campbell import campbell as run  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot)], inputs=case_inputs(case))
     c = as_case(case)
-    if to_rpm is None:
+    defaulted = to_rpm is None
+    if defaulted:
         from rotormj.case.defaults import top_speed_rpm  # noqa: PLC0415
 
         to_rpm = top_speed_rpm(c)
-    lo, hi = speed_range(from_rpm, to_rpm)
+    lo, hi = speed_range(from_rpm, to_rpm, defaulted)
     speeds = check_int("speeds", speeds, 2)
     modes = check_int("modes", modes, 1)
     sys_ = build_system(c, model)

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Callable, Mapping
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_int, check_number
 from rotormj.errors import RotormjError
 
@@ -80,6 +81,7 @@ def compare(case: CaseLike = None, *, plot_dir: PathLike | None = None, to_hz: f
     """
     from rotormj.coupling.compare import compare_paths  # noqa: PLC0415
 
+    check_outputs(dirs=[("--plot-dir", plot_dir)], inputs=case_inputs(case))
     to_hz = check_number("to_hz", to_hz, minimum=0.0, open_min=True)
     if to_rpm is not None:
         to_rpm = check_number("to_rpm", to_rpm, minimum=0.0, open_min=True)

@@ -7,6 +7,7 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import TYPE_CHECKING, Callable
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case
 if TYPE_CHECKING:
     from rotormj.demo import DemoResult as _DemoRun
@@ -81,6 +82,7 @@ def demo(case: CaseLike = None, *, out: PathLike = "logs/demo", quick: bool = Fa
     """
     from rotormj.demo import run_demo  # noqa: PLC0415
 
+    check_outputs(dirs=[("--out", out)], inputs=case_inputs(case))
     console = SimpleNamespace(print=messages) if messages is not None else None
     c = as_case(case)
     return DemoResult(run_demo(c, Path(out), quick=bool(quick), console=console, stage_progress=progress))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
@@ -96,7 +97,7 @@ class NetworkFitResult(CommandResult):
 
 def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, drop_unrealizable: bool | None = None,
                 plot: PathLike | None = None, write_case: PathLike | None = None, node_map=None,
-                pairs: str | None = None, notes=None) -> NetworkFitResult:
+                pairs: str | None = None, notes=None, force: bool = False) -> NetworkFitResult:
     """The support's multi-port network (``rotormj fit-support --equivalent network``).
 
     From the case's ``[support]`` (exact from the modes of a structural or modal support, one
@@ -107,6 +108,8 @@ def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dro
     from rotormj.supports.network import fit_support_network  # noqa: PLC0415
     from rotormj.supports.sources import port_labels  # noqa: PLC0415
 
+    files_in = [frf] if isinstance(frf, (str, Path)) else (list(frf) if frf is not None and not isinstance(frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--write-case", write_case)], inputs=case_inputs(case) + files_in)
     c = as_case(case)
     ports = port_labels(c)
     if frf is not None:

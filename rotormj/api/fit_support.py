@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_choice, check_optional_int, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
@@ -125,7 +126,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
                 combine: str | None = None, drop_unrealizable: bool | None = None, plot: PathLike | None = None,
                 write_case: PathLike | None = None, node_map=None, pairs: str | None = None,
                 notes=None, plot_entries: PathLike | None = None, progress=None,
-                equivalent: str | None = None) -> "SupportFitResult | NetworkFitResult":
+                equivalent: str | None = None, force: bool = False) -> "SupportFitResult | NetworkFitResult":
     """Equivalent spring-mass chains of the support, per bearing and direction
     (eqs. 12, 25-28; ``rotormj fit-support``).
 
@@ -170,6 +171,9 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         with ``frf`` data or where the case's support has transfer FRFs, ``chains`` for a
         ``chains`` support (as ``[support] equivalent``).
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     SupportFitResult or NetworkFitResult
@@ -184,6 +188,12 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
     """
     from rotormj.supports.fitting import fit_case_support, fit_support_chains, fit_support_data  # noqa: PLC0415
 
+    files_in = [frf] if isinstance(frf, (str, Path)) else (list(frf) if frf is not None and not isinstance(frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_case)],
+                  inputs=case_inputs(case) + files_in)
+    if frf is None and (node_map or pairs):
+        raise RotormjError("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs "
+                           "in the case)")
     if equivalent is not None:
         check_choice("equivalent", equivalent, ("network", "chains"))
     else:
@@ -207,7 +217,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         from rotormj.api.fit_network import fit_network  # noqa: PLC0415
 
         return fit_network(case, frf=frf, drop_unrealizable=drop_unrealizable, plot=plot, write_case=write_case,
-                           node_map=node_map, pairs=pairs, notes=notes)
+                           node_map=node_map, pairs=pairs, notes=notes, force=force)
     dof = check_optional_int("dof", dof, 1)
     if combine is not None:
         check_choice("combine", combine, ("coupled", "driving"))

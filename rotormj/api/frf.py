@@ -8,6 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import (
     RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
     read_user_support,
@@ -136,7 +137,7 @@ def _grid(to_hz, lines, speed_rpm, synchronous):
 def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
         inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
         speed_rpm: float = 0.0, synchronous: bool = False, plot: PathLike | None = None, csv: PathLike | None = None,
-        model: str = "auto") -> FRFResult:
+        model: str = "auto", force: bool = False) -> FRFResult:
     """Receptance between DOFs of the assembled system (``rotormj frf``).
 
     Parameters
@@ -158,6 +159,9 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     model : {"auto", "rotor", "improved", "full"}, default "auto"
         See :func:`rotormj.modal`.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     FRFResult
@@ -171,6 +175,7 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     from rotormj.analysis.frf import receptance  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot), ("--csv", csv)], inputs=case_inputs(case))
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)
@@ -185,7 +190,7 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
            speed_rpm: float = 0.0, synchronous: bool = False,
            support_frf: PathLike | Sequence[PathLike] | FRF | None = None,
            plot: PathLike | None = None, csv: PathLike | None = None, node_map=None, pairs: str | None = None,
-           notes=None) -> FRFResult:
+           notes=None, force: bool = False) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
 
     Parameters
@@ -207,6 +212,9 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     notes : callable(str), optional
         Receives what was done to the files' pairs (filled, skipped, averaged).
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     FRFResult
@@ -214,6 +222,12 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     """
     from rotormj.coupling.paths import coupled_receptance  # noqa: PLC0415
 
+    files_in = [support_frf] if isinstance(support_frf, (str, Path)) else (
+        list(support_frf) if support_frf is not None and not isinstance(support_frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--csv", csv)], inputs=case_inputs(case) + files_in)
+    if support_frf is None and (node_map or pairs):
+        raise RotormjError("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / "
+                           "pairs in the case)")
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)

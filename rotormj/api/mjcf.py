@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, check_optional_int, slug
 
 
@@ -66,7 +67,8 @@ def auto_segments(case, segments: int | None,
 
 
 def mjcf(case: CaseLike = None, *, segments: int | None = None, output: PathLike | None = None,
-         gravity: bool | None = None, messages: Callable[[str], None] | None = None) -> MJCFResult:
+         gravity: bool | None = None, messages: Callable[[str], None] | None = None,
+         force: bool = False) -> MJCFResult:
     """Write the MuJoCo model (flexible-joint shaft on the support chains) as MJCF (``rotormj mjcf``).
 
     Parameters
@@ -82,6 +84,9 @@ def mjcf(case: CaseLike = None, *, segments: int | None = None, output: PathLike
     messages : callable(str), optional
         Called with the reason for an automatic segment count (the library never prints).
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     MJCFResult
@@ -94,6 +99,7 @@ def mjcf(case: CaseLike = None, *, segments: int | None = None, output: PathLike
     segments = check_optional_int("segments", segments, 2)
     c = as_case(case)
     path = Path(output) if output is not None else Path("mjcf") / (slug(c.name) + ".xml")
+    check_outputs(force=force, files=[("-o", path)], inputs=case_inputs(case))
     segments, why = auto_segments(c, segments, messages)
     write_mjcf(c, path, segments=segments, gravity=gravity)
     m = mujoco.MjModel.from_xml_path(str(path))

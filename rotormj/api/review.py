@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from rotormj.api._common import check_outputs
 from rotormj.api._common import CommandResult, PathLike, check_number
 from rotormj.errors import RotormjError
 
@@ -80,7 +81,7 @@ class ReviewResult(CommandResult):
 def review(log: PathLike | None = None, *, plot_dir: PathLike | None = None, orbit_rpm: float | Sequence[float] = (),
            predict: bool = False, extract_case: PathLike | None = None, recover: PathLike | None = None,
            output: PathLike | None = None, progress: Callable[[int, int], None] | None = None,
-           **options: Any) -> ReviewResult:
+           force: bool = False, **options: Any) -> ReviewResult:
     """Review a run-up log (MCAP): order tracking, critical speeds (API 684), orbits,
     spectrogram (``rotormj review``).
 
@@ -102,6 +103,9 @@ def review(log: PathLike | None = None, *, plot_dir: PathLike | None = None, orb
         The repaired file of ``recover``.
     progress : callable(done, total), optional
         Called after each stage.
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     **options
         Passed to :func:`rotormj.review.review_log` (``stations``, ``revs_per_window``, ...).
 
@@ -118,6 +122,10 @@ def review(log: PathLike | None = None, *, plot_dir: PathLike | None = None, orb
     """
     from rotormj.review import extract_case as _extract, review_log  # noqa: PLC0415
 
+    if recover is not None and output is None:
+        raise RotormjError("--recover BROKEN.mcap needs -o FIXED.mcap")
+    check_outputs(force=force, files=[("-o", output), ("--extract-case", extract_case)], dirs=[("--plot-dir", plot_dir)],
+                  inputs=[log, recover])
     given = [orbit_rpm] if isinstance(orbit_rpm, (int, float, np.integer, np.floating)) else list(orbit_rpm)
     rpms = tuple(check_number("orbit_rpm", r, minimum=0.0, open_min=True) for r in given)
     rep = None

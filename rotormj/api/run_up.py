@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any, Callable, Literal
 
 import numpy as np
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import (
     CaseLike, CommandResult, PathLike, as_case, check_number, check_optional_int, check_optional_number, slug,
 )
@@ -145,7 +146,7 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
            output: PathLike | Literal[False] | None = None,
            keep_arrays: bool = True,
            progress: Callable[[float, float, float], None] | None = None,
-           messages: Callable[[str], None] | None = None) -> RunUpResult:
+           messages: Callable[[str], None] | None = None, force: bool = False) -> RunUpResult:
     """MuJoCo unbalance run-up (or dwell, coast-down) recorded to an MCAP log (``rotormj run-up``).
 
     Parameters
@@ -181,6 +182,9 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
     messages : callable(str), optional
         Called with the reason for an automatic segment count, before the run.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     RunUpResult
@@ -210,6 +214,7 @@ def run_up(case: CaseLike = None, *, from_rpm: float | None = None, to_rpm: floa
     path = None
     if output is not False:
         path = Path(output) if output is not None else default_log_path(c.name)
+        check_outputs(force=force, files=[("-o", path)], inputs=case_inputs(case))
         path.parent.mkdir(parents=True, exist_ok=True)
     log = str(path) if path is not None else None
     segments, why = auto_segments(c, segments, messages)

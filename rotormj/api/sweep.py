@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from rotormj.api._common import check_outputs
 from rotormj.api._common import CommandResult, PathLike, check_optional_int, slug
 from rotormj.errors import RotormjError
 
@@ -123,5 +124,6 @@ def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str
     if out is None:
         stem = Path(st.source_path).stem if st.source_path and not st.source_path.startswith("<") else slug(st.name)
         out = Path("logs") / stem
+    check_outputs(dirs=[("--out", out)], inputs=[study] if isinstance(study, (str, Path)) and "\n" not in str(study) else [])
     r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress)
     return SweepResult(st.name, r)

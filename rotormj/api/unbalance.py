@@ -10,6 +10,7 @@ import numpy as np
 
 from typing import TYPE_CHECKING
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, peaks, speed_range
 
 if TYPE_CHECKING:
@@ -97,7 +98,7 @@ class UnbalanceResult(CommandResult):
 
 def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: float = 0.0, speeds: int = 1000,
               at: str | Sequence[str] | None = None, plot: PathLike | None = None,
-              model: str = "auto") -> UnbalanceResult:
+              model: str = "auto", force: bool = False) -> UnbalanceResult:
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station
     (``rotormj unbalance``).
 
@@ -119,6 +120,9 @@ def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: f
     model : {"auto", "rotor", "improved", "full"}, default "auto"
         See :func:`rotormj.modal`.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     UnbalanceResult
@@ -129,12 +133,14 @@ def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: f
     from rotormj.analysis.unbalance import unbalance_response  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot)], inputs=case_inputs(case))
     c = as_case(case)
-    if to_rpm is None:
+    defaulted = to_rpm is None
+    if defaulted:
         from rotormj.case.defaults import top_speed_rpm  # noqa: PLC0415
 
         to_rpm = top_speed_rpm(c)
-    lo, hi = speed_range(from_rpm, to_rpm)
+    lo, hi = speed_range(from_rpm, to_rpm, defaulted)
     speeds = check_int("speeds", speeds, 2)
     st = list(check_labels("at", at)) if at is not None else [d.name for d in c.disks] + [b.name for b in c.bearings]
     sys_ = build_system(c, model)
