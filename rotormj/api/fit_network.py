@@ -47,7 +47,7 @@ class NetworkFitResult(CommandResult):
     def case_with_network(self) -> Case:
         """The case with ``[support] source = "network"`` holding the network (reads back)."""
         from rotormj.case.schema import SupportSpec  # noqa: PLC0415
-        from rotormj.case.writer import case_to_toml  # noqa: PLC0415
+        from rotormj.case.writer import case_text  # noqa: PLC0415
 
         net = self.fit.network
         spec = {"dofs": net.dofs, "ports": net.ports, "mass_kg": tuple(net.mass_kg.tolist()),
@@ -57,12 +57,13 @@ class NetworkFitResult(CommandResult):
         if missing:
             raise RotormjError(f"write_case: the network has no housing point for {', '.join(missing)}")
         c = replace(self.base_case, support=SupportSpec("network", network=spec, equivalent="network"))
-        return c.replace(source_text=case_to_toml(c))
+        # over the user's own text: their comments and number spellings stay (rotormj.case.writer.case_text)
+        return c.replace(source_text=case_text(c, self.base_case))
 
     def write_case(self, path: PathLike) -> Path:
         from rotormj.case.writer import write_case  # noqa: PLC0415
 
-        return write_case(self.case_with_network(), path)
+        return write_case(self.case_with_network(), path, base=self.base_case)
 
     def plot(self, path: PathLike) -> Path:
         """Every support FRF entry beside the network's, as a PNG."""

@@ -61,7 +61,7 @@ class SupportFitResult(CommandResult):
     def case_with_chains(self) -> Case:
         """The case with ``[support] source = "chains"`` holding the fitted chains."""
         from rotormj.case.schema import ChainSpec, SupportSpec  # noqa: PLC0415
-        from rotormj.case.writer import case_to_toml  # noqa: PLC0415
+        from rotormj.case.writer import case_text  # noqa: PLC0415
 
         specs = tuple(ChainSpec(lab, ch.mass_kg, ch.stiffness_n_per_m, ch.damping_n_s_per_m)
                       for lab, ch in self.fit.chains.items())
@@ -71,13 +71,14 @@ class SupportFitResult(CommandResult):
             raise RotormjError(f"write_case: no chain for the case's {', '.join(missing)} (fitted: "
                                f"{', '.join(self.fit.chains)}); a bearing direction without a chain would float")
         c = replace(self.base_case, support=SupportSpec("chains", chains=specs))
-        return c.replace(source_text=case_to_toml(c))
+        # over the user's own text: their comments and number spellings stay (rotormj.case.writer.case_text)
+        return c.replace(source_text=case_text(c, self.base_case))
 
     def write_case(self, path: PathLike) -> Path:
         """Write :meth:`case_with_chains` as TOML (the CLI's ``--write-case``)."""
         from rotormj.case.writer import write_case  # noqa: PLC0415
 
-        return write_case(self.case_with_chains(), path)
+        return write_case(self.case_with_chains(), path, base=self.base_case)
 
     def plot(self, path: PathLike) -> Path:
         """Every support FRF entry beside the combined FRF and the chain, modes not carried marked

@@ -1,6 +1,10 @@
 """Write a Case back to TOML (``--write-case``, ``--extract-case``).
 
 Numbers are written with ``repr`` so that a written case parses back to the same floats.
+A case derived from a user's file (``fit-support --write-case``) is written over that file's
+own text (:func:`case_text`): only the tables that changed are replaced, so the user's
+comments, key order and number spellings (``2.07e11``) survive.  tomlkit does this (a
+style-preserving TOML editor); the standard library only reads TOML.
 """
 
 from __future__ import annotations
@@ -113,8 +117,110 @@ def case_to_toml(case: Case) -> str:
     return "\n".join(out)
 
 
-def write_case(case: Case, path: str | Path) -> Path:
+def _same_case(text: str, case: Case, base_dir: Path | None) -> bool:
+    import copy
+    import tomllib
+
+    from rotormj.case.loader import case_from_dict
+    from rotormj.errors import CaseError
+
+    try:
+        return case_from_dict(copy.deepcopy(tomllib.loads(text)), base_dir=base_dir) == case
+    except (tomllib.TOMLDecodeError, CaseError):
+        return False
+
+
+def case_text(case: Case, base: Case | None = None, base_dir: str | Path | None = None) -> str:
+    """TOML text of ``case``, written over ``base``'s own file text where it can be.
+
+    The top-level tables (``[support]``, ``[[bearing]]``, ...) in which ``case`` differs from
+    ``base`` are replaced by :func:`case_to_toml`'s; every other line of ``base.source_text``
+    (comments, key order, number formatting) is kept as the user wrote it.
+
+    Parameters
+    ----------
+    case : Case
+        What the text must describe.
+    base : Case, optional
+        The case ``case`` was derived from (default: ``case`` itself, i.e. its own source text).
+    base_dir : path, optional
+        Where relative paths of the written text start (the directory of the file it goes to);
+        default the base file's directory.
+
+    Returns
+    -------
+    str
+        Text that loads back to ``case``; :func:`case_to_toml` when the base text cannot be
+        edited into it (no source text, or a layout the edit cannot keep).
+    """
+    import tomllib
+
+    import tomlkit
+
+    base = case if base is None else base
+    canonical = case_to_toml(case)
+    src = base.source_text
+    sp = base.source_path
+    if base_dir is None and sp and not sp.startswith("<"):
+        base_dir = Path(sp).parent
+    bd = Path(base_dir) if base_dir is not None else None
+    if not src:
+        return canonical
+    try:
+        doc = tomlkit.parse(src)
+        old, new = tomllib.loads(case_to_toml(base)), tomllib.loads(canonical)
+        new_doc = tomlkit.parse(canonical)
+        if not _same_case(src, base, bd if sp is None or sp.startswith("<") else Path(sp).parent):
+            return canonical   # the text no longer describes its case (Case.replace keeps stale text)
+        for key in sorted(set(old) | set(new)):
+            if old.get(key) == new.get(key):
+                continue
+            if key in new:
+                doc[key] = new_doc[key]
+                if isinstance(doc[key], tomlkit.items.Table):
+                    doc[key].comment("written by rotormj (the rest of the file is as it was)")
+            elif key in doc:
+                del doc[key]
+        text = tomlkit.dumps(doc)
+    except Exception:  # noqa: BLE001 - tomlkit raises many types; the canonical text is always right
+        return canonical
+    return text if _same_case(text, case, bd) else canonical
+
+
+def write_case(case: Case, path: str | Path, base: Case | None = None) -> Path:
+    """Write ``case`` to ``path``: over ``base``'s own text (:func:`case_text`) if given."""
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    p.write_text(case_to_toml(case))
+    p.write_text(case_text(case, base, base_dir=p.parent) if base is not None else case_to_toml(case))
     return p
+
+
+def log_text(case: Case) -> str:
+    """The case text a run-up attaches to its log: the user's own text, with the ``[support]
+    file`` path(s) made absolute so that ``rotormj review LOG --predict`` finds the support
+    data from any working directory (a relative path means: relative to the case file, which
+    the log does not hold).  Comments and formatting are kept (tomlkit)."""
+    import os
+
+    text = case.source_text or case_to_toml(case)
+    sp = case.support
+    if sp is None or sp.source != "frf":
+        return text
+    import tomlkit
+
+    files = [os.path.abspath(f) for f in sp.files]
+    try:
+        doc = tomlkit.parse(text)
+        if "support" not in doc or "file" not in doc["support"]:
+            return text
+        doc["support"]["file"] = files if isinstance(doc["support"]["file"], list) or len(files) > 1 else files[0]
+        out = tomlkit.dumps(doc)
+    except Exception:  # noqa: BLE001 - tomlkit raises many types; then the text as it was
+        return text
+    return out if _same_case(out, case.replace(support=_with_files(sp, files)), None) else text
+
+
+def _with_files(sp, files):
+    from dataclasses import replace
+
+    return replace(sp, frf_file=files[0], frf_files=tuple(files[1:]))

@@ -186,7 +186,7 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
             slow_roll = "auto" if sr_spec.auto else (sr_spec.from_rpm, sr_spec.to_rpm)
     else:
         log = read_log(path, verify_all=True)
-    case, problem = log_case(log)
+    case, problem = log_case(log, path)
     sig = run_signals(log, stations, case)
     rated = rated_speed_rpm(log, case)
     step()

@@ -33,8 +33,13 @@ def model_attachment_name(log: LogData) -> str | None:
     return None
 
 
-def log_case(log: LogData):
-    """(Case or None, problem text) from the log's case attachment."""
+def log_case(log: LogData, log_path=None):
+    """(Case or None, problem text) from the log's case attachment.
+
+    Logs record ``[support] file`` as an absolute path (:func:`rotormj.case.writer.log_text`).
+    An older log's relative path that is not found from the working directory is looked up
+    beside the log (``log_path``), where a case and its data are usually kept together.
+    """
     name = case_attachment_name(log)
     if name is None:
         return None, "no case attachment (*.toml) in the log"
@@ -42,9 +47,23 @@ def log_case(log: LogData):
     from rotormj.errors import RotormjError
 
     try:
-        return loads_case(log.attachments[name].decode(), source_path=f"<{name} in log>"), ""
+        text = log.attachments[name].decode()
+        case = loads_case(text, source_path=f"<{name} in log>")
     except (RotormjError, UnicodeDecodeError) as e:
         return None, f"{name}: {e}"
+    sp = case.support
+    if log_path is not None and sp is not None and sp.source == "frf" and not all(Path(f).is_file() for f in sp.files):
+        import tomllib
+
+        from rotormj.case.loader import case_from_dict
+
+        try:
+            beside = case_from_dict(tomllib.loads(text), base_dir=Path(log_path).resolve().parent)
+        except RotormjError:
+            return case, ""
+        if all(Path(f).is_file() for f in beside.support.files):
+            return beside.replace(source_path=case.source_path, source_text=text), ""
+    return case, ""
 
 
 def rated_speed_rpm(log: LogData, case) -> float | None:

@@ -277,8 +277,10 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
         from rotormj.record import Recorder
 
         att = {"model.xml": spec.to_xml().encode()} if spec is not None else {}
-        if case.source_text:
-            att["case.toml"] = case.source_text.encode()
+        from rotormj.case.writer import log_text
+
+        # the user's text, support file paths absolute: review --predict works from any directory
+        att["case.toml"] = log_text(case).encode()
         path = str(out)
         from rotormj.record.scene import scene_geometry
 
