@@ -118,8 +118,21 @@ def _labels(c, outputs, inputs):
     from rotormj.case.defaults import default_station  # noqa: PLC0415
 
     here = None if outputs is not None and inputs is not None else f"{default_station(c)}.y"
-    return (check_labels("outputs", outputs if outputs is not None else here),
-            check_labels("inputs", inputs if inputs is not None else here))
+    return (_housing_alias(c, check_labels("outputs", outputs if outputs is not None else here)),
+            _housing_alias(c, check_labels("inputs", inputs if inputs is not None else here)))
+
+
+def _housing_alias(c, labels: tuple[str, ...]) -> tuple[str, ...]:
+    """``<bearing>.support.<d>`` (the name older logs used) is ``<bearing>.housing.<d>``, the
+    bearing's outer end: accepted on input so that scripts written for the logs' name work."""
+    bearings = {b.name for b in c.bearings}
+    out = []
+    for lab in labels:
+        parts = lab.split(".")
+        if len(parts) == 3 and parts[1] == "support" and parts[0] in bearings:
+            lab = f"{parts[0]}.housing.{parts[2]}"
+        out.append(lab)
+    return tuple(out)
 
 
 def _grid(to_hz, lines, speed_rpm, synchronous):

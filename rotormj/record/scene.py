@@ -152,7 +152,7 @@ class SceneGeometry:
         Recorded stations on the shaft (their ``<name>.y``/``.z`` fields) the line goes through.
     disks : tuple of (name, x_m, diameter_m, thickness_m)
     supports : tuple of (name, x_m, size_m)
-        Support top masses: drawn from the ``<name>.y``/``.z`` fields (e.g. ``ib.support``).
+        Support top masses: drawn from the ``<name>.y``/``.z`` fields (e.g. ``ib.housing``).
     scale : float
         Deflection magnification.
     """
@@ -192,7 +192,7 @@ def scene_geometry(case, scale: float | None = None) -> SceneGeometry:
         dd = max(2 * math.sqrt(2 * ip / m), 2 * dia) if m > 0 and ip > 0 else 3 * dia
         thick = min(max(m / (7850 * math.pi * dd**2 / 4), 0.2 * dia), 0.1 * length)
         disks.append((d.name, float(d.position_m), dd, thick))
-    supports = tuple((f"{b.name}.support", float(b.position_m), 2.5 * dia) for b in case.bearings)
+    supports = tuple((f"{b.name}.housing", float(b.position_m), 2.5 * dia) for b in case.bearings)
     if scale is None:
         scale = 10.0 ** round(math.log10(0.05 * length / 1e-4))
     return SceneGeometry(length, dia, stations, tuple(disks), supports, float(scale))

@@ -85,6 +85,11 @@ def _field(log: LogData, names: Sequence[str]) -> tuple[str, np.ndarray] | None:
     return None
 
 
+def housing_name(station: str) -> str:
+    """``<bearing>.housing`` for the old spelling ``<bearing>.support`` (an alias on input)."""
+    return station[: -len(".support")] + ".housing" if station.endswith(".support") else station
+
+
 def find_stations(fields: Sequence[str]) -> list[tuple[str, str, str]]:
     """(station, y field, z field) for every station with both displacements, in field order.
 
@@ -93,6 +98,8 @@ def find_stations(fields: Sequence[str]) -> list[tuple[str, str, str]]:
     """
     fs = set(fields)
     out, seen = [], set()
+    # logs before issue 16 named a bearing's outer end <bearing>.support.<d>; it is
+    # <bearing>.housing.<d> everywhere now (frf, couple, MJCF sites, logs): one name in the review
     for f in fields:
         if f in _NOT_STATIONS:
             continue
@@ -105,7 +112,11 @@ def find_stations(fields: Sequence[str]) -> list[tuple[str, str, str]]:
                     if sep == "_" and (st.replace("_", ".") in seen):
                         continue
                     seen.add(st)
-                    out.append((st, f, fz))
+                    name = housing_name(st)
+                    if name != st and name in seen:
+                        continue
+                    seen.add(name)
+                    out.append((name, f, fz))
                 break
     return out
 
@@ -127,7 +138,7 @@ def run_signals(log: LogData, stations: Sequence[str] | None = None, case=None) 
         raise ReviewError(f"log has {t.size} samples: too few to review")
     found = find_stations(list(log.fields))
     if stations:
-        want = list(stations)
+        want = [housing_name(s) for s in stations]
         by = {s: (s, fy, fz) for s, fy, fz in found}
         missing = [s for s in want if s not in by]
         if missing:

@@ -14,7 +14,7 @@ Recorded signals (SI, stationary frame)
 ``<station>.y``, ``<station>.z``, ``<station>.vy``, ``<station>.vz`` for every disk, bearing,
 unbalance and user station (m, m/s); ``<bearing>.force_y``, ``<bearing>.force_z``: the force
 the bearing transmits to its housing, ``k (q_shaft - q_housing) + c (...)'`` (N); with a
-support chain ``<bearing>.support.y``, ``.z``, ``.vy``, ``.vz``: motion of the chain's top
+support chain ``<bearing>.housing.y``, ``.z``, ``.vy``, ``.vz``: motion of the chain's top
 mass m1 (m, m/s).  Events: ``keyphasor`` once per revolution (when the spin angle passes a
 multiple of 2 pi, interpolated), with the revolution number.
 """
@@ -134,7 +134,7 @@ class _Signals:
                 top = next((f"{b.name}.{t}.{d}" for t in ("chain1", "housing") if f"{b.name}.{t}.{d}.pos" in sens), None)
                 if top is not None:
                     p, v = sens[f"{top}.pos"], sens[f"{top}.vel"]
-                    self.fields += [f"{b.name}.support.{d}", f"{b.name}.support.v{d}"]
+                    self.fields += [f"{b.name}.housing.{d}", f"{b.name}.housing.v{d}"]
                     # the chain's top mass rests at -lever along d
                     cols += [("s", p + 1 + j, 1.0, LEVER_M), ("s", v + 1 + j, 1.0, 0.0)]
         self.cols = cols
@@ -292,7 +292,7 @@ def run_profile(case: Case, profile: SpeedProfile | None = None, out=None, segme
     warn_sum0 = sum(d.warning[w].number for w in _BAD)
     # sensordata columns that are displacements (station and support positions)
     pos_cols = np.array(sorted({sig.idx[j] for j, f in enumerate(sig.fields)
-                                if f.endswith((".y", ".z")) and ".support." not in f and sig.cols[j] is not None}), dtype=int)
+                                if f.endswith((".y", ".z")) and ".housing." not in f and sig.cols[j] is not None}), dtype=int)
     status = "completed"
     err_msg = None
     max_err = 0.0

@@ -19,8 +19,8 @@ foxglove_messages = pytest.importorskip("foxglove.messages")  # test extra: foxg
 FS, DUR, F_SPIN = 2000.0, 3.0, 25.0  # Hz, s, Hz
 STATIONS = (("a", 0.0), ("disk", 0.5), ("b", 1.0))
 AMP = {"a": 10e-6, "disk": 40e-6, "b": 12e-6}
-GEOM = SceneGeometry(1.2, 0.05, STATIONS, (("disk", 0.5, 0.4, 0.05),), (("b.support", 1.0, 0.1),), scale=1000.0)
-FIELDS = ["speed_rpm", "spin_angle_rad", "a.y", "a.z", "disk.y", "disk.z", "b.y", "b.z", "b.support.y", "b.support.z"]
+GEOM = SceneGeometry(1.2, 0.05, STATIONS, (("disk", 0.5, 0.4, 0.05),), (("b.housing", 1.0, 0.1),), scale=1000.0)
+FIELDS = ["speed_rpm", "spin_angle_rad", "a.y", "a.z", "disk.y", "disk.z", "b.y", "b.z", "b.housing.y", "b.housing.z"]
 
 
 def _signals():
@@ -98,7 +98,7 @@ def test_scene_messages_decode_with_the_foxglove_schema(scene_log):
                                    [0.5, 1000 * v[i, col["disk.y"]], 1000 * v[i, col["disk.z"]]], atol=1e-12)
         assert cyl.size.x == pytest.approx(0.4) and cyl.size.z == pytest.approx(0.05)
         (cube,) = e.cubes
-        assert cube.pose.position.y == pytest.approx(1000 * v[i, col["b.support.y"]], abs=1e-12)
+        assert cube.pose.position.y == pytest.approx(1000 * v[i, col["b.housing.y"]], abs=1e-12)
         (txt,) = e.texts
         assert "deflection x 1000" in txt.text and "1500 rpm" in txt.text
 

@@ -68,3 +68,15 @@ def test_old_log_with_a_relative_path_beside_its_case(frame_case, tmp_path, monk
     log.rename(moved)
     r = _predict(moved, tmp_path, monkeypatch)
     assert r.exit_code == 2 and "frame_frf.csv" in r.stderr and "Traceback" not in r.output
+
+
+def test_bearing_outer_end_is_one_name():
+    """Issue 16 item 10: the bearing's outer end was `ib.housing` in frf/couple and MJCF but
+    `ib.support` in logs and the review.  Logs now say `ib.housing.y`; an older log's
+    `ib.support.y` is reviewed as station `ib.housing` (and `--stations ib.support` finds it)."""
+    from rotormj.review.signals import find_stations
+
+    new = find_stations(["speed_rpm", "ib.y", "ib.z", "ib.housing.y", "ib.housing.z"])
+    old = find_stations(["speed_rpm", "ib.y", "ib.z", "ib.support.y", "ib.support.z"])
+    assert [s for s, _, _ in new] == [s for s, _, _ in old] == ["ib", "ib.housing"]
+    assert old[1][1:] == ("ib.support.y", "ib.support.z")

@@ -88,7 +88,7 @@ def test_dwell_records_signals_and_keyphasor(tmp_path):
                       progress=lambda t, rpm, f: seen.append((t, rpm, f)))
     assert res.status == "completed"
     assert res.t_s.size == 500 and res.t_s[-1] == pytest.approx(0.1)
-    for f in ("speed_rpm", "speed_rad_s", "spin_angle_rad", "impeller.y", "impeller.vz", "ib.force_y", "ob.support.z"):
+    for f in ("speed_rpm", "speed_rad_s", "spin_angle_rad", "impeller.y", "impeller.vz", "ib.force_y", "ob.housing.z"):
         assert f in res.fields
     # 50 rev/s for 0.1 s: a pulse every 20 ms (the last one may fall just after the end)
     assert len(res.keyphasor_s) in (4, 5)
@@ -98,7 +98,7 @@ def test_dwell_records_signals_and_keyphasor(tmp_path):
     assert seen and seen[-1][2] == pytest.approx(1.0)
     # bearing force is k * (shaft - housing) for the tendon
     k = case.bearings[0].k_n_per_m[0, 0]
-    rel = res["ib.y"] - res["ib.support.y"]
+    rel = res["ib.y"] - res["ib.housing.y"]
     assert np.allclose(res["ib.force_y"], k * rel, rtol=1e-6, atol=1e-6 * np.max(np.abs(k * rel)))
     log = read_log(out)
     np.testing.assert_allclose(log["impeller.y"], res["impeller.y"])
