@@ -18,31 +18,91 @@ import numpy as np
 from rotormj import __version__
 from rotormj.errors import RotormjError
 
-# Options that take several values after one flag (``--speed-rpm 0 1800 3600``); click takes
-# one value per flag, so main() rewrites them to repeated flags before click parses.
-MULTI_VALUE_OPTIONS = ("--speed-rpm", "--orbit-rpm")
+# One rule for every option that takes several values (click's ``multiple=True``): the values
+# may follow one flag (``--out a.y b.y``, ``--speed-rpm 0 1800 3600``) or the flag may be
+# repeated (``--out a.y --out b.y``).  click takes one value per flag, so main() rewrites the
+# first form into the second before click parses.  The values after a flag end at the next
+# option or at the first word that cannot be such a value: a number for speeds, a DOF label
+# ``<station>.<dir>`` for --out/--in, a station name (no dot, not a file) for --at, an FRF file
+# (.csv/.uff/.unv/.npz) for --frf/--support-frf.  So a CASE written after them is still the CASE.
 RPM = math.pi / 30.0
+_DIRS = (".y", ".z", ".ry", ".rz")
+_FRF_SUFFIXES = (".csv", ".uff", ".unv", ".npz")
+
+
+def _is_number(a: str) -> bool:
+    try:
+        float(a)
+    except ValueError:
+        return False
+    return True
+
+
+def _value_kind(param) -> str:
+    """How the values of a multiple option look: number, label, station or frf."""
+    if isinstance(param.type, (click.types.FloatParamType, click.types.IntParamType)):
+        return "number"
+    if "--out" in param.opts or "--in" in param.opts:
+        return "label"
+    if isinstance(param.type, click.Path):
+        return "frf"
+    return "station"
+
+
+def _takes(kind: str, a: str) -> bool:
+    if kind == "number":
+        return _is_number(a)
+    if a.startswith("-"):
+        return False
+    if kind == "label":
+        return a.endswith(_DIRS) and not Path(a).is_file()
+    if kind == "frf":
+        return a.lower().endswith(_FRF_SUFFIXES)
+    return "." not in a and not Path(a).exists()
+
+
+def _multi_options(argv: list[str]) -> tuple[dict[str, str], set[str]]:
+    """(option spelling -> value kind for the command's multiple options, the spellings of its
+    one-number options) for the command in ``argv``."""
+    cmd = next((cli.commands[a] for a in argv if a in cli.commands), None)
+    if cmd is None:
+        return {}, set()
+    opts = [p for p in cmd.params if isinstance(p, click.Option) and not p.is_flag]
+    single = {o for p in opts if not p.multiple and p.nargs == 1 and _value_kind(p) == "number" for o in p.opts}
+    return {o: _value_kind(p) for p in opts if p.multiple for o in p.opts}, single
+
 
 def _expand_multi(argv: list[str]) -> list[str]:
+    """``argv`` with every multiple option's values behind a flag each (the rule above).
+
+    Raises
+    ------
+    click.UsageError
+        Several numbers after an option that takes one (``frf --speed-rpm 0 1800``): the
+        second would be taken for the CASE file.
+    """
+    multi, single = _multi_options(argv)
+    for k, a in enumerate(argv[:-2]):
+        if a in single and _is_number(argv[k + 1]) and _is_number(argv[k + 2]):
+            raise click.UsageError(f"{a} takes one value here, got {argv[k + 1]} {argv[k + 2]}")
     out, i = [], 0
     while i < len(argv):
         a = argv[i]
         out.append(a)
-        if a in MULTI_VALUE_OPTIONS:
-            i += 1
-            first = True
-            while i < len(argv):
-                try:
-                    float(argv[i])
-                except ValueError:
-                    break
-                if not first:
-                    out.append(a)
-                out.append(argv[i])
-                first = False
-                i += 1
-            continue
         i += 1
+        if a == "--":
+            out += argv[i:]
+            break
+        kind = multi.get(a)
+        if kind is None:
+            continue
+        # the first value is the flag's own (click checks it); later ones get the flag again
+        if i < len(argv):
+            out.append(argv[i])
+            i += 1
+        while i < len(argv) and _takes(kind, argv[i]):
+            out += [a, argv[i]]
+            i += 1
     return out
 
 def _err(msg: str):
@@ -114,8 +174,10 @@ TO_RPM_HELP = ("Highest speed, rpm (default: the case's [runup] stop_rpm, at lea
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
-        click.option("--out", "outs", multiple=True, help="Output DOF label(s); default <first disk>.y."),
-        click.option("--in", "ins", multiple=True, help="Input DOF label(s); default <first disk>.y."),
+        click.option("--out", "outs", multiple=True,
+                     help="Output DOF label(s), several after one flag or repeated; default <first disk>.y."),
+        click.option("--in", "ins", multiple=True,
+                     help="Input DOF label(s), several after one flag or repeated; default <first disk>.y."),
         click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
         click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
         click.option("--speed-rpm", default=0.0, show_default=True, type=float),
@@ -289,7 +351,7 @@ def _report_frf(res, as_json):
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
-@click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
+@click.option("--at", "stations", multiple=True, help="Station(s) to report, several after one flag or repeated (default: every disk and bearing).")
 @click.option("--plot", type=click.Path(dir_okay=False))
 @model_option
 @force_option
@@ -761,7 +823,11 @@ def main(argv: list[str] | None = None):
     _default_showwarning = warnings.showwarning
     warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
-    cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
+    try:
+        args = _expand_multi(argv)
+    except click.UsageError as e:
+        _err(e.message)
+    cli.main(args=args, prog_name="rotormj", standalone_mode=True)
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 
 import json
 
+import click
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -147,3 +148,29 @@ def test_review_cli(tmp_path):
     assert r.exit_code == 0, r.output
     rec = json.loads(r.stdout)["recovered"]
     assert 0 < rec["samples"] < json.loads(run("review", str(log), "--json", "--quiet").stdout)["summary"]["samples"]
+
+
+def test_one_rule_for_multi_value_options(tmp_path):
+    """Issue 16 item 10: `--out a.y b.y` failed ("case file 'b.y' not found") while
+    `--speed-rpm 0 1800` worked.  Every option taking several values takes them after one flag
+    or repeated, with the same result; a CASE after them is still the CASE."""
+    from rotormj.case.loader import builtin_case_path
+
+    case = str(builtin_case_path("reference_pump"))
+    pairs = [
+        (["frf", "--out", "impeller.y", "ib.y", case, "--in", "ib.z", "impeller.z", "--lines", "20"],
+         ["frf", "--out", "impeller.y", "--out", "ib.y", case, "--in", "ib.z", "--in", "impeller.z", "--lines", "20"]),
+        (["unbalance", "--at", "impeller", "ob", case, "--speeds", "20"],
+         ["unbalance", case, "--at", "impeller", "--at", "ob", "--speeds", "20"]),
+        (["modal", "--speed-rpm", "0", "1800", case, "--modes", "2"],
+         ["modal", case, "--speed-rpm", "0", "--speed-rpm", "1800", "--modes", "2"]),
+    ]
+    for one_flag, repeated in pairs:
+        a, b = run(*one_flag, "--json"), run(*repeated, "--json")
+        assert a.exit_code == 0 and b.exit_code == 0, a.output + b.output
+        assert json.loads(a.stdout) == json.loads(b.stdout)
+    doc = json.loads(run(*pairs[0][0], "--json").stdout)
+    assert [(p["output"], p["input"]) for p in doc["pairs"]][:2] == [("impeller.y", "ib.z"), ("impeller.y", "impeller.z")]
+    # an option that takes one number refuses a second instead of reading it as the CASE
+    with pytest.raises(click.UsageError, match="--speed-rpm takes one value here, got 0 1800"):
+        _expand_multi(["frf", "--speed-rpm", "0", "1800"])
