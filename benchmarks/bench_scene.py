@@ -41,7 +41,7 @@ def fields_and_data(case, seconds, fs=10_000.0):
             cols.append(1e3 * np.cos(th))
     for b in case.bearings:
         for d in ("y", "z"):
-            fields += [f"{b.name}.support.{d}", f"{b.name}.support.v{d}"]
+            fields += [f"{b.name}.housing.{d}", f"{b.name}.housing.v{d}"]
             cols += [2e-6 * np.cos(th), 1e-4 * np.sin(th)]
     return fields, t, np.column_stack(cols)
 
