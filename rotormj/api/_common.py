@@ -160,7 +160,8 @@ def speed_range(from_rpm: float, to_rpm: float, to_defaulted: bool = False) -> t
     if hi <= lo:
         why = (" (the case's default top speed: [runup] stop_rpm, at least 1.25 x the maximum continuous speed; "
                "give --to-rpm)") if to_defaulted else ""
-        raise RotormjError(f"to_rpm: must exceed from_rpm ({lo:g} rpm), got {hi:g}{why}")
+        # both spellings: the keyword a script passed and the option a command line gave
+        raise RotormjError(f"to_rpm (--to-rpm): must exceed from_rpm (--from-rpm) {lo:g} rpm, got {hi:g}{why}")
     return lo, hi
 
 

@@ -89,7 +89,7 @@ def test_cli_and_api_give_the_same_error(existing, tmp_path):
 
 def test_reversed_range_message_names_both_speeds():
     err = api_error(rotormj.unbalance, from_rpm=6000, to_rpm=100)
-    assert str(err) == "to_rpm: must exceed from_rpm (6000 rpm), got 100"
+    assert str(err) == "to_rpm (--to-rpm): must exceed from_rpm (--from-rpm) 6000 rpm, got 100"
 
 
 def test_force_overwrites_in_both(existing, tmp_path):

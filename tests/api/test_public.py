@@ -94,7 +94,7 @@ def test_errors_are_the_named_exceptions_with_the_cli_messages():
 
     with pytest.raises(rotormj.RotormjError, match="the case's support is already chains"):
         rotormj.fit_support(table4_case_text())
-    with pytest.raises(rotormj.RotormjError, match=r"to_rpm: must exceed from_rpm \(3000 rpm\), got 2000"):
+    with pytest.raises(rotormj.RotormjError, match=r"to_rpm \(--to-rpm\): must exceed from_rpm \(--from-rpm\) 3000 rpm, got 2000"):
         rotormj.campbell(from_rpm=3000, to_rpm=2000)
     with pytest.raises(rotormj.RotormjError, match="modes: expected an integer >= 1, got 0"):
         rotormj.modal(modes=0)
