@@ -18,31 +18,91 @@ import numpy as np
 from rotormj import __version__
 from rotormj.errors import RotormjError
 
-# Options that take several values after one flag (``--speed-rpm 0 1800 3600``); click takes
-# one value per flag, so main() rewrites them to repeated flags before click parses.
-MULTI_VALUE_OPTIONS = ("--speed-rpm", "--orbit-rpm")
+# One rule for every option that takes several values (click's ``multiple=True``): the values
+# may follow one flag (``--out a.y b.y``, ``--speed-rpm 0 1800 3600``) or the flag may be
+# repeated (``--out a.y --out b.y``).  click takes one value per flag, so main() rewrites the
+# first form into the second before click parses.  The values after a flag end at the next
+# option or at the first word that cannot be such a value: a number for speeds, a DOF label
+# ``<station>.<dir>`` for --out/--in, a station name (no dot, not a file) for --at, an FRF file
+# (.csv/.uff/.unv/.npz) for --frf/--support-frf.  So a CASE written after them is still the CASE.
 RPM = math.pi / 30.0
+_DIRS = (".y", ".z", ".ry", ".rz")
+_FRF_SUFFIXES = (".csv", ".uff", ".unv", ".npz")
+
+
+def _is_number(a: str) -> bool:
+    try:
+        float(a)
+    except ValueError:
+        return False
+    return True
+
+
+def _value_kind(param) -> str:
+    """How the values of a multiple option look: number, label, station or frf."""
+    if isinstance(param.type, (click.types.FloatParamType, click.types.IntParamType)):
+        return "number"
+    if "--out" in param.opts or "--in" in param.opts:
+        return "label"
+    if isinstance(param.type, click.Path):
+        return "frf"
+    return "station"
+
+
+def _takes(kind: str, a: str) -> bool:
+    if kind == "number":
+        return _is_number(a)
+    if a.startswith("-"):
+        return False
+    if kind == "label":
+        return a.endswith(_DIRS) and not Path(a).is_file()
+    if kind == "frf":
+        return a.lower().endswith(_FRF_SUFFIXES)
+    return "." not in a and not Path(a).exists()
+
+
+def _multi_options(argv: list[str]) -> tuple[dict[str, str], set[str]]:
+    """(option spelling -> value kind for the command's multiple options, the spellings of its
+    one-number options) for the command in ``argv``."""
+    cmd = next((cli.commands[a] for a in argv if a in cli.commands), None)
+    if cmd is None:
+        return {}, set()
+    opts = [p for p in cmd.params if isinstance(p, click.Option) and not p.is_flag]
+    single = {o for p in opts if not p.multiple and p.nargs == 1 and _value_kind(p) == "number" for o in p.opts}
+    return {o: _value_kind(p) for p in opts if p.multiple for o in p.opts}, single
+
 
 def _expand_multi(argv: list[str]) -> list[str]:
+    """``argv`` with every multiple option's values behind a flag each (the rule above).
+
+    Raises
+    ------
+    click.UsageError
+        Several numbers after an option that takes one (``frf --speed-rpm 0 1800``): the
+        second would be taken for the CASE file.
+    """
+    multi, single = _multi_options(argv)
+    for k, a in enumerate(argv[:-2]):
+        if a in single and _is_number(argv[k + 1]) and _is_number(argv[k + 2]):
+            raise click.UsageError(f"{a} takes one value here, got {argv[k + 1]} {argv[k + 2]}")
     out, i = [], 0
     while i < len(argv):
         a = argv[i]
         out.append(a)
-        if a in MULTI_VALUE_OPTIONS:
-            i += 1
-            first = True
-            while i < len(argv):
-                try:
-                    float(argv[i])
-                except ValueError:
-                    break
-                if not first:
-                    out.append(a)
-                out.append(argv[i])
-                first = False
-                i += 1
-            continue
         i += 1
+        if a == "--":
+            out += argv[i:]
+            break
+        kind = multi.get(a)
+        if kind is None:
+            continue
+        # the first value is the flag's own (click checks it); later ones get the flag again
+        if i < len(argv):
+            out.append(argv[i])
+            i += 1
+        while i < len(argv) and _takes(kind, argv[i]):
+            out += [a, argv[i]]
+            i += 1
     return out
 
 def _err(msg: str):
@@ -93,26 +153,12 @@ force_option = click.option("--force", is_flag=True,
                             help="Overwrite existing output files (an input file is never overwritten).")
 
 
-def _check_range(lo, hi, lo_name: str, hi_name: str):
-    """A speed/frequency range must increase (a reversed one would give descending axes)."""
-    if lo is not None and hi is not None and not lo < hi:
-        _err(f"{lo_name} {lo:g} must be below {hi_name} {hi:g}")
-
-
 def _check_outputs(force: bool = False, files=(), dirs=(), inputs=()):
-    """Check every output path before any work (rotormj.outputs: the one overwrite rule).
+    """Check every output path before loading anything (the API function checks them again
+    with the same rule and message, :func:`rotormj.api._common.check_outputs`)."""
+    from rotormj.api._common import check_outputs
 
-    ``files`` and ``dirs`` are (option name, path or None) pairs; ``inputs`` the input paths.
-    """
-    from rotormj.outputs import check_output_dir, check_output_file
-
-    ins = [i for i in inputs if i]
-    for what, path in files:
-        if path:
-            check_output_file(path, overwrite=force, inputs=ins, what=what)
-    for what, path in dirs:
-        if path:
-            check_output_dir(path, inputs=ins, what=what)
+    check_outputs(force=force, files=files, dirs=dirs, inputs=inputs)
 
 
 model_option = click.option("--model", default="auto", show_default=True,
@@ -128,8 +174,10 @@ TO_RPM_HELP = ("Highest speed, rpm (default: the case's [runup] stop_rpm, at lea
 def _frf_options(f):
     """The options ``frf`` and ``couple`` share: DOFs, frequency grid, spin speed."""
     for opt in reversed((
-        click.option("--out", "outs", multiple=True, help="Output DOF label(s); default <first disk>.y."),
-        click.option("--in", "ins", multiple=True, help="Input DOF label(s); default <first disk>.y."),
+        click.option("--out", "outs", multiple=True,
+                     help="Output DOF label(s), several after one flag or repeated; default <first disk>.y."),
+        click.option("--in", "ins", multiple=True,
+                     help="Input DOF label(s), several after one flag or repeated; default <first disk>.y."),
         click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True)),
         click.option("--lines", default=1000, show_default=True, type=click.IntRange(2)),
         click.option("--speed-rpm", default=0.0, show_default=True, type=float),
@@ -250,11 +298,11 @@ def campbell(case, to_rpm, from_rpm, n_speeds, modes, plot, model, force, as_jso
     """Campbell diagram with tracked modes and 1x critical speeds."""
     from rotormj.api.campbell import campbell as run
 
-    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
     _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
     with _progress("Campbell", as_json) as cb:
-        r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb)
+        r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, modes=modes, plot=plot, model=model, progress=cb,
+                force=force)
     if as_json:
         _emit(r.to_dict())
         return
@@ -281,7 +329,7 @@ def frf(case, outs, ins, to_hz, lines, speed_rpm, synchronous, plot, csv_path, m
     _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case])
 
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
-                    synchronous=synchronous, plot=plot, csv=csv_path, model=model), as_json)
+                    synchronous=synchronous, plot=plot, csv=csv_path, model=model, force=force), as_json)
 
 def _report_frf(res, as_json):
     """The shared tail of ``frf`` and ``couple``: JSON or text."""
@@ -303,7 +351,7 @@ def _report_frf(res, as_json):
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--from-rpm", default=0.0, show_default=True, type=click.FloatRange(min=0))
 @click.option("--speeds", "n_speeds", default=1000, show_default=True, type=click.IntRange(2))
-@click.option("--at", "stations", multiple=True, help="Station(s) to report (default: every disk and bearing).")
+@click.option("--at", "stations", multiple=True, help="Station(s) to report, several after one flag or repeated (default: every disk and bearing).")
 @click.option("--plot", type=click.Path(dir_okay=False))
 @model_option
 @force_option
@@ -312,10 +360,10 @@ def unbalance(case, to_rpm, from_rpm, n_speeds, stations, plot, model, force, as
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station."""
     from rotormj.api.unbalance import unbalance as run
 
-    _check_range(from_rpm, to_rpm, "--from-rpm", "--to-rpm")
     _check_outputs(force, files=[("--plot", plot)], inputs=[case])
 
-    r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model)
+    r = run(case, to_rpm=to_rpm, from_rpm=from_rpm, speeds=n_speeds, at=list(stations) or None, plot=plot, model=model,
+            force=force)
     doc = r.to_dict()
     if as_json:
         _emit(doc)
@@ -356,14 +404,12 @@ def fit_support(case, frf_files, node_map, pairs, n_dof, combine, drop_unrealiza
     """The support's equivalent: a multi-port network, or chains per bearing and direction (eqs. 12, 25-28)."""
     from rotormj.api.fit_support import fit_support as run
 
-    if not frf_files and (node_map or pairs):
-        _err("fit-support: --node-map and --pairs apply to --frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--plot-entries", plot_entries), ("--write-case", write_to)],
                    inputs=[case, *frf_files])
     with _progress("fitting the support's equivalent", as_json) as cb:
         res = run(case, frf=list(frf_files) or None, dof=n_dof, combine=combine, drop_unrealizable=drop_unrealizable,
                   plot=plot, write_case=write_to, node_map=node_map, pairs=pairs, notes=_echo_note, progress=cb,
-                  plot_entries=plot_entries, equivalent=equivalent)
+                  plot_entries=plot_entries, equivalent=equivalent, force=force)
     from rotormj.api.fit_network import NetworkFitResult
 
     if isinstance(res, NetworkFitResult):
@@ -426,17 +472,15 @@ def couple(case, outs, ins, to_hz, lines, speed_rpm, synchronous, support_frf, n
     """Impedance coupling of the rotor with the support's FRFs (eq. 24, general form)."""
     from rotormj.api.frf import couple as run
 
-    if not support_frf and (node_map or pairs):
-        _err("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / pairs in the case)")
     _check_outputs(force, files=[("--plot", plot), ("--csv", csv_path)], inputs=[case, *support_frf])
     _report_frf(run(case, outputs=outs or None, inputs=ins or None, to_hz=to_hz, lines=lines, speed_rpm=speed_rpm,
                     synchronous=synchronous, support_frf=list(support_frf) or None, plot=plot, csv=csv_path,
-                    node_map=node_map, pairs=pairs, notes=_echo_note), as_json)
+                    node_map=node_map, pairs=pairs, notes=_echo_note, force=force), as_json)
 
 @cli.command()
 @case_argument
 @refit_option
-@click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the paper's Figures 3, 5, 6, 7 here.")
+@click.option("--plot-dir", type=click.Path(), help="Write the paper's Figures 3, 5, 6, 7 here.")
 @click.option("--to-hz", default=300.0, show_default=True, type=click.FloatRange(min=0, min_open=True))
 @click.option("--to-rpm", type=click.FloatRange(min=0, min_open=True), help=TO_RPM_HELP)
 @click.option("--lines", default=1200, show_default=True, type=click.IntRange(10))
@@ -483,7 +527,7 @@ def mjcf_cmd(case, segments, out, gravity, force, as_json):
         out = str(Path("mjcf") / (slug(_load(case).name) + ".xml"))
     _check_outputs(force, files=[("-o", out)], inputs=[case])
 
-    r = run(case, segments=segments, output=out, gravity=gravity, messages=None if as_json else _note)
+    r = run(case, segments=segments, output=out, gravity=gravity, messages=None if as_json else _note, force=force)
     if as_json:
         _emit(r.to_dict())
     else:
@@ -522,7 +566,8 @@ def run_up(case, from_rpm, to_rpm, rate_rpm_per_s, dwell_rpm, duration_s, coast_
         try:
             with graceful_signals():
                 res = run(c, profile=profile, segments=segments, timestep_s=timestep_s, record_rate_hz=record_rate_hz,
-                          output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note)
+                          output=path, keep_arrays=False, progress=cb, messages=None if as_json else _note,
+                          force=force)
         except KeyboardInterrupt as e:
             res = getattr(e, "result", None) or RunUpResult(c.name, str(path), "interrupted", None, profile)
         except SimulationError as e:
@@ -569,7 +614,7 @@ def _sim_progress(duration_s: float, quiet: bool):
 # --------------------------------------------------------------------------- review
 @cli.command()
 @click.argument("log", required=False, type=click.Path(dir_okay=False))
-@click.option("--plot-dir", type=click.Path(file_okay=False), help="Write the PNG plots there.")
+@click.option("--plot-dir", type=click.Path(), help="Write the PNG plots there.")
 @click.option("--orbit-rpm", "orbit_rpm", multiple=True, type=click.FloatRange(min=0, min_open=True),
               help="Speed(s) for orbit plots (filtered 1x and raw), e.g. --orbit-rpm 1800 5900.")
 @click.option("--predict", is_flag=True,
@@ -595,8 +640,6 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
     """
     from rotormj.api.review import review as run
 
-    if broken and not fixed:
-        _err("--recover BROKEN.mcap needs -o FIXED.mcap")
     _check_outputs(force, files=[("-o", fixed), ("--extract-case", extract_to)], dirs=[("--plot-dir", plot_dir)],
                    inputs=[log, broken])
     if slow_roll_rpm and slow_roll_auto:
@@ -604,7 +647,7 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
     slow_roll = "auto" if slow_roll_auto else (tuple(slow_roll_rpm) if slow_roll_rpm else None)
     with _progress("review", quiet or as_json) as cb:
         res = run(log, plot_dir=plot_dir, orbit_rpm=tuple(orbit_rpm), predict=predict, extract_case=extract_to,
-                  recover=broken, output=fixed, progress=cb, probes=probes, slow_roll=slow_roll)
+                  recover=broken, output=fixed, progress=cb, probes=probes, slow_roll=slow_roll, force=force)
     rep = res.recovery
     if rep is not None:
         last = f"{rep.last_t_s:.6g} s" if math.isfinite(rep.last_t_s) else "none"
@@ -687,7 +730,7 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
 @click.argument("study", type=click.Path(dir_okay=False, exists=True))
 @click.option("--workers", type=click.IntRange(1), help="Local worker processes (default: the usable cores).")
 @click.option("--scheduler", metavar="tcp://HOST:8786", help="Run on this Dask distributed scheduler instead.")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), help="Output directory (default: logs/<study file stem>).")
+@click.option("--out", "out_dir", type=click.Path(), help="Output directory (default: logs/<study file stem>).")
 @click.option("--retry-failed", is_flag=True, help="Compute the points that failed last time again.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @json_option
@@ -723,7 +766,7 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
 # --------------------------------------------------------------------------- demo
 @cli.command()
 @case_argument
-@click.option("--out", "out_dir", default="logs/demo", show_default=True, type=click.Path(file_okay=False))
+@click.option("--out", "out_dir", default="logs/demo", show_default=True, type=click.Path())
 @click.option("--quick", is_flag=True, help="Coarser model and faster ramp (under a minute; used by the tests).")
 @json_option
 def demo(case, out_dir, quick, as_json):
@@ -780,7 +823,11 @@ def main(argv: list[str] | None = None):
     _default_showwarning = warnings.showwarning
     warnings.showwarning = _show_warning
     argv = list(sys.argv[1:] if argv is None else argv)
-    cli.main(args=_expand_multi(argv), prog_name="rotormj", standalone_mode=True)
+    try:
+        args = _expand_multi(argv)
+    except click.UsageError as e:
+        _err(e.message)
+    cli.main(args=args, prog_name="rotormj", standalone_mode=True)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
@@ -46,7 +47,7 @@ class NetworkFitResult(CommandResult):
     def case_with_network(self) -> Case:
         """The case with ``[support] source = "network"`` holding the network (reads back)."""
         from rotormj.case.schema import SupportSpec  # noqa: PLC0415
-        from rotormj.case.writer import case_to_toml  # noqa: PLC0415
+        from rotormj.case.writer import case_text  # noqa: PLC0415
 
         net = self.fit.network
         spec = {"dofs": net.dofs, "ports": net.ports, "mass_kg": tuple(net.mass_kg.tolist()),
@@ -56,12 +57,13 @@ class NetworkFitResult(CommandResult):
         if missing:
             raise RotormjError(f"write_case: the network has no housing point for {', '.join(missing)}")
         c = replace(self.base_case, support=SupportSpec("network", network=spec, equivalent="network"))
-        return c.replace(source_text=case_to_toml(c))
+        # over the user's own text: their comments and number spellings stay (rotormj.case.writer.case_text)
+        return c.replace(source_text=case_text(c, self.base_case))
 
     def write_case(self, path: PathLike) -> Path:
         from rotormj.case.writer import write_case  # noqa: PLC0415
 
-        return write_case(self.case_with_network(), path)
+        return write_case(self.case_with_network(), path, base=self.base_case)
 
     def plot(self, path: PathLike) -> Path:
         """Every support FRF entry beside the network's, as a PNG."""
@@ -96,7 +98,7 @@ class NetworkFitResult(CommandResult):
 
 def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, drop_unrealizable: bool | None = None,
                 plot: PathLike | None = None, write_case: PathLike | None = None, node_map=None,
-                pairs: str | None = None, notes=None) -> NetworkFitResult:
+                pairs: str | None = None, notes=None, force: bool = False) -> NetworkFitResult:
     """The support's multi-port network (``rotormj fit-support --equivalent network``).
 
     From the case's ``[support]`` (exact from the modes of a structural or modal support, one
@@ -107,6 +109,8 @@ def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dro
     from rotormj.supports.network import fit_support_network  # noqa: PLC0415
     from rotormj.supports.sources import port_labels  # noqa: PLC0415
 
+    files_in = [frf] if isinstance(frf, (str, Path)) else (list(frf) if frf is not None and not isinstance(frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--write-case", write_case)], inputs=case_inputs(case) + files_in)
     c = as_case(case)
     ports = port_labels(c)
     if frf is not None:
