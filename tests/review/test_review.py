@@ -189,7 +189,7 @@ def test_sim_summary(sim_review, sim_case):
     assert s["model"]["segments"] == str(SIM_SEGMENTS) and s["model"]["integrator"] == "RK4"
     assert s["record_rate_hz"] == pytest.approx(4000) and s["duration_s"] == pytest.approx(2.5, abs=1e-3)
     assert s["speed_min_rpm"] == pytest.approx(600, abs=1) and s["speed_max_rpm"] == pytest.approx(3600, abs=1)
-    assert {"impeller", "ib", "ob", "ib.support", "ob.support"} <= set(s["stations"])
+    assert {"impeller", "ib", "ob", "ib.housing", "ob.housing"} <= set(s["stations"])
     assert {"/rotor/state", "/rotor/state_batch", "/rotor/keyphasor"} <= {c["topic"] for c in s["channels"]}
     assert {"case.toml", "model.xml"} <= {a["name"] for a in s["attachments"]}
 
