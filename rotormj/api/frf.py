@@ -8,6 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import (
     RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
     read_user_support,
@@ -117,8 +118,21 @@ def _labels(c, outputs, inputs):
     from rotormj.case.defaults import default_station  # noqa: PLC0415
 
     here = None if outputs is not None and inputs is not None else f"{default_station(c)}.y"
-    return (check_labels("outputs", outputs if outputs is not None else here),
-            check_labels("inputs", inputs if inputs is not None else here))
+    return (_housing_alias(c, check_labels("outputs", outputs if outputs is not None else here)),
+            _housing_alias(c, check_labels("inputs", inputs if inputs is not None else here)))
+
+
+def _housing_alias(c, labels: tuple[str, ...]) -> tuple[str, ...]:
+    """``<bearing>.support.<d>`` (the name older logs used) is ``<bearing>.housing.<d>``, the
+    bearing's outer end: accepted on input so that scripts written for the logs' name work."""
+    bearings = {b.name for b in c.bearings}
+    out = []
+    for lab in labels:
+        parts = lab.split(".")
+        if len(parts) == 3 and parts[1] == "support" and parts[0] in bearings:
+            lab = f"{parts[0]}.housing.{parts[2]}"
+        out.append(lab)
+    return tuple(out)
 
 
 def _grid(to_hz, lines, speed_rpm, synchronous):
@@ -136,7 +150,7 @@ def _grid(to_hz, lines, speed_rpm, synchronous):
 def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
         inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
         speed_rpm: float = 0.0, synchronous: bool = False, plot: PathLike | None = None, csv: PathLike | None = None,
-        model: str = "auto") -> FRFResult:
+        model: str = "auto", force: bool = False) -> FRFResult:
     """Receptance between DOFs of the assembled system (``rotormj frf``).
 
     Parameters
@@ -158,6 +172,9 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     model : {"auto", "rotor", "improved", "full"}, default "auto"
         See :func:`rotormj.modal`.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     FRFResult
@@ -171,6 +188,7 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     from rotormj.analysis.frf import receptance  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot), ("--csv", csv)], inputs=case_inputs(case))
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)
@@ -185,7 +203,7 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
            speed_rpm: float = 0.0, synchronous: bool = False,
            support_frf: PathLike | Sequence[PathLike] | FRF | None = None,
            plot: PathLike | None = None, csv: PathLike | None = None, node_map=None, pairs: str | None = None,
-           notes=None) -> FRFResult:
+           notes=None, force: bool = False) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
 
     Parameters
@@ -207,6 +225,9 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     notes : callable(str), optional
         Receives what was done to the files' pairs (filled, skipped, averaged).
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     FRFResult
@@ -214,6 +235,12 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     """
     from rotormj.coupling.paths import coupled_receptance  # noqa: PLC0415
 
+    files_in = [support_frf] if isinstance(support_frf, (str, Path)) else (
+        list(support_frf) if support_frf is not None and not isinstance(support_frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--csv", csv)], inputs=case_inputs(case) + files_in)
+    if support_frf is None and (node_map or pairs):
+        raise RotormjError("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / "
+                           "pairs in the case)")
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)
