@@ -2,7 +2,10 @@
 Table 4 chains at the rated speed, per segment count, with and without shear: degrees of
 freedom, the fastest eigenvalue of the linearised model and the joints that carry its mode,
 the automatic RK4 step (0.8 x 2.78 / max |lambda|), the CPU cost per step and the realtime
-factor that follows (CPU time, so the figures hold on a shared machine).
+factor that follows (CPU time, so the figures hold on a shared machine); each without ("old",
+``[simulation] zigzag_inertia = false``) and with the zig-zag inertia tendons ("new", the default).
+A real fastest eigenvalue (0 kHz) is an overdamped mode: a bearing dashpot c on the apparent mass
+of the shaft at the bearing, |lambda| ~ c / m.
 
 Run: python benchmarks/bench_step_limits.py
 """
@@ -35,8 +38,8 @@ def _cpu_us_per_step(model, h, n=1000, reps=3):
 
 def main():
     case = table4_case(3e-4, bearing_c_n_s_per_m=3e5)
-    for shear in (False, True):
-        c = case if shear else replace(case, simulation=replace(case.simulation, shear=False))
+    for shear, zz in ((False, False), (False, True), (True, False), (True, True)):
+        c = replace(case, simulation=replace(case.simulation, shear=shear, zigzag_inertia=zz))
         for n in (10, 20, 30, 40):
             m = build_spec(c, n, unbalance=False).compile()
             lin = linearize(m, RATED_RAD_S)
@@ -46,7 +49,7 @@ def main():
             top = [lin.dofs[i] for i in np.argsort(q)[::-1][:4]]
             h = DEFAULT_SAFETY * RK4_LIMIT / np.abs(lam[k])
             us = _cpu_us_per_step(m, h)
-            print(f"shear {str(shear):5} N {n:2d}: nv {m.nv:3d}, ntendon {m.ntendon:3d}, max |lambda| {np.abs(lam[k]):8.3g} 1/s "
+            print(f"shear {str(shear):5} {'new' if zz else 'old'} N {n:2d}: nv {m.nv:3d}, ntendon {m.ntendon:3d}, max |lambda| {np.abs(lam[k]):8.3g} 1/s "
                   f"({np.abs(lam[k].imag) / 2 / np.pi / 1e3:5.1f} kHz), mode on {', '.join(top)}; step {h * 1e6:5.1f} us, "
                   f"{us:6.1f} us/step (CPU), realtime factor {h / (us * 1e-6):5.3f}", flush=True)
 

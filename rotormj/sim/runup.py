@@ -283,7 +283,8 @@ def initial_data(plan: RunPlan, initial_qpos: dict | None = None) -> mujoco.MjDa
 class Schedule:
     """The spin servo's input per sample interval, precomputed from the profile.
 
-    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``): the profile's speed at the
+    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``, shifted by one step: see
+    :func:`step_block`): the profile's speed at the
     interval's middle plus the feed-forward ``J alpha / kv`` of the ramp, so the servo tracks
     without lag.  ``target_rpm[i]`` is the profile's speed at the sample time.
     """
@@ -296,7 +297,8 @@ class Schedule:
 def control_schedule(plan: RunPlan) -> Schedule:
     p, dt = plan.profile, plan.sample_interval_s
     t_end = (np.arange(plan.n_samples) + 1) * dt
-    t_mid = t_end - 0.5 * dt
+    # ctrl[i] is held over the steps from t_end[i-1] + h to t_end[i] + h (step_block's lead step)
+    t_mid = t_end - 0.5 * dt + plan.timestep_s
     ctrl = p.speed_rad_s(t_mid) + plan.spin_inertia_kg_m2 * p.accel_rad_s2(t_mid) / plan.servo_kv_n_m_s
     return Schedule(_ro(t_end), _ro(p.speed_rpm(t_end)), _ro(ctrl))
 
@@ -328,6 +330,16 @@ def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: i
     step = mujoco.mj_step
     warn = d.warning
     nb = 0
+    if b0 == 0:
+        # mj_step evaluates the sensors at the START of its last step (its mj_forward comes
+        # before the RK4 update), so after k steps sensordata is the state one step before the
+        # sample time.  One lead step at the start makes every sample exactly the state at its
+        # time stamp (the lag was one step h: 1.8 degrees of 1x phase at 6000 rpm and h = 50 us
+        # against the time axis; the schedule's servo inputs are shifted by h to match).
+        d.ctrl[aid] = ctrl[0] if len(ctrl) else d.ctrl[aid]
+        step(model, d)
+        if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn0:
+            return 0, "diverged"
     for i in range(b0, b1):
         d.ctrl[aid] = ctrl[i]
         step(model, d, nstep=k)
