@@ -1,14 +1,21 @@
-"""Benchmark: support fits from FRF data, the fast path against the earlier one in the same run.
+"""Benchmark: support fits from FRF data, the new path against the previous one in the same run.
 
 Cases (issue 13):
   1. a 4-port support file (the reference pump's pedestal, ib/ob x y/z, 2000 lines 1-800 Hz),
      every chain fitted (coupled, eq. 12) as `rotormj fit-support --frf` does;
   2. a 30-mass graded chain from its driving-point FRF (2000 lines, 2 % modal damping);
   3. the same with 1 % proportional noise.
-Earlier path = full-parameter nonlinear fit, vector fits at every order, finite-difference
-damper Jacobian (switches in rotormj.supports.polefit / chains, left in for this comparison).
+Paths (switches in rotormj.supports.polefit / chains, left in for this comparison):
+  new      = variable projection by Levenberg-Marquardt on the normal equations (FIT_METHOD "lm"),
+             staged vector-fit stabilisation ("staged": a cheap order triple first, ending the
+             search when it fits exactly), analytic damper Jacobian;
+  previous = the same problem through scipy's trust-region solver ("varpro"), both order
+             triples always ("triples") -- the path before this change;
+  earliest = full-parameter nonlinear fit, vector fits at every order, finite-difference
+             damper Jacobian (only with --earliest: about a minute).
 
-Run: python benchmarks/bench_support_fit.py [--quick]   (--quick: without the noisy 30-mass fit)
+Run: python benchmarks/bench_support_fit.py [--quick] [--earliest]
+     (--quick: without the noisy 30-mass fit)
 """
 
 import os
@@ -24,12 +31,12 @@ import rotormj.supports.polefit as P
 
 
 def use(path: str):
-    fast = path == "fast"
-    P.FIT_METHOD = "varpro" if fast else "full"
-    P.STABILISATION = "triples" if fast else "all"
-    P.VF_TOL = 1e-7 if fast else 0.0
-    P.VF_MAX_LINES = 1000 if fast else 10**9
-    C.DAMPER_JACOBIAN = "analytic" if fast else "2-point"
+    early = path == "earliest"
+    P.FIT_METHOD = {"new": "lm", "previous": "varpro", "earliest": "full"}[path]
+    P.STABILISATION = {"new": "staged", "previous": "triples", "earliest": "all"}[path]
+    P.VF_TOL = 0.0 if early else 1e-7
+    P.VF_MAX_LINES = 10**9 if early else 1000
+    C.DAMPER_JACOBIAN = "2-point" if early else "analytic"
 
 
 def graded_chain(n):
@@ -44,7 +51,7 @@ def chain_err(a, b):
     return max(np.max(np.abs(a.mass_kg / b.mass_kg - 1)), np.max(np.abs(a.stiffness_n_per_m / b.stiffness_n_per_m - 1)))
 
 
-def main(quick=False):
+def main(quick=False, earliest=False):
     from rotormj.case.loader import load_reference_case
     from rotormj.supports.fitting import FIT_BAND_HZ, FIT_LINES, fit_support_chains
     from rotormj.supports.sources import support_frf
@@ -61,7 +68,8 @@ def main(quick=False):
     print(f"30-mass chain: modes {fn[0]:.1f} .. {fn[-1]:.1f} Hz, lines {f[0]:g} .. {f[-1]:.1f} Hz")
 
     rows = {}
-    for path in ("fast", "earlier"):
+    paths = ("new", "previous") + (("earliest",) if earliest else ())
+    for path in paths:
         t = time.perf_counter()
         use(path)
         t = time.perf_counter()
@@ -84,7 +92,7 @@ def main(quick=False):
                   f"({len(r30n.dropped_modes)} modes dropped), m1 error {abs(r30n.chain.mass_kg[0] / ch30.mass_kg[0] - 1):.1e}",
                   flush=True)
         rows[path] = (t4, t30, t30n)
-    use("fast")
+    use("new")
     # a second command on the same case: the stored fit (new process = empty memory memo)
     import tempfile
     from pathlib import Path
@@ -114,10 +122,12 @@ def main(quick=False):
         t_again = (time.perf_counter() - t) / 20
     print(f"case with the 4-port CSV: first command {t_first:.2f} s on the support (fit + store), second command "
           f"{t_second * 1e3:.1f} ms (stored fit read), later model builds in the same process {t_again * 1e3:.2f} ms")
-    a, b = rows["fast"], rows["earlier"]
-    print(f"speed-up (earlier / fast): 4-port {b[0] / a[0]:.1f}x, 30-mass exact {b[1] / a[1]:.1f}x"
-          + ("" if quick else f", 30-mass noisy {b[2] / a[2]:.1f}x"))
+    a = rows["new"]
+    for old in paths[1:]:
+        b = rows[old]
+        print(f"speed-up ({old} / new): 4-port {b[0] / a[0]:.1f}x, 30-mass exact {b[1] / a[1]:.1f}x"
+              + ("" if quick else f", 30-mass noisy {b[2] / a[2]:.1f}x"))
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    main(quick="--quick" in sys.argv, earliest="--earliest" in sys.argv)

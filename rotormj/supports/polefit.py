@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 import scipy.optimize
 import scipy.signal
 
@@ -36,10 +37,15 @@ NOISE_FLOOR = 1e-9
 EXACT_FIT = 1e-4
 #: Largest damping ratio a fitted mode may take.
 ZETA_MAX = 0.5
-#: Nonlinear fit: "varpro" (poles only, residues projected out) or "full" (every parameter).
-FIT_METHOD = "varpro"
-#: Vector-fit orders of the stabilisation start: "triples" (two runs of three orders) or "all".
-STABILISATION = "triples"
+#: Nonlinear fit: "lm" (variable projection, Levenberg-Marquardt on the 2n x 2n normal
+#: equations), "varpro" (the same problem through scipy's trust-region solver, the previous
+#: path) or "full" (every parameter, the first path).
+FIT_METHOD = "lm"
+#: Vector-fit orders of the stabilisation start: "staged" (three orders from the peak count;
+#: three at the top only when those do not already fit the data exactly), "triples" (both
+#: runs of three orders always, the previous path) or "all".
+STABILISATION = "staged"
+
 #: Lines the stabilisation vector fits use at most (every k-th line of longer data).
 VF_MAX_LINES = 1000
 #: Relative pole movement at which a vector-fit relocation has converged.
@@ -159,10 +165,12 @@ class _Problem:
         return x, A @ x - self.b, A
 
     def fit(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
-        """Nonlinear fit from the given poles: :meth:`fit_varpro` (default) or :meth:`fit_full`
-        (the earlier path, kept for the benchmark), per :data:`FIT_METHOD`."""
+        """Nonlinear fit from the given poles: :meth:`fit_lm` (default), :meth:`fit_varpro` or
+        :meth:`fit_full` (the earlier paths, kept for the benchmark), per :data:`FIT_METHOD`."""
         if FIT_METHOD == "full":
             return self.fit_full(wn0, zeta0, wlo, whi, zeta_lo, max_iter)
+        if FIT_METHOD == "lm":
+            return self.fit_lm(wn0, zeta0, wlo, whi, zeta_lo, max_iter)
         return self.fit_varpro(wn0, zeta0, wlo, whi, zeta_lo, max_iter)
 
     def _projected(self, wn, zeta):
@@ -182,6 +190,84 @@ class _Problem:
         c = U.T @ self.b
         x = (Vt.T @ (c / S)) / s
         return x, A @ x - self.b, U
+
+    def _projected_qr(self, wn, zeta):
+        """:meth:`_projected` by a column-scaled QR (a few times cheaper than the SVD); falls
+        back to the SVD when the columns are numerically dependent."""
+        B = self.basis(wn, zeta) * self.wt[:, None]
+        A = np.concatenate([B.real, B.imag], axis=0)
+        s = np.sqrt(np.einsum("ij,ij->j", A, A))
+        s[s == 0] = 1.0
+        Q, R = np.linalg.qr(A / s)
+        d = np.abs(np.diagonal(R))
+        if d.size and d.min() <= d.max() * max(A.shape) * np.finfo(float).eps * 1e3:
+            return self._projected(wn, zeta)
+        x = scipy.linalg.solve_triangular(R, Q.T @ self.b, check_finite=False) / s
+        return x, A @ x - self.b, Q
+
+    def fit_lm(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
+        """Variable projection solved by Levenberg-Marquardt on the normal equations.
+
+        The same problem as :meth:`fit_varpro` (poles only, residues and residual terms the
+        linear least-squares solution, Kaufman's Jacobian ``J = P_perp dA/dtheta x``), but the
+        step comes from the ``2n x 2n`` system ``(J^T J + lambda diag(J^T J)) d = -J^T r`` with
+        ``J^T J = D^T D - (Q^T D)^T (Q^T D)`` and ``J^T r = D^T r`` (``r`` is orthogonal to
+        the columns ``Q``): no SVD of the ``2 nf x 2n`` Jacobian per iteration, as the
+        trust-region solver needs. Bounds (log w, zeta) by projection of the step. Stops when
+        the sum of squares falls by less than :data:`LSQ_TOL` relative, or no step lowers it.
+        ``max_iter`` Jacobian evaluations at most.
+        """
+        n = wn0.size
+        zeta0 = np.clip(zeta0, 1e-6, ZETA_MAX)
+        zl = np.zeros(n) if zeta_lo is None else np.asarray(zeta_lo, dtype=float)
+        lo = np.concatenate([np.full(n, np.log(wlo)), zl])
+        hi = np.concatenate([np.full(n, np.log(whi)), np.full(n, ZETA_MAX)])
+        th = np.clip(np.concatenate([np.log(wn0), zeta0]), lo + 1e-12, hi - 1e-12)
+        w = self.w[:, None]
+
+        def solve(p):
+            wn, z = np.exp(p[:n]), p[n:]
+            x, r, Q = self._projected_qr(wn, z)
+            return wn, z, x, r, Q, float(r @ r)
+
+        cur = solve(th)
+        lam = 1e-3
+        for _ in range(max(int(max_iter), 1)):
+            wn, z, x, r, Q, sse = cur
+            D = wn[None] ** 2 - w**2 + 2j * z[None] * wn[None] * w
+            rr = x[:n][None] / D**2
+            Jc = np.concatenate([-rr * (2 * wn[None] + 2j * z[None] * w) * wn[None],   # d/d(log w)
+                                 -rr * (2j * wn[None] * w)], axis=1) * self.wt[:, None]
+            Dm = np.concatenate([Jc.real, Jc.imag], axis=0)
+            QtD = Q.T @ Dm
+            JTJ = Dm.T @ Dm - QtD.T @ QtD
+            g = Dm.T @ r
+            dg = np.maximum(np.diag(JTJ), 1e-300)
+            nxt = None
+            for _ in range(16):
+                try:
+                    step = -np.linalg.solve(JTJ + lam * np.diag(dg), g)
+                except np.linalg.LinAlgError:
+                    lam *= 10
+                    continue
+                # strictly inside the bounds, as the trust-region solver keeps it (zeta = 0
+                # exactly would make a mode's own peak singular)
+                t1 = np.clip(th + step, lo + 1e-12, hi - 1e-12)
+                if np.array_equal(t1, th):
+                    break
+                c1 = solve(t1)
+                if c1[5] < sse:
+                    nxt = (t1, c1)
+                    lam = max(lam / 5, 1e-12)
+                    break
+                lam *= 8
+            if nxt is None:
+                break
+            th, cur = nxt
+            if sse - cur[5] <= LSQ_TOL * sse:
+                break
+        wn, z, x, r, _, sse = cur
+        return wn, z, x, sse
 
     def fit_varpro(self, wn0, zeta0, wlo, whi, zeta_lo=None, max_iter=100):
         """Variable projection (Golub & Pereyra 1973): only the poles are iterated.
@@ -436,23 +522,40 @@ def _vector_fit(w, h, wt, npairs, residual_mass, n_iter=12):
 
 def _order_triples(n_start: int, n_max: int) -> list[int]:
     """Vector-fit orders to run: every order up to ``n_max`` (:data:`STABILISATION` "all", the
-    earlier path), or three consecutive orders at the top and three from the peak count
-    ("triples"): a physical pole is stable from the order that resolves it on, so these
-    find it without the orders in between."""
+    earliest path), or three consecutive orders at the top and three from the peak count
+    ("triples", "staged"): a physical pole is stable from the order that resolves it on, so
+    these find it without the orders in between."""
     if STABILISATION == "all" or n_max <= 6:
         return list(range(1, n_max + 1))
     lo = max(1, min(n_start, n_max - 5))
     return sorted({lo, lo + 1, lo + 2, n_max - 2, n_max - 1, n_max})
 
 
-def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05, n_start: int = 1):
+def _order_stages(n_start: int, n_max: int) -> list[list[int]]:
+    """The vector-fit runs :func:`fit_poles_residues` tries in turn.
+
+    "staged": first three orders two above the peak count (room for the poles above the band
+    that carry its skirt; cheap, since a fit's cost grows with order^2), ending the search
+    when they fit the data exactly; then the orders of :func:`_order_triples` (the previous
+    path's, so inexact data get the same start as before). Otherwise just the latter.
+    """
+    orders = _order_triples(n_start, n_max)
+    lo = min(n_start + 2, n_max - 5)
+    if STABILISATION != "staged" or len(orders) <= 3 or lo < 1:
+        return [orders]
+    return [[lo, lo + 1, lo + 2], orders]
+
+
+def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05, n_start: int = 1,
+                  orders: list[int] | None = None, memo: dict | None = None):
     """Poles that persist over three successive vector-fit orders (a stabilisation diagram).
 
     A pole of order ``n`` is stable when orders ``n - 1`` and ``n - 2`` have one within
     ``df_tol`` in frequency and ``dz_tol`` (relative, at least 0.002 absolute) in damping.
     Physical modes are stable from the order that first resolves them; poles that only fit
     noise or model error move from order to order. The latest estimate of each stable pole
-    (merged within ``df_tol``) is returned, ``(wn, zeta)`` sorted.
+    (merged within ``df_tol``) is returned, ``(wn, zeta)`` sorted. ``orders``: the vector-fit
+    orders (default :func:`_order_triples`); ``memo`` keeps each order's poles between calls.
     """
     history = []
     found: list[tuple[float, float]] = []
@@ -465,9 +568,13 @@ def _stable_poles(w, h, wt, residual_mass, n_max, df_tol=2e-3, dz_tol=0.05, n_st
     def near(a, za, b, zb):
         return abs(a - b) <= df_tol * a and abs(za - zb) <= max(dz_tol * za, 0.002)
 
-    orders = _order_triples(n_start, n_max)
+    if orders is None:
+        orders = _order_triples(n_start, n_max)
+    memo = {} if memo is None else memo
     for k, n in enumerate(orders):
-        wn, z = _vector_fit(w, h, wt, n, residual_mass)
+        if n not in memo:
+            memo[n] = _vector_fit(w, h, wt, n, residual_mass)
+        wn, z = memo[n]
         history.append((wn, z))
         if len(history) < 3 or orders[k - 2] != n - 2:
             continue
@@ -607,14 +714,32 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
         # too and the lower BIC wins.
         whi_vf = 2.0 * w[-1]
         n_max = int(min(max_modes, 2 * max(wn.size, 1) + 8))
-        wv, zv = _stable_poles(w, hh, prob.wt, residual_mass, n_max, n_start=max(wn.size, 1))
-        ok = (wv > wlo) & (wv < whi_vf)
-        if np.any(ok):
-            vf_result, vf_sse = prune(*fit(wv[ok], zv[ok], max_iter=20, whi_=whi_vf), whi_=whi_vf)
-            if vf_result.n_modes == 0:
-                vf_result, vf_sse = None, np.inf
-            elif vf_result.rms_relative_error < EXACT_FIT:
-                return vf_result
+        stages = _order_stages(max(wn.size, 1), n_max)
+        memo: dict = {}
+        for k, orders in enumerate(stages):
+            vf_result, vf_sse = None, np.inf
+            wv, zv = _stable_poles(w, hh, prob.wt, residual_mass, n_max, orders=orders, memo=memo)
+            ok = (wv > wlo) & (wv < whi_vf)
+            if not np.any(ok):
+                continue
+            res_k, sse_k = prune(*fit(wv[ok], zv[ok], max_iter=20, whi_=whi_vf), whi_=whi_vf)
+            if res_k.n_modes == 0:
+                continue
+            if res_k.rms_relative_error < EXACT_FIT:
+                return res_k
+            if STABILISATION == "staged" and res_k.rms_relative_error < 100 * EXACT_FIT:
+                # Nearly exact: what is left is often the skirt of the modes above the band,
+                # which one more pole there (free to move) carries better than R_c; the vector
+                # fit does not keep such a pole stable from order to order. Taken only when it
+                # makes the fit exact.
+                wx = np.append(2 * np.pi * res_k.natural_freq_hz, 1.5 * w[-1])
+                zx = np.append(res_k.damping_ratio, np.median(res_k.damping_ratio))
+                t_res, _ = prune(*fit(wx, zx, max_iter=20, whi_=whi_vf), whi_=whi_vf)
+                if t_res.rms_relative_error < EXACT_FIT:
+                    return t_res
+            # an early stage ends the search only with an exact fit; the last one is the
+            # previous path's start, compared by BIC below
+            vf_result, vf_sse = res_k, sse_k
 
     if target is not None and wn.size > target:
         # Keep the strongest picks: prominence order is lost after sorting, so refit and
