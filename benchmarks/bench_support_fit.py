@@ -120,8 +120,23 @@ def main(quick=False, earliest=False):
         for _ in range(20):
             support_chains(c)
         t_again = (time.perf_counter() - t) / 20
-    print(f"case with the 4-port CSV: first command {t_first:.2f} s on the support (fit + store), second command "
-          f"{t_second * 1e3:.1f} ms (stored fit read), later model builds in the same process {t_again * 1e3:.2f} ms")
+        # the same case's default equivalent: the multi-port network (the CSV has transfer terms)
+        from rotormj.supports.equivalent import equivalent_kind, support_equivalent
+
+        c = load_case(Path(d) / "case.toml")
+        kind = equivalent_kind(c)
+        t = time.perf_counter()
+        support_equivalent(c)
+        n_first = time.perf_counter() - t
+        cache._MEMO.clear()
+        t = time.perf_counter()
+        support_equivalent(load_case(Path(d) / "case.toml"))
+        n_second = time.perf_counter() - t
+    print(f"case with the 4-port CSV, chains: first command {t_first:.2f} s on the support (fit + store), second "
+          f"command {t_second * 1e3:.1f} ms (stored fit read), later model builds in the same process "
+          f"{t_again * 1e3:.2f} ms")
+    print(f"same case, its default equivalent ({kind}): first command {n_first:.2f} s (fit + store), second command "
+          f"{n_second * 1e3:.1f} ms (stored network read; target < 0.2 s)")
     a = rows["new"]
     for old in paths[1:]:
         b = rows[old]

@@ -49,7 +49,8 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
     if given:  # a network passed in
         net_fit, network, chains = None, chains, None
     else:
-        net_fit = fit_case_network(case) if case.support.source != "chains" else None
+        # errors and the network only: a stored fit will do
+        net_fit = fit_case_network(case, use_cache=True) if case.support.source != "chains" else None
         network = net_fit.network if net_fit is not None else None
     if chains is None:
         if case.support.source == "chains":

@@ -1,8 +1,10 @@
 """Cache of support fits, so a second command on the same case does not fit again.
 
-A support given as FRF data (or as a modal model) is turned into chains by a fit that takes
-seconds; every command that builds the improved model, the MJCF or a run-up needs those
-chains. The fit is stored as JSON, keyed by a SHA-256 of everything it depends on: the
+A support given as FRF data (or as a modal model) is turned into chains, or into the
+multi-port network (``[support] equivalent = "network"``, the default with transfer FRFs),
+by a fit that takes up to seconds; every command that builds the improved model, the MJCF
+or a run-up needs that equivalent. Both are stored as JSON (chains in
+``support-fit-<key>.json``, networks in ``support-network-<key>.json``), keyed by a SHA-256 of everything it depends on: the
 content of every support file (not its name or date), the ``[support]`` settings (source,
 nodes, pairs, combine, n_dof, drop_unrealizable, modal or pedestal data), the bearing names
 and the fitting code itself (a hash of its source files). Change any of them and the key changes.
@@ -29,7 +31,8 @@ import numpy as np
 
 from rotormj.case.schema import Case
 
-__all__ = ["cache_dir", "cache_key", "load", "store", "set_refit", "FIT_CODE_VERSION"]
+__all__ = ["cache_dir", "cache_key", "load", "store", "load_network", "store_network", "set_refit",
+           "FIT_CODE_VERSION"]
 
 #: Bump when the fit's results change for the same input (invalidates stored fits).
 FIT_CODE_VERSION = 2
@@ -67,8 +70,10 @@ def _code_fingerprint() -> str:
         import importlib
 
         hsh = hashlib.sha256()
-        for name in ("rotormj.frf.assemble", "rotormj.frf.io", "rotormj.supports.chains", "rotormj.supports.fitting",
-                     "rotormj.supports.polefit"):
+        for name in ("rotormj.frf.assemble", "rotormj.frf.io", "rotormj.frf.decimate", "rotormj.supports.chains",
+                     "rotormj.supports.fitting", "rotormj.supports.polefit", "rotormj.supports.mimofit",
+                     "rotormj.supports.network", "rotormj.supports.equivalent", "rotormj.supports.sources",
+                     "rotormj.supports.structure", "rotormj.supports.pedestal"):
             m = importlib.import_module(name)  # rotormj.frf is also an API function: no attribute access
             try:
                 hsh.update(Path(m.__file__).read_bytes())
@@ -106,6 +111,8 @@ def cache_key(case: Case, **options) -> str | None:
         doc["modal"] = _plain(sp.modal)
     elif sp.source == "pedestal":
         doc["pedestal"] = _plain(sp.pedestal)
+    elif sp.source == "network":
+        doc["network"] = _plain(sp.network)
     text = json.dumps(doc, sort_keys=True, allow_nan=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
@@ -125,8 +132,37 @@ def cache_dir(case: Case) -> Path:
     return Path(base) / "rotormj"
 
 
-def _path(case: Case, key: str) -> Path:
-    return cache_dir(case) / f"support-fit-{key[:32]}.json"
+def _path(case: Case, key: str, kind: str = "fit") -> Path:
+    return cache_dir(case) / f"support-{kind}-{key[:32]}.json"
+
+
+def _lookup(case: Case, options: dict, kind: str):
+    """``(key, memo hit or None, stored document or None)``. With ``--refit`` only fits made in
+    this process count (set_refit clears the memo), so the model builds of one command still
+    fit once."""
+    key = cache_key(case, **options)
+    if key is None:
+        return None, None, None
+    if key in _MEMO:
+        return key, _MEMO[key], None
+    if _REFIT:
+        return key, None, None
+    try:
+        doc = json.loads(_path(case, key, kind).read_text())
+    except (OSError, ValueError):
+        return key, None, None   # absent or damaged: fit again
+    return key, None, doc if isinstance(doc, dict) and doc.get("key") == key else None
+
+
+def _write(p: Path, doc: dict) -> Path | None:
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+        tmp = p.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(doc, indent=1, allow_nan=True))
+        os.replace(tmp, p)  # atomic: a concurrent reader sees the old file or the new one
+    except OSError:
+        return None
+    return p
 
 
 def load(case: Case, **options):
@@ -135,22 +171,16 @@ def load(case: Case, **options):
     from rotormj.supports.chains import Chain
     from rotormj.supports.fitting import SupportFit
 
-    key = cache_key(case, **options)
-    if key is None or _REFIT:
-        return None
-    if key in _MEMO:
-        return _MEMO[key]
-    p = _path(case, key)
+    key, hit, doc = _lookup(case, options, "fit")
+    if hit is not None or doc is None:
+        return hit
     try:
-        doc = json.loads(p.read_text())
-        if doc.get("key") != key:
-            return None
         chains = {lab: Chain(v["mass_kg"], v["stiffness_n_per_m"], v["damping_n_s_per_m"])
                   for lab, v in doc["chains"].items()}
-    except (OSError, ValueError, KeyError, TypeError):
-        return None  # absent, or damaged / from another version: fit again
-    fit = SupportFit(chains, doc.get("fit_error_db", {}), doc.get("dropped_modes", []),
-                     modes=doc.get("modes", {}), entry_error_db=doc.get("entry_error_db", {}))
+        fit = SupportFit(chains, doc.get("fit_error_db", {}), doc.get("dropped_modes", []),
+                         modes=doc.get("modes", {}), entry_error_db=doc.get("entry_error_db", {}))
+    except (KeyError, TypeError, ValueError):
+        return None  # from another version: fit again
     _MEMO[key] = fit
     return fit
 
@@ -161,18 +191,52 @@ def store(case: Case, fit, **options) -> Path | None:
     if key is None:
         return None
     _MEMO[key] = fit
-    p = _path(case, key)
     doc = {"key": key, "case": case.name, "support_source": case.support.source,
            "files": list(case.support.files) if case.support.source == "frf" else [],
            "chains": {lab: {"mass_kg": ch.mass_kg.tolist(), "stiffness_n_per_m": ch.stiffness_n_per_m.tolist(),
                             "damping_n_s_per_m": ch.damping_n_s_per_m.tolist()} for lab, ch in fit.chains.items()},
            "fit_error_db": _plain(fit.fit_error_db), "dropped_modes": _plain(fit.dropped_modes),
            "modes": _plain(fit.modes), "entry_error_db": _plain(fit.entry_error_db)}
+    return _write(_path(case, key), doc)
+
+
+# meta entries of a SupportNetwork that are stored (the rest, e.g. the modal fit object, is not)
+_NETWORK_META = ("modes", "source", "dropped_modes", "residual_mode_hz", "static_excess_m_per_n", "noise_level")
+
+
+def load_network(case: Case, **options):
+    """The stored :class:`~rotormj.supports.network.NetworkFit` (network, errors per entry,
+    dropped and kept modes; no plot data, no modal-fit object in ``network.meta``) or None."""
+    from rotormj.supports.network import NetworkError, NetworkFit, SupportNetwork
+
+    key, hit, doc = _lookup(case, options, "network")
+    if hit is not None or doc is None:
+        return hit
     try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-        tmp = p.with_suffix(".tmp")
-        tmp.write_text(json.dumps(doc, indent=1, allow_nan=True))
-        os.replace(tmp, p)  # atomic: a concurrent reader sees the old file or the new one
-    except OSError:
+        n = doc["network"]
+        net = SupportNetwork(np.array(n["mass_kg"], float), np.array(n["stiffness_n_per_m"], float),
+                             np.array(n["damping_n_s_per_m"], float), tuple(n["dofs"]), tuple(n["ports"]),
+                             meta=dict(n.get("meta", {})))
+        fit = NetworkFit(net, doc["fit_error_db"], doc.get("dropped_modes", []), doc.get("modes", []))
+    except (KeyError, TypeError, ValueError, NetworkError):
         return None
-    return p
+    _MEMO[key] = fit
+    return fit
+
+
+def store_network(case: Case, fit, **options) -> Path | None:
+    """Store a :class:`~rotormj.supports.network.NetworkFit` for the case (file or None)."""
+    key = cache_key(case, **options)
+    if key is None:
+        return None
+    _MEMO[key] = fit
+    net = fit.network
+    doc = {"key": key, "case": case.name, "support_source": case.support.source,
+           "files": list(case.support.files) if case.support.source == "frf" else [],
+           "network": {"mass_kg": net.mass_kg.tolist(), "stiffness_n_per_m": net.stiffness_n_per_m.tolist(),
+                       "damping_n_s_per_m": net.damping_n_s_per_m.tolist(), "dofs": list(net.dofs),
+                       "ports": list(net.ports),
+                       "meta": {k: _plain(net.meta[k]) for k in _NETWORK_META if k in net.meta}},
+           "fit_error_db": _plain(fit.fit_error_db), "dropped_modes": _plain(fit.dropped_modes),
+           "modes": _plain(fit.modes)}
+    return _write(_path(case, key, "network"), doc)

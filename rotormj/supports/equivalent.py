@@ -68,17 +68,39 @@ def case_network_from_spec(case: Case) -> SupportNetwork:
         raise CaseError("support.network", str(e)) from None
 
 
-def fit_case_network(case: Case, drop_unrealizable: bool | None = None) -> NetworkFit:
+def fit_case_network(case: Case, drop_unrealizable: bool | None = None, *, use_cache: bool = False) -> NetworkFit:
     """The network of the case's support with its errors per FRF entry (0-300 Hz).
 
     ``pedestal``: exact from the structural model's modes; ``modal``: from ``[support.modal]``;
     ``frf``: one modal fit shared by all ports of the file's FRF matrix; ``network``: as given.
+
+    Every network of a ``pedestal``, ``modal`` or ``frf`` support is stored
+    (:mod:`rotormj.supports.cache`, keyed by the support files' content, the ``[support]``
+    settings, ``drop_unrealizable`` and the fitting code); with ``use_cache=True`` a stored one
+    is returned instead of fitting, without its plot data (``NetworkFit.data`` empty, no
+    ``"fit"`` in ``network.meta``). :func:`support_equivalent` (every model build) uses it.
     """
     spec = case.support
     if spec is None:
         raise CaseError("support", "the case has no [support]")
     if drop_unrealizable is None:
         drop_unrealizable = spec.drop_unrealizable
+    if spec.source in ("chains", "network"):
+        return _fit_case_network(case, bool(drop_unrealizable))
+    from rotormj.supports import cache
+
+    opts = {"equivalent": "network", "drop_unrealizable": bool(drop_unrealizable)}
+    if use_cache:
+        hit = cache.load_network(case, **opts)
+        if hit is not None:
+            return hit
+    fit = _fit_case_network(case, bool(drop_unrealizable))
+    cache.store_network(case, fit, **opts)
+    return fit
+
+
+def _fit_case_network(case: Case, drop_unrealizable: bool) -> NetworkFit:
+    spec = case.support
     ports = _ports(case)
     src = spec.source
     if src == "chains":
@@ -121,7 +143,7 @@ def support_equivalent(case: Case, kind: str | None = None):
     if equivalent_kind(case, kind) == "network":
         cache = case.__dict__.get("_network_cache")
         if cache is None:
-            cache = fit_case_network(case).network
+            cache = fit_case_network(case, use_cache=True).network
             # a Case is immutable: the fitted network is a pure function of it
             object.__setattr__(case, "_network_cache", cache)
         return cache

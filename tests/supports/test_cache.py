@@ -122,3 +122,91 @@ def test_case_files_inside_the_package_store_in_the_user_cache(tmp_path, monkeyp
     pkg_case = Path(rotormj.__file__).parent / "case" / "data" / "reference_pump.toml"
     c = loads_case(pkg_case.read_text(), source_path=str(pkg_case))
     assert cache.cache_dir(c) == tmp_path / "xdg" / "rotormj"
+
+
+# ------------------------------------------------------------------ the multi-port network
+@pytest.fixture
+def counting_network(monkeypatch):
+    import rotormj.supports.equivalent as equivalent
+
+    calls = []
+    real = equivalent._fit_case_network
+
+    def wrapped(*a, **k):
+        calls.append(1)
+        return real(*a, **k)
+
+    monkeypatch.setattr(equivalent, "_fit_case_network", wrapped)
+    cache._MEMO.clear()
+    yield calls
+    cache.set_refit(False)
+
+
+def frame_case(tmp_path):
+    """The overhung rotor on the coupled bearing frame, support as a 4x4 FRF file (transfer
+    terms: the equivalent defaults to the network)."""
+    from rotormj.supports.frame import write_overhung_frame_case
+
+    return write_overhung_frame_case(tmp_path, lines=400, top_hz=600.0)
+
+
+def test_network_second_command_uses_the_stored_network_and_refit_forces_one(tmp_path, monkeypatch,
+                                                                             counting_network):
+    from rotormj.supports.equivalent import equivalent_kind, fit_case_network, support_equivalent
+
+    monkeypatch.delenv("ROTORMJ_CACHE_DIR")
+    p = frame_case(tmp_path)
+    assert equivalent_kind(load_case(p)) == "network"
+    r1 = CliRunner().invoke(cli, ["modal", str(p), "--json", "--modes", "4"], catch_exceptions=False)
+    assert r1.exit_code == 0, r1.output
+    assert len(counting_network) == 1
+    assert len(list((tmp_path / ".rotormj-cache").glob("support-network-*.json"))) == 1
+    cache._MEMO.clear()                                                       # a new process
+    r2 = CliRunner().invoke(cli, ["modal", str(p), "--json", "--modes", "4"], catch_exceptions=False)
+    assert len(counting_network) == 1 and json.loads(r2.stdout) == json.loads(r1.stdout)
+    r3 = CliRunner().invoke(cli, ["modal", str(p), "--json", "--modes", "4", "--refit"], catch_exceptions=False)
+    assert r3.exit_code == 0 and len(counting_network) == 2
+    cache.set_refit(False)
+    # the stored network is the fitted one, to the last bit (JSON floats round-trip), with
+    # its errors and dropped modes
+    cache._MEMO.clear()
+    fresh = fit_case_network(load_case(p))                  # fits (and stores again)
+    cache._MEMO.clear()
+    stored = support_equivalent(load_case(p))
+    assert len(counting_network) == 3
+    assert stored == fresh.network
+    hit = cache.load_network(load_case(p), equivalent="network", drop_unrealizable=False)
+    assert hit.fit_error_db == json.loads(json.dumps(fresh.fit_error_db))
+    assert hit.network.meta["modes"] == fresh.network.meta["modes"]
+
+
+def test_network_key_follows_content_and_is_not_the_chains_key(tmp_path, monkeypatch, counting_network):
+    monkeypatch.setenv("ROTORMJ_CACHE_DIR", str(tmp_path / "c"))
+    p = frame_case(tmp_path)
+    c = load_case(p)
+    k0 = cache.cache_key(c, equivalent="network", drop_unrealizable=False)
+    assert k0 != cache.cache_key(c, n_dof=None, combine="coupled", drop_unrealizable=False)
+    assert cache.cache_key(c, equivalent="network", drop_unrealizable=True) != k0
+    csv = tmp_path / "frame_frf.csv"
+    text = csv.read_text()
+    csv.write_text(text.replace("e-0", "1e-0", 1))                          # one value changed
+    assert cache.cache_key(load_case(p), equivalent="network", drop_unrealizable=False) != k0
+    csv.write_text(text)
+    assert cache.cache_key(load_case(p), equivalent="network", drop_unrealizable=False) == k0
+
+
+def test_network_model_builds_fit_once(tmp_path, monkeypatch, counting_network):
+    """Choosing a segment count builds one model per candidate N, each from a freshly loaded
+    case here (no per-object memo): one network fit in all, and none once it is stored."""
+    import importlib
+
+    monkeypatch.setenv("ROTORMJ_CACHE_DIR", str(tmp_path / "c"))
+    gen = importlib.import_module("rotormj.mjcf.generator")
+    p = frame_case(tmp_path)
+    for n in (10, 11, 12):
+        gen.build_spec(load_case(p), n, unbalance=False, visual=False).compile()
+    assert len(counting_network) == 1
+    cache._MEMO.clear()
+    for n in (10, 11):
+        gen.build_spec(load_case(p), n, unbalance=False, visual=False).compile()
+    assert len(counting_network) == 1
