@@ -30,6 +30,9 @@ import scipy.signal
 from rotormj.errors import FitError, FRFError
 from rotormj.arrays import readonly_float as _readonly
 
+#: A pole narrower than a frequency line whose largest relative change of H over the lines is
+#: below this (0.01 dB) is dropped: it fits rounding, not a mode (fit_poles_residues).
+MIN_UNRESOLVED_CONTRIBUTION = 1e-3
 #: Relative residual below which the data are taken as noise-free (float64 model error).
 NOISE_FLOOR = 1e-9
 #: RMS relative residual below which a fit is taken as exact (the data are a modal model).
@@ -596,6 +599,33 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
             result = _summarise(prob, f, wn, zeta, x, sse, noise_level, nf2)
         return result, sse
 
+    df = np.gradient(f)
+
+    def drop_unresolved(result, sse, whi_=None):
+        """Drop poles narrower than a frequency line (2 zeta f < df) that change the FRF by
+        less than :data:`MIN_UNRESOLVED_CONTRIBUTION` at every line.
+
+        The added modes of the search below must be one line wide; the vector-fit start has
+        no such bound.  On rounded data (a UFF file's 6 significant digits, summed into
+        H_driving + H_transfer where the two nearly cancel) it can put a pole of 0.1 %
+        damping between two lines to absorb the rounding of a few of them: the built-in
+        compressor's 101.7 Hz at nde.y, which changed H by 4e-5 at most.  Such a pole is
+        below a line's resolution and has no effect an engineer could see; a real sharp mode
+        between lines makes a peak (a contribution of order 1 at the nearest line) and stays.
+        """
+        while target is None and result.n_modes > 1:
+            fn, zn, rn = result.natural_freq_hz, result.damping_ratio, result.residues_per_kg
+            wj = 2 * np.pi * fn
+            contrib = np.abs(rn[None] / (wj[None] ** 2 - w[:, None] ** 2 + 2j * zn[None] * wj[None] * w[:, None]))
+            contrib = np.max(contrib / np.abs(hh)[:, None], axis=0)
+            drop = np.flatnonzero((2 * zn * fn < np.interp(fn, f, df)) & (contrib < MIN_UNRESOLVED_CONTRIBUTION))
+            if drop.size == 0:
+                break
+            keep = np.arange(result.n_modes) != drop[np.argmin(contrib[drop])]
+            wn2, z2, x2, sse2 = fit(wj[keep], zn[keep], whi_=whi_)
+            result, sse = _summarise(prob, f, wn2, z2, x2, sse2, noise_level, nf2), sse2
+        return result, sse
+
     vf_result, vf_sse = None, np.inf
     if target is None and not undamped:
         # First start: the stable poles of vector fits of increasing order. It resolves
@@ -610,7 +640,8 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
         wv, zv = _stable_poles(w, hh, prob.wt, residual_mass, n_max, n_start=max(wn.size, 1))
         ok = (wv > wlo) & (wv < whi_vf)
         if np.any(ok):
-            vf_result, vf_sse = prune(*fit(wv[ok], zv[ok], max_iter=20, whi_=whi_vf), whi_=whi_vf)
+            vf_result, vf_sse = drop_unresolved(*prune(*fit(wv[ok], zv[ok], max_iter=20, whi_=whi_vf), whi_=whi_vf),
+                                                whi_=whi_vf)
             if vf_result.n_modes == 0:
                 vf_result, vf_sse = None, np.inf
             elif vf_result.rms_relative_error < EXACT_FIT:
@@ -628,7 +659,6 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
         return max(sse_ / max(nf2 - 3 * n_ - prob.n_res, 1), NOISE_FLOOR**2) if noise_level is None \
             else noise_level**2 / 2
 
-    df = np.gradient(f)
     with np.errstate(divide="ignore"):
         res_zeta = np.where(f > 0, 0.5 * df / np.where(f > 0, f, 1.0), ZETA_MAX)
     # Two nonlinear parameters per mode adapt to noise more than a chi-square count of 3
@@ -663,7 +693,7 @@ def fit_poles_residues(freq_hz, h, n_modes: int | None = None, *, residual_mass:
                 break
         wn, zeta, x, sse = best
 
-    result, sse = prune(wn, zeta, x, sse)
+    result, sse = drop_unresolved(*prune(wn, zeta, x, sse))
     if vf_result is not None and _bic(vf_sse, vf_result.n_modes, nf2) < _bic(sse, result.n_modes, nf2):
         result = vf_result
     if result.n_modes == 0:
