@@ -69,6 +69,8 @@
                 </body>
                 <body name="impeller.disk" pos="0.07799999999999996 0 0">
                   <inertial pos="0 0 0" mass="53.8461" diaginertia="0.9679906474953618 0.7499953237476809 0.7499953237476809"/>
+                  <joint name="impeller.disk_ry" axis="0 1 0"/>
+                  <joint name="impeller.disk_rz"/>
                   <geom name="impeller.geom" size="0.18952141659173713 0.02" quat="0.7071067811865476 0 0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.2 0.4 0.8 1"/>
                 </body>
                 <body name="impeller_unbalance.mass" pos="0.07799999999999996 0.013172541743970317 0">
@@ -144,130 +146,120 @@
   </worldbody>
 
   <tendon>
-    <fixed name="bend1.ry" stiffness="2097337.816804914" springlength="0">
+    <fixed name="bend1.ry" stiffness="2097349.221478393" springlength="0">
       <joint joint="seg1_ry" coef="1"/>
-      <joint joint="seg2_ry" coef="0.3241007921538279"/>
-      <joint joint="seg3_ry" coef="-0.031337139580475536"/>
-      <joint joint="seg4_ry" coef="0.06493538234930442"/>
-      <joint joint="seg5_ry" coef="-0.012760077532923752"/>
-      <joint joint="seg6_ry" coef="0.0024443744133543334"/>
-      <joint joint="seg7_ry" coef="-0.00043345704430527716"/>
-      <joint joint="seg8_ry" coef="0.00014291527591995414"/>
-      <joint joint="seg9_ry" coef="-4.119162355806505e-05"/>
+      <joint joint="seg2_ry" coef="0.32407595241880766"/>
+      <joint joint="seg3_ry" coef="-0.03125486223166484"/>
+      <joint joint="seg4_ry" coef="0.06430052026268625"/>
+      <joint joint="seg5_ry" coef="-0.00987713366107808"/>
+      <joint joint="impeller.disk_ry" coef="0.012746595809775461"/>
     </fixed>
-    <fixed name="bend2.ry" stiffness="5027176.823451558" springlength="0">
+    <fixed name="bend2.ry" stiffness="5027414.808787837" springlength="0">
       <joint joint="seg2_ry" coef="1"/>
-      <joint joint="seg3_ry" coef="-0.006186303277296527"/>
-      <joint joint="seg4_ry" coef="-0.01870858283332924"/>
-      <joint joint="seg5_ry" coef="0.024318254085239875"/>
-      <joint joint="seg6_ry" coef="-0.004658507592139177"/>
-      <joint joint="seg7_ry" coef="0.0008260857750476018"/>
-      <joint joint="seg8_ry" coef="-0.0002723690340843305"/>
-      <joint joint="seg9_ry" coef="7.850331357971413e-05"/>
+      <joint joint="seg3_ry" coef="-0.0063428078156598285"/>
+      <joint joint="seg4_ry" coef="-0.01749782943369374"/>
+      <joint joint="seg5_ry" coef="0.018823026362183085"/>
+      <joint joint="impeller.disk_ry" coef="-0.024291410563872823"/>
     </fixed>
-    <fixed name="bend3.ry" stiffness="6677641.84804306" springlength="0">
+    <fixed name="bend3.ry" stiffness="6680243.040911082" springlength="0">
       <joint joint="seg3_ry" coef="1"/>
-      <joint joint="seg4_ry" coef="-0.019189006798577095"/>
-      <joint joint="seg5_ry" coef="0.020312327698781187"/>
-      <joint joint="seg6_ry" coef="0.011594961318882116"/>
-      <joint joint="seg7_ry" coef="-0.0020561161312516608"/>
-      <joint joint="seg8_ry" coef="0.0006779227793892895"/>
-      <joint joint="seg9_ry" coef="-0.00019539366768379075"/>
+      <joint joint="seg4_ry" coef="-0.022193909992916594"/>
+      <joint joint="seg5_ry" coef="0.03397663873462087"/>
+      <joint joint="impeller.disk_ry" coef="0.06043744410464545"/>
     </fixed>
-    <fixed name="bend4.ry" stiffness="10894490.94716819" springlength="0">
+    <fixed name="bend4.ry" stiffness="11049338.305806916" springlength="0">
       <joint joint="seg4_ry" coef="1"/>
-      <joint joint="seg5_ry" coef="0.014820851309440636"/>
-      <joint joint="seg6_ry" coef="0.006233295020366795"/>
-      <joint joint="seg7_ry" coef="0.009725546491377832"/>
-      <joint joint="seg8_ry" coef="-0.003206613385451638"/>
-      <joint joint="seg9_ry" coef="0.0009242231848172523"/>
+      <joint joint="seg5_ry" coef="-0.04911404296269375"/>
+      <joint joint="impeller.disk_ry" coef="-0.281866287346551"/>
+      <joint joint="seg6_ry" coef="0.060222163433781756"/>
     </fixed>
-    <fixed name="bend5.ry" stiffness="10988298.903637085" springlength="0">
+    <fixed name="bend5.ry" stiffness="14166016.61274122" springlength="0">
       <joint joint="seg5_ry" coef="1"/>
-      <joint joint="seg6_ry" coef="0.008158922519400086"/>
-      <joint joint="seg7_ry" coef="0.00188086129262516"/>
-      <joint joint="seg8_ry" coef="0.014504190642379662"/>
-      <joint joint="seg9_ry" coef="-0.0041804569673149624"/>
+      <joint joint="impeller.disk_ry" coef="0.9889463941423271"/>
+      <joint joint="seg6_ry" coef="-0.1830947782907215"/>
+      <joint joint="seg7_ry" coef="0.03558166595729303"/>
     </fixed>
-    <fixed name="bend6.ry" stiffness="9581703.960476372" springlength="0">
+    <fixed name="impeller.disk.shear.ry" stiffness="47908039.57978646" springlength="0">
+      <joint joint="impeller.disk_ry" coef="1"/>
+      <joint joint="seg6_ry" coef="-0.19339137282156546"/>
+      <joint joint="seg7_ry" coef="0.034077483738534885"/>
+      <joint joint="seg8_ry" coef="-0.014666306210619793"/>
+      <joint joint="seg9_ry" coef="0.0042271825774141195"/>
+    </fixed>
+    <fixed name="bend6.ry" stiffness="9581703.960476374" springlength="0">
       <joint joint="seg6_ry" coef="1"/>
-      <joint joint="seg7_ry" coef="-0.054811837564254264"/>
-      <joint joint="seg8_ry" coef="-0.00036478748564682103"/>
-      <joint joint="seg9_ry" coef="0.01276466515542988"/>
+      <joint joint="seg7_ry" coef="-0.05481183756425424"/>
+      <joint joint="seg8_ry" coef="-0.0003647874856468158"/>
+      <joint joint="seg9_ry" coef="0.012764665155429875"/>
     </fixed>
     <fixed name="bend7.ry" stiffness="6372967.688936571" springlength="0">
       <joint joint="seg7_ry" coef="1"/>
-      <joint joint="seg8_ry" coef="-0.08106260096671238"/>
+      <joint joint="seg8_ry" coef="-0.08106260096671239"/>
       <joint joint="seg9_ry" coef="0.022145556797535916"/>
     </fixed>
     <fixed name="bend8.ry" stiffness="5143893.151731219" springlength="0">
       <joint joint="seg8_ry" coef="1"/>
-      <joint joint="seg9_ry" coef="0.006747740474554952"/>
+      <joint joint="seg9_ry" coef="0.006747740474554958"/>
     </fixed>
-    <fixed name="bend9.ry" stiffness="673193.845825223" springlength="0">
+    <fixed name="bend9.ry" stiffness="673193.8458252226" springlength="0">
       <joint joint="seg9_ry" coef="1"/>
     </fixed>
-    <fixed name="bend1.rz" stiffness="2097337.816804914" springlength="0">
+    <fixed name="bend1.rz" stiffness="2097349.221478393" springlength="0">
       <joint joint="seg1_rz" coef="1"/>
-      <joint joint="seg2_rz" coef="0.3241007921538279"/>
-      <joint joint="seg3_rz" coef="-0.031337139580475536"/>
-      <joint joint="seg4_rz" coef="0.06493538234930442"/>
-      <joint joint="seg5_rz" coef="-0.012760077532923752"/>
-      <joint joint="seg6_rz" coef="0.0024443744133543334"/>
-      <joint joint="seg7_rz" coef="-0.00043345704430527716"/>
-      <joint joint="seg8_rz" coef="0.00014291527591995414"/>
-      <joint joint="seg9_rz" coef="-4.119162355806505e-05"/>
+      <joint joint="seg2_rz" coef="0.32407595241880766"/>
+      <joint joint="seg3_rz" coef="-0.03125486223166484"/>
+      <joint joint="seg4_rz" coef="0.06430052026268625"/>
+      <joint joint="seg5_rz" coef="-0.00987713366107808"/>
+      <joint joint="impeller.disk_rz" coef="0.012746595809775461"/>
     </fixed>
-    <fixed name="bend2.rz" stiffness="5027176.823451558" springlength="0">
+    <fixed name="bend2.rz" stiffness="5027414.808787837" springlength="0">
       <joint joint="seg2_rz" coef="1"/>
-      <joint joint="seg3_rz" coef="-0.006186303277296527"/>
-      <joint joint="seg4_rz" coef="-0.01870858283332924"/>
-      <joint joint="seg5_rz" coef="0.024318254085239875"/>
-      <joint joint="seg6_rz" coef="-0.004658507592139177"/>
-      <joint joint="seg7_rz" coef="0.0008260857750476018"/>
-      <joint joint="seg8_rz" coef="-0.0002723690340843305"/>
-      <joint joint="seg9_rz" coef="7.850331357971413e-05"/>
+      <joint joint="seg3_rz" coef="-0.0063428078156598285"/>
+      <joint joint="seg4_rz" coef="-0.01749782943369374"/>
+      <joint joint="seg5_rz" coef="0.018823026362183085"/>
+      <joint joint="impeller.disk_rz" coef="-0.024291410563872823"/>
     </fixed>
-    <fixed name="bend3.rz" stiffness="6677641.84804306" springlength="0">
+    <fixed name="bend3.rz" stiffness="6680243.040911082" springlength="0">
       <joint joint="seg3_rz" coef="1"/>
-      <joint joint="seg4_rz" coef="-0.019189006798577095"/>
-      <joint joint="seg5_rz" coef="0.020312327698781187"/>
-      <joint joint="seg6_rz" coef="0.011594961318882116"/>
-      <joint joint="seg7_rz" coef="-0.0020561161312516608"/>
-      <joint joint="seg8_rz" coef="0.0006779227793892895"/>
-      <joint joint="seg9_rz" coef="-0.00019539366768379075"/>
+      <joint joint="seg4_rz" coef="-0.022193909992916594"/>
+      <joint joint="seg5_rz" coef="0.03397663873462087"/>
+      <joint joint="impeller.disk_rz" coef="0.06043744410464545"/>
     </fixed>
-    <fixed name="bend4.rz" stiffness="10894490.94716819" springlength="0">
+    <fixed name="bend4.rz" stiffness="11049338.305806916" springlength="0">
       <joint joint="seg4_rz" coef="1"/>
-      <joint joint="seg5_rz" coef="0.014820851309440636"/>
-      <joint joint="seg6_rz" coef="0.006233295020366795"/>
-      <joint joint="seg7_rz" coef="0.009725546491377832"/>
-      <joint joint="seg8_rz" coef="-0.003206613385451638"/>
-      <joint joint="seg9_rz" coef="0.0009242231848172523"/>
+      <joint joint="seg5_rz" coef="-0.04911404296269375"/>
+      <joint joint="impeller.disk_rz" coef="-0.281866287346551"/>
+      <joint joint="seg6_rz" coef="0.060222163433781756"/>
     </fixed>
-    <fixed name="bend5.rz" stiffness="10988298.903637085" springlength="0">
+    <fixed name="bend5.rz" stiffness="14166016.61274122" springlength="0">
       <joint joint="seg5_rz" coef="1"/>
-      <joint joint="seg6_rz" coef="0.008158922519400086"/>
-      <joint joint="seg7_rz" coef="0.00188086129262516"/>
-      <joint joint="seg8_rz" coef="0.014504190642379662"/>
-      <joint joint="seg9_rz" coef="-0.0041804569673149624"/>
+      <joint joint="impeller.disk_rz" coef="0.9889463941423271"/>
+      <joint joint="seg6_rz" coef="-0.1830947782907215"/>
+      <joint joint="seg7_rz" coef="0.03558166595729303"/>
     </fixed>
-    <fixed name="bend6.rz" stiffness="9581703.960476372" springlength="0">
+    <fixed name="impeller.disk.shear.rz" stiffness="47908039.57978646" springlength="0">
+      <joint joint="impeller.disk_rz" coef="1"/>
+      <joint joint="seg6_rz" coef="-0.19339137282156546"/>
+      <joint joint="seg7_rz" coef="0.034077483738534885"/>
+      <joint joint="seg8_rz" coef="-0.014666306210619793"/>
+      <joint joint="seg9_rz" coef="0.0042271825774141195"/>
+    </fixed>
+    <fixed name="bend6.rz" stiffness="9581703.960476374" springlength="0">
       <joint joint="seg6_rz" coef="1"/>
-      <joint joint="seg7_rz" coef="-0.054811837564254264"/>
-      <joint joint="seg8_rz" coef="-0.00036478748564682103"/>
-      <joint joint="seg9_rz" coef="0.01276466515542988"/>
+      <joint joint="seg7_rz" coef="-0.05481183756425424"/>
+      <joint joint="seg8_rz" coef="-0.0003647874856468158"/>
+      <joint joint="seg9_rz" coef="0.012764665155429875"/>
     </fixed>
     <fixed name="bend7.rz" stiffness="6372967.688936571" springlength="0">
       <joint joint="seg7_rz" coef="1"/>
-      <joint joint="seg8_rz" coef="-0.08106260096671238"/>
+      <joint joint="seg8_rz" coef="-0.08106260096671239"/>
       <joint joint="seg9_rz" coef="0.022145556797535916"/>
     </fixed>
     <fixed name="bend8.rz" stiffness="5143893.151731219" springlength="0">
       <joint joint="seg8_rz" coef="1"/>
-      <joint joint="seg9_rz" coef="0.006747740474554952"/>
+      <joint joint="seg9_rz" coef="0.006747740474554958"/>
     </fixed>
-    <fixed name="bend9.rz" stiffness="673193.845825223" springlength="0">
+    <fixed name="bend9.rz" stiffness="673193.8458252226" springlength="0">
       <joint joint="seg9_rz" coef="1"/>
     </fixed>
     <fixed name="support.e1" stiffness="16908971.245263144" damping="1058.4977305065536" springlength="0">

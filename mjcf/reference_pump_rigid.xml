@@ -89,6 +89,8 @@
                     </body>
                     <body name="impeller.disk" pos="0.06000000000000005 0 0">
                       <inertial pos="0 0 0" mass="53.8461" diaginertia="0.9679906474953618 0.7499953237476809 0.7499953237476809"/>
+                      <joint name="impeller.disk_ry" axis="0 1 0"/>
+                      <joint name="impeller.disk_rz"/>
                       <geom name="impeller.geom" size="0.18952141659173713 0.02" quat="0.7071067811865476 0 0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.2 0.4 0.8 1"/>
                     </body>
                     <body name="impeller_unbalance.mass" pos="0.06000000000000005 0.013172541743970317 0">
@@ -106,174 +108,174 @@
   </worldbody>
 
   <tendon>
-    <fixed name="bend1.ry" stiffness="1798434.5884008848" springlength="0">
+    <fixed name="bend1.ry" stiffness="1798434.588434123" springlength="0">
       <joint joint="seg1_ry" coef="1"/>
-      <joint joint="seg2_ry" coef="0.46851140151768866"/>
-      <joint joint="seg3_ry" coef="0.06050478793130056"/>
-      <joint joint="seg4_ry" coef="0.0232208678616296"/>
-      <joint joint="seg5_ry" coef="-0.004430141269036446"/>
-      <joint joint="seg6_ry" coef="0.00074253650176372"/>
-      <joint joint="seg7_ry" coef="-6.660169087922932e-05"/>
+      <joint joint="seg2_ry" coef="0.46851140138610675"/>
+      <joint joint="seg3_ry" coef="0.060504788742166915"/>
+      <joint joint="seg4_ry" coef="0.023220862878356917"/>
+      <joint joint="seg5_ry" coef="-0.004430098919185628"/>
+      <joint joint="seg6_ry" coef="0.0007419568355872799"/>
+      <joint joint="seg7_ry" coef="-6.01612782616466e-05"/>
+      <joint joint="impeller.disk_ry" coef="2.578488651745093e-05"/>
     </fixed>
-    <fixed name="bend2.ry" stiffness="4833712.632247942" springlength="0">
+    <fixed name="bend2.ry" stiffness="4833712.633932737" springlength="0">
       <joint joint="seg2_ry" coef="1"/>
-      <joint joint="seg3_ry" coef="-0.033054982158032806"/>
-      <joint joint="seg4_ry" coef="0.02785669014020779"/>
-      <joint joint="seg5_ry" coef="0.011735130428129356"/>
-      <joint joint="seg6_ry" coef="-0.001966926598198391"/>
-      <joint joint="seg7_ry" coef="0.00017642316164145775"/>
-      <joint joint="seg8_ry" coef="-1.5367251731597925e-05"/>
+      <joint joint="seg3_ry" coef="-0.03305498429443906"/>
+      <joint joint="seg4_ry" coef="0.027856703330834672"/>
+      <joint joint="seg5_ry" coef="0.011735018242283993"/>
+      <joint joint="seg6_ry" coef="-0.0019653911028705865"/>
+      <joint joint="seg7_ry" coef="0.0001593629647460168"/>
+      <joint joint="impeller.disk_ry" coef="-6.830233797874941e-05"/>
     </fixed>
-    <fixed name="bend3.ry" stiffness="7101213.596500877" springlength="0">
+    <fixed name="bend3.ry" stiffness="7101213.6597977085" springlength="0">
       <joint joint="seg3_ry" coef="1"/>
-      <joint joint="seg4_ry" coef="-0.010306219238310783"/>
-      <joint joint="seg5_ry" coef="0.027930938836329328"/>
-      <joint joint="seg6_ry" coef="0.008206419328489355"/>
-      <joint joint="seg7_ry" coef="-0.000736073448299381"/>
-      <joint joint="seg8_ry" coef="6.411531154820797e-05"/>
+      <joint joint="seg4_ry" coef="-0.010306274180433866"/>
+      <joint joint="seg5_ry" coef="0.02793140664961243"/>
+      <joint joint="seg6_ry" coef="0.00820001285540943"/>
+      <joint joint="seg7_ry" coef="-0.000664894817975343"/>
+      <joint joint="impeller.disk_ry" coef="0.00028497129587196676"/>
     </fixed>
-    <fixed name="bend4.ry" stiffness="7684826.573081934" springlength="0">
+    <fixed name="bend4.ry" stiffness="7684828.977965568" springlength="0">
       <joint joint="seg4_ry" coef="1"/>
-      <joint joint="seg5_ry" coef="-0.012583719344031451"/>
-      <joint joint="seg6_ry" coef="0.041056466343192946"/>
-      <joint joint="seg7_ry" coef="0.00419252547861203"/>
-      <joint joint="seg8_ry" coef="-0.0003651878462075429"/>
-      <joint joint="seg9_ry" coef="5.151794834227497e-05"/>
+      <joint joint="seg5_ry" coef="-0.012586379975097177"/>
+      <joint joint="seg6_ry" coef="0.041092943458448467"/>
+      <joint joint="seg7_ry" coef="0.003787105212195428"/>
+      <joint joint="impeller.disk_ry" coef="-0.0016231383532347402"/>
     </fixed>
-    <fixed name="bend5.ry" stiffness="9770944.016321622" springlength="0">
+    <fixed name="bend5.ry" stiffness="9771117.853845118" springlength="0">
       <joint joint="seg5_ry" coef="1"/>
-      <joint joint="seg6_ry" coef="-0.0024475306467024497"/>
-      <joint joint="seg7_ry" coef="0.05093377931846306"/>
-      <joint joint="seg8_ry" coef="0.0024419606374075126"/>
-      <joint joint="seg9_ry" coef="-0.00034449339779049474"/>
-      <joint joint="seg10_ry" coef="5.052039582605884e-05"/>
-      <joint joint="seg11_ry" coef="-1.4919573114398762e-05"/>
+      <joint joint="seg6_ry" coef="-0.002691400189726042"/>
+      <joint joint="seg7_ry" coef="0.053643814195656184"/>
+      <joint joint="impeller.disk_ry" coef="0.01085350865831007"/>
     </fixed>
-    <fixed name="bend6.ry" stiffness="13126750.11710939" springlength="0">
+    <fixed name="bend6.ry" stiffness="13159412.839450425" springlength="0">
       <joint joint="seg6_ry" coef="1"/>
-      <joint joint="seg7_ry" coef="0.0035872744932593085"/>
-      <joint joint="seg8_ry" coef="0.040493873932488815"/>
-      <joint joint="seg9_ry" coef="0.0035149447236399365"/>
-      <joint joint="seg10_ry" coef="-0.0005154711233479153"/>
-      <joint joint="seg11_ry" coef="0.00015222780794570898"/>
-      <joint joint="seg12_ry" coef="-3.3049162501932776e-05"/>
+      <joint joint="seg7_ry" coef="-0.024004101210313353"/>
+      <joint joint="impeller.disk_ry" coef="-0.11046595710331805"/>
+      <joint joint="seg8_ry" coef="0.06524740309705368"/>
     </fixed>
-    <fixed name="bend7.ry" stiffness="13258711.057075301" springlength="0">
+    <fixed name="bend7.ry" stiffness="17284843.531573106" springlength="0">
       <joint joint="seg7_ry" coef="1"/>
-      <joint joint="seg8_ry" coef="0.014946724611485426"/>
-      <joint joint="seg9_ry" coef="0.021892214237441383"/>
-      <joint joint="seg10_ry" coef="0.005673064752620408"/>
-      <joint joint="seg11_ry" coef="-0.0016753571102422122"/>
-      <joint joint="seg12_ry" coef="0.00036372559082576035"/>
+      <joint joint="impeller.disk_ry" coef="0.9325619959771858"/>
+      <joint joint="seg8_ry" coef="-0.19750596574857246"/>
+      <joint joint="seg9_ry" coef="0.04646632406613037"/>
+    </fixed>
+    <fixed name="impeller.disk.shear.ry" stiffness="49503296.94100889" springlength="0">
+      <joint joint="impeller.disk_ry" coef="1"/>
+      <joint joint="seg8_ry" coef="-0.22781615729197618"/>
+      <joint joint="seg9_ry" coef="0.026351180870220828"/>
+      <joint joint="seg10_ry" coef="-0.006083311111853625"/>
+      <joint joint="seg11_ry" coef="0.0017965101703363846"/>
+      <joint joint="seg12_ry" coef="-0.00039002832240083975"/>
     </fixed>
     <fixed name="bend8.ry" stiffness="12158188.003357382" springlength="0">
       <joint joint="seg8_ry" coef="1"/>
-      <joint joint="seg9_ry" coef="-0.02047897991378214"/>
-      <joint joint="seg10_ry" coef="0.011477059112769621"/>
+      <joint joint="seg9_ry" coef="-0.020478979913782155"/>
+      <joint joint="seg10_ry" coef="0.011477059112769613"/>
       <joint joint="seg11_ry" coef="0.00975074663864683"/>
-      <joint joint="seg12_ry" coef="-0.0021169194677673055"/>
+      <joint joint="seg12_ry" coef="-0.002116919467767306"/>
     </fixed>
     <fixed name="bend9.ry" stiffness="10684692.80234948" springlength="0">
       <joint joint="seg9_ry" coef="1"/>
-      <joint joint="seg10_ry" coef="-0.02690405634967255"/>
-      <joint joint="seg11_ry" coef="0.0017443383503936228"/>
+      <joint joint="seg10_ry" coef="-0.026904056349672533"/>
+      <joint joint="seg11_ry" coef="0.0017443383503936154"/>
       <joint joint="seg12_ry" coef="0.010354681890444606"/>
     </fixed>
     <fixed name="bend10.ry" stiffness="6465888.997980528" springlength="0">
       <joint joint="seg10_ry" coef="1"/>
-      <joint joint="seg11_ry" coef="-0.055688576682395935"/>
+      <joint joint="seg11_ry" coef="-0.055688576682395914"/>
       <joint joint="seg12_ry" coef="0.021349797933352732"/>
     </fixed>
     <fixed name="bend11.ry" stiffness="6141573.834949521" springlength="0">
       <joint joint="seg11_ry" coef="1"/>
       <joint joint="seg12_ry" coef="0.08321417002318843"/>
     </fixed>
-    <fixed name="bend12.ry" stiffness="1224526.8414986765" springlength="0">
+    <fixed name="bend12.ry" stiffness="1224526.841498676" springlength="0">
       <joint joint="seg12_ry" coef="1"/>
     </fixed>
-    <fixed name="bend1.rz" stiffness="1798434.5884008848" springlength="0">
+    <fixed name="bend1.rz" stiffness="1798434.588434123" springlength="0">
       <joint joint="seg1_rz" coef="1"/>
-      <joint joint="seg2_rz" coef="0.46851140151768866"/>
-      <joint joint="seg3_rz" coef="0.06050478793130056"/>
-      <joint joint="seg4_rz" coef="0.0232208678616296"/>
-      <joint joint="seg5_rz" coef="-0.004430141269036446"/>
-      <joint joint="seg6_rz" coef="0.00074253650176372"/>
-      <joint joint="seg7_rz" coef="-6.660169087922932e-05"/>
+      <joint joint="seg2_rz" coef="0.46851140138610675"/>
+      <joint joint="seg3_rz" coef="0.060504788742166915"/>
+      <joint joint="seg4_rz" coef="0.023220862878356917"/>
+      <joint joint="seg5_rz" coef="-0.004430098919185628"/>
+      <joint joint="seg6_rz" coef="0.0007419568355872799"/>
+      <joint joint="seg7_rz" coef="-6.01612782616466e-05"/>
+      <joint joint="impeller.disk_rz" coef="2.578488651745093e-05"/>
     </fixed>
-    <fixed name="bend2.rz" stiffness="4833712.632247942" springlength="0">
+    <fixed name="bend2.rz" stiffness="4833712.633932737" springlength="0">
       <joint joint="seg2_rz" coef="1"/>
-      <joint joint="seg3_rz" coef="-0.033054982158032806"/>
-      <joint joint="seg4_rz" coef="0.02785669014020779"/>
-      <joint joint="seg5_rz" coef="0.011735130428129356"/>
-      <joint joint="seg6_rz" coef="-0.001966926598198391"/>
-      <joint joint="seg7_rz" coef="0.00017642316164145775"/>
-      <joint joint="seg8_rz" coef="-1.5367251731597925e-05"/>
+      <joint joint="seg3_rz" coef="-0.03305498429443906"/>
+      <joint joint="seg4_rz" coef="0.027856703330834672"/>
+      <joint joint="seg5_rz" coef="0.011735018242283993"/>
+      <joint joint="seg6_rz" coef="-0.0019653911028705865"/>
+      <joint joint="seg7_rz" coef="0.0001593629647460168"/>
+      <joint joint="impeller.disk_rz" coef="-6.830233797874941e-05"/>
     </fixed>
-    <fixed name="bend3.rz" stiffness="7101213.596500877" springlength="0">
+    <fixed name="bend3.rz" stiffness="7101213.6597977085" springlength="0">
       <joint joint="seg3_rz" coef="1"/>
-      <joint joint="seg4_rz" coef="-0.010306219238310783"/>
-      <joint joint="seg5_rz" coef="0.027930938836329328"/>
-      <joint joint="seg6_rz" coef="0.008206419328489355"/>
-      <joint joint="seg7_rz" coef="-0.000736073448299381"/>
-      <joint joint="seg8_rz" coef="6.411531154820797e-05"/>
+      <joint joint="seg4_rz" coef="-0.010306274180433866"/>
+      <joint joint="seg5_rz" coef="0.02793140664961243"/>
+      <joint joint="seg6_rz" coef="0.00820001285540943"/>
+      <joint joint="seg7_rz" coef="-0.000664894817975343"/>
+      <joint joint="impeller.disk_rz" coef="0.00028497129587196676"/>
     </fixed>
-    <fixed name="bend4.rz" stiffness="7684826.573081934" springlength="0">
+    <fixed name="bend4.rz" stiffness="7684828.977965568" springlength="0">
       <joint joint="seg4_rz" coef="1"/>
-      <joint joint="seg5_rz" coef="-0.012583719344031451"/>
-      <joint joint="seg6_rz" coef="0.041056466343192946"/>
-      <joint joint="seg7_rz" coef="0.00419252547861203"/>
-      <joint joint="seg8_rz" coef="-0.0003651878462075429"/>
-      <joint joint="seg9_rz" coef="5.151794834227497e-05"/>
+      <joint joint="seg5_rz" coef="-0.012586379975097177"/>
+      <joint joint="seg6_rz" coef="0.041092943458448467"/>
+      <joint joint="seg7_rz" coef="0.003787105212195428"/>
+      <joint joint="impeller.disk_rz" coef="-0.0016231383532347402"/>
     </fixed>
-    <fixed name="bend5.rz" stiffness="9770944.016321622" springlength="0">
+    <fixed name="bend5.rz" stiffness="9771117.853845118" springlength="0">
       <joint joint="seg5_rz" coef="1"/>
-      <joint joint="seg6_rz" coef="-0.0024475306467024497"/>
-      <joint joint="seg7_rz" coef="0.05093377931846306"/>
-      <joint joint="seg8_rz" coef="0.0024419606374075126"/>
-      <joint joint="seg9_rz" coef="-0.00034449339779049474"/>
-      <joint joint="seg10_rz" coef="5.052039582605884e-05"/>
-      <joint joint="seg11_rz" coef="-1.4919573114398762e-05"/>
+      <joint joint="seg6_rz" coef="-0.002691400189726042"/>
+      <joint joint="seg7_rz" coef="0.053643814195656184"/>
+      <joint joint="impeller.disk_rz" coef="0.01085350865831007"/>
     </fixed>
-    <fixed name="bend6.rz" stiffness="13126750.11710939" springlength="0">
+    <fixed name="bend6.rz" stiffness="13159412.839450425" springlength="0">
       <joint joint="seg6_rz" coef="1"/>
-      <joint joint="seg7_rz" coef="0.0035872744932593085"/>
-      <joint joint="seg8_rz" coef="0.040493873932488815"/>
-      <joint joint="seg9_rz" coef="0.0035149447236399365"/>
-      <joint joint="seg10_rz" coef="-0.0005154711233479153"/>
-      <joint joint="seg11_rz" coef="0.00015222780794570898"/>
-      <joint joint="seg12_rz" coef="-3.3049162501932776e-05"/>
+      <joint joint="seg7_rz" coef="-0.024004101210313353"/>
+      <joint joint="impeller.disk_rz" coef="-0.11046595710331805"/>
+      <joint joint="seg8_rz" coef="0.06524740309705368"/>
     </fixed>
-    <fixed name="bend7.rz" stiffness="13258711.057075301" springlength="0">
+    <fixed name="bend7.rz" stiffness="17284843.531573106" springlength="0">
       <joint joint="seg7_rz" coef="1"/>
-      <joint joint="seg8_rz" coef="0.014946724611485426"/>
-      <joint joint="seg9_rz" coef="0.021892214237441383"/>
-      <joint joint="seg10_rz" coef="0.005673064752620408"/>
-      <joint joint="seg11_rz" coef="-0.0016753571102422122"/>
-      <joint joint="seg12_rz" coef="0.00036372559082576035"/>
+      <joint joint="impeller.disk_rz" coef="0.9325619959771858"/>
+      <joint joint="seg8_rz" coef="-0.19750596574857246"/>
+      <joint joint="seg9_rz" coef="0.04646632406613037"/>
+    </fixed>
+    <fixed name="impeller.disk.shear.rz" stiffness="49503296.94100889" springlength="0">
+      <joint joint="impeller.disk_rz" coef="1"/>
+      <joint joint="seg8_rz" coef="-0.22781615729197618"/>
+      <joint joint="seg9_rz" coef="0.026351180870220828"/>
+      <joint joint="seg10_rz" coef="-0.006083311111853625"/>
+      <joint joint="seg11_rz" coef="0.0017965101703363846"/>
+      <joint joint="seg12_rz" coef="-0.00039002832240083975"/>
     </fixed>
     <fixed name="bend8.rz" stiffness="12158188.003357382" springlength="0">
       <joint joint="seg8_rz" coef="1"/>
-      <joint joint="seg9_rz" coef="-0.02047897991378214"/>
-      <joint joint="seg10_rz" coef="0.011477059112769621"/>
+      <joint joint="seg9_rz" coef="-0.020478979913782155"/>
+      <joint joint="seg10_rz" coef="0.011477059112769613"/>
       <joint joint="seg11_rz" coef="0.00975074663864683"/>
-      <joint joint="seg12_rz" coef="-0.0021169194677673055"/>
+      <joint joint="seg12_rz" coef="-0.002116919467767306"/>
     </fixed>
     <fixed name="bend9.rz" stiffness="10684692.80234948" springlength="0">
       <joint joint="seg9_rz" coef="1"/>
-      <joint joint="seg10_rz" coef="-0.02690405634967255"/>
-      <joint joint="seg11_rz" coef="0.0017443383503936228"/>
+      <joint joint="seg10_rz" coef="-0.026904056349672533"/>
+      <joint joint="seg11_rz" coef="0.0017443383503936154"/>
       <joint joint="seg12_rz" coef="0.010354681890444606"/>
     </fixed>
     <fixed name="bend10.rz" stiffness="6465888.997980528" springlength="0">
       <joint joint="seg10_rz" coef="1"/>
-      <joint joint="seg11_rz" coef="-0.055688576682395935"/>
+      <joint joint="seg11_rz" coef="-0.055688576682395914"/>
       <joint joint="seg12_rz" coef="0.021349797933352732"/>
     </fixed>
     <fixed name="bend11.rz" stiffness="6141573.834949521" springlength="0">
       <joint joint="seg11_rz" coef="1"/>
       <joint joint="seg12_rz" coef="0.08321417002318843"/>
     </fixed>
-    <fixed name="bend12.rz" stiffness="1224526.8414986765" springlength="0">
+    <fixed name="bend12.rz" stiffness="1224526.841498676" springlength="0">
       <joint joint="seg12_rz" coef="1"/>
     </fixed>
     <spatial name="ib.y" stiffness="276000000" springlength="1">

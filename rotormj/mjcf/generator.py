@@ -142,7 +142,7 @@ ZIGZAG_ALPHA = 1.0
 ZIGZAG_ORDER = 1
 
 
-def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
+def hinge_stiffness(case: Case, xb, shear: bool = True, keep=()) -> np.ndarray:
     """Stiffness matrix (N m/rad) of one bending plane on the N - 1 hinge angles of the chain.
 
     Without shear it is diagonal, ``1 / integral(dx / EI)`` over each span between segment
@@ -157,6 +157,14 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
     decaying within a few segments, plus a rank-one spring on the one hinge pattern the
     condensation leaves free (see the code).  The one approximation is that the segment's rotary inertia
     turns with s instead of psi (second order in the shear angle); measured, see the README.
+
+    ``keep`` (segment indices, with shear only): these segments' shear angles g_i are not
+    condensed out; the matrix is then over ``[theta_1 .. theta_{N-1}, g_keep...]``.  A disk's
+    rotary and gyroscopic inertia acts on its section's rotation psi_i = s_i - g_i (as in the
+    Timoshenko element), not on the segment's slope s_i: carried on the segment it puts the
+    disk-tilt modes off by a shear angle that does not shrink with N (measured on the reference
+    pump at 3600 rpm, N = 40: -2.5 % on the 404 Hz mode, forward/backward split of the first
+    pair +3.2 %), so :func:`build_spec` gives each disk a tilt hinge on g_i.
     """
     xb = np.asarray(xb, float)
     xc = 0.5 * (xb[:-1] + xb[1:])
@@ -172,7 +180,13 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
         A[j - 1, j - 1], A[j - 1, j] = xb[j] - xc[j - 1], xc[j] - xb[j]
     Kb = np.diag(kb)
     Hgg = D.T @ Kb @ D + A.T @ (ks[:, None] * A)
-    K = Kb - Kb @ D @ np.linalg.solve(Hgg, D.T @ Kb)
+    keep = sorted({int(i) for i in keep})
+    elim = [i for i in range(n) if i not in keep]
+    # full Hessian of U(theta, g) = |theta - D g|^2_Kb / 2 + |A g|^2_Ks / 2, g split into kept
+    # and eliminated parts; the eliminated ones are condensed out (static: no inertia of their own)
+    H = np.block([[Kb, -(Kb @ D)[:, keep]], [-(D.T @ Kb)[keep], Hgg[np.ix_(keep, keep)]]])
+    C = np.vstack([-(Kb @ D)[:, elim], Hgg[np.ix_(keep, elim)]])
+    K = H - C @ np.linalg.solve(Hgg[np.ix_(elim, elim)], C.T)
     # The condensation leaves the zig-zag hinge patterns (segments turning alternately about
     # centres that stay almost on a line) nearly free: one of them, theta* = D g* with
     # A g* = 0, exactly.  The segments' rotary inertia turns with the slope, so these would
@@ -189,7 +203,7 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
     L2 = np.zeros((max(n - w, 0), n - 1))
     for j in range(n - w):
         L2[j, j:j + w] = st
-    K = K + ZIGZAG_ALPHA * (y[:, None] * (L2.T @ L2) * y[None, :])
+    K[:n - 1, :n - 1] += ZIGZAG_ALPHA * (y[:, None] * (L2.T @ L2) * y[None, :])
     return 0.5 * (K + K.T)
 
 
@@ -297,26 +311,28 @@ def _arr(v):
 TENDON_COEF_TOL = 1e-5
 
 
-def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float) -> None:
+def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float, joints, names) -> None:
     """Fixed tendons that carry the coupled hinge stiffness ``k_hinge`` in each bending plane.
 
-    With the Cholesky factor ``K = R^T R`` the strain energy is ``sum_k (R theta)_k^2 / 2``:
-    tendon ``bend{k}.<ry|rz>`` has length ``theta_k + sum_{i>k} R_ki / R_kk theta_i`` over the
-    hinge joints ``seg{i}_<ry|rz>`` and stiffness ``R_kk^2`` (and damping ``beta R_kk^2``,
-    rotating like the joints' own).  The planes are identical, so bending stays isotropic in
-    the rotating frame.
+    ``joints[i]`` is the joint name (without ``_ry`` / ``_rz``) of variable i of ``k_hinge``
+    (the bending hinges ``seg{i}`` and the disks' tilt hinges, ordered along the shaft so the
+    factor stays banded), ``names[i]`` the tendon led by it.  With the Cholesky factor
+    ``K = R^T R`` the strain energy is ``sum_k (R theta)_k^2 / 2``: tendon ``names[k].<ry|rz>``
+    (``bend{k}`` for hinge k) has length ``theta_k + sum_{i>k} R_ki / R_kk theta_i`` and
+    stiffness ``R_kk^2`` (and damping ``beta R_kk^2``, rotating like the joints' own).  The
+    planes are identical, so bending stays isotropic in the rotating frame.
     """
     R = np.linalg.cholesky(k_hinge).T
     m = R.shape[0]
     for ax in ("ry", "rz"):
         for k in range(m):
             kk = float(R[k, k] ** 2)
-            t = spec.add_tendon(name=f"bend{k + 1}.{ax}", stiffness=_arr(kk), damping=_arr(beta_s * kk),
+            t = spec.add_tendon(name=f"{names[k]}.{ax}", stiffness=_arr(kk), damping=_arr(beta_s * kk),
                                 springlength=[0.0, 0.0])
             for i in range(k, m):
                 c = float(R[k, i] / R[k, k])
                 if i == k or abs(c) > TENDON_COEF_TOL:
-                    t.wrap_joint(f"seg{i + 1}_{ax}", c)
+                    t.wrap_joint(f"{joints[i]}_{ax}", c)
 
 
 # ----------------------------------------------------------------------------- builder
@@ -376,7 +392,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     shear = case.simulation.shear if shear is None else bool(shear)
     xb = segment_boundaries(case, n)
     xc = 0.5 * (xb[:-1] + xb[1:])
-    k_hinge = hinge_stiffness(case, xb, shear)
+    def seg_of(x: float) -> int:
+        return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
+
+    # with shear each disk turns with its section (psi = slope - shear angle): a tilt hinge
+    # on the shear angle of its segment (hinge_stiffness keep=)
+    tilt_segs = sorted({seg_of(d.position_m) for d in case.disks}) if shear else []
+    k_hinge = hinge_stiffness(case, xb, shear, keep=tilt_segs)
     # without shear the hinges are independent springs; with shear the stiffness couples them
     # and lives in fixed tendons (below), the joints carry none themselves
     k_joint = np.zeros(n - 1) if shear else np.diag(k_hinge).copy()
@@ -425,11 +447,26 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         origins.append(origin)
         seg_mass.append(m)
 
+    tilt_joint = {}  # segment -> the tilt hinge base name (its first disk's)
+    for d in case.disks:
+        tilt_joint.setdefault(seg_of(d.position_m), f"{d.name}.disk")
     if shear:
-        _add_shear_tendons(spec, k_hinge, rotating_damping)
-
-    def seg_of(x: float) -> int:
-        return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
+        # variables of k_hinge: theta_1..theta_{n-1}, then the kept g's; the tilt hinge turns
+        # by phi = -g (disk rotation = s + phi = psi).  Order along the shaft: hinge i (at the
+        # start of segment i), then segment i's tilt hinge.
+        sign = np.r_[np.ones(n - 1), -np.ones(len(tilt_segs))]
+        k_hinge = sign[:, None] * k_hinge * sign[None, :]
+        order, joints, names = [], [], []
+        for i in range(n):
+            if i >= 1:
+                order.append(i - 1)
+                joints.append(f"seg{i}")
+                names.append(f"bend{i}")
+            if i in tilt_segs:
+                order.append(n - 1 + tilt_segs.index(i))
+                joints.append(tilt_joint[i])
+                names.append(f"{tilt_joint[i]}.shear")
+        _add_shear_tendons(spec, k_hinge[np.ix_(order, order)], rotating_damping, joints, names)
 
     # disks and unbalances
     disk_at = {}
@@ -454,7 +491,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         dm, dip, did = removed.get(d.name, (0.0, 0.0, 0.0))
         if d.polar_inertia_kg_m2 - dip < 0 or d.diametral_inertia_kg_m2 - did < 0:
             raise CaseError("unbalance", f"disk {d.name!r}: inertia too small for its unbalance point mass")
-        body = bodies[i].add_body(name=f"{d.name}.disk", pos=[d.position_m - origins[i], 0, 0])
+        if shear and tilt_joint[i] != f"{d.name}.disk":  # a second disk at the same place
+            body = spec.body(tilt_joint[i]).add_body(name=f"{d.name}.disk", pos=[0, 0, 0])
+        else:
+            body = bodies[i].add_body(name=f"{d.name}.disk", pos=[d.position_m - origins[i], 0, 0])
+            if shear:
+                for jn, ax in ((f"{d.name}.disk_ry", [0, 1, 0]), (f"{d.name}.disk_rz", [0, 0, 1])):
+                    body.add_joint(name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, axis=ax, pos=[0, 0, 0])
         body.mass = d.mass_kg - dm
         body.ipos = [0, 0, 0]
         body.iquat = [1, 0, 0, 0]

@@ -81,7 +81,8 @@ def _coords(model: mujoco.MjModel):
     pos = {n: i for i, n in enumerate(names)}
     pairs = []
     for n in names:
-        if n.startswith("seg") and n.endswith("_ry"):
+        # bending hinges seg{i}_ry|rz and the disks' tilt hinges <disk>.disk_ry|rz spin
+        if n.endswith("_ry") and n != "root_ry":
             pairs.append((pos[n], pos[n[:-3] + "_rz"]))
     return np.array(dofs), names, pairs, spin_dof
 

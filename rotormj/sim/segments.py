@@ -76,7 +76,9 @@ def choose_segments(case, chains=None, top_speed_rpm: float | None = None, tol: 
     for n in range(n_min, n_max + 1):
         try:
             m = build_spec(case, n, chains=chains, unbalance=False, visual=False, shear=shear).compile()
-        except CaseError:
+        except CaseError as e:
+            if e.path == "simulation.segments":  # too few segments to centre every disk and bearing
+                continue
             raise
         except Exception:
             continue

@@ -66,8 +66,11 @@ def test_total_mass_and_structure(make):
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
     assert np.all(m.opt.gravity == 0)
     assert m.neq == 0  # bearings are true springs (tendons), no soft equality constraints
-    # bearings, and the bending tendons of the shear chain (one per hinge and plane)
-    assert m.ntendon == 2 * len(case.bearings) + 2 * 11
+    # bearings, and the bending tendons of the shear chain (one per hinge and per disk tilt
+    # hinge, and plane)
+    assert m.ntendon == 2 * len(case.bearings) + 2 * 11 + 2 * len(case.disks)
+    for d in case.disks:  # with shear every disk turns on its own tilt hinges (section rotation)
+        assert m.joint(f"{d.name}.disk_ry").type == mujoco.mjtJoint.mjJNT_HINGE
     names = [m.site(i).name for i in range(m.nsite)]
     for st in case.named_positions():
         assert st in names
