@@ -99,8 +99,9 @@ def test_mjcf_and_run_up(tmp_path):
     r = run("mjcf", str(case), "--segments", "6", "-o", str(xml), "--json")
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
-    # 2 bearings x (y, z) tendons, and the shear chain's bending tendons: 5 hinges x (ry, rz)
-    assert doc["segments"] == 6 and doc["ntendon"] == 4 + 10 and doc["shear"] is True
+    # 2 bearings x (y, z) tendons, and the shear chain's bending tendons: 5 hinges and the
+    # impeller's tilt hinge x (ry, rz)
+    assert doc["segments"] == 6 and doc["ntendon"] == 4 + 10 + 2 and doc["shear"] is True
     import mujoco
 
     mujoco.MjModel.from_xml_path(str(xml))

@@ -26,7 +26,8 @@ class MJCFResult(CommandResult):
         Why this segment count, when it was chosen automatically.
     shear : bool
         Whether the shaft carries shear (``[simulation] shear``); with it, ``ntendon`` also
-        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge).
+        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge) and
+        ``<disk>.disk.shear.ry|rz`` (2 per disk: its tilt hinge).
     """
 
     case: str
