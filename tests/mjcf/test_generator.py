@@ -67,9 +67,12 @@ def test_total_mass_and_structure(make):
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
     assert np.all(m.opt.gravity == 0)
     assert m.neq == 0  # bearings are true springs (tendons), no soft equality constraints
-    # bearings, the bending tendons of the shear chain (one per hinge and plane) and the
-    # zig-zag inertia tendons (one per pair of neighbouring hinges and plane)
-    assert m.ntendon == 2 * len(case.bearings) + 2 * 11 + 2 * 10
+    # bearings, the bending tendons of the shear chain (one per hinge and per disk tilt
+    # hinge, and plane) and the zig-zag inertia tendons (one per pair of neighbouring segment
+    # hinges and plane)
+    assert m.ntendon == 2 * len(case.bearings) + 2 * 11 + 2 * len(case.disks) + 2 * 10
+    for d in case.disks:  # with shear every disk turns on its own tilt hinges (section rotation)
+        assert m.joint(f"{d.name}.disk_ry").type == mujoco.mjtJoint.mjJNT_HINGE
     names = [m.site(i).name for i in range(m.nsite)]
     for st in case.named_positions():
         assert st in names
