@@ -262,67 +262,67 @@
     <fixed name="bend9.rz" stiffness="673193.8458252226" springlength="0">
       <joint joint="seg9_rz" coef="1"/>
     </fixed>
-    <fixed name="zz1.ry" armature="0.012914234355625713">
+    <fixed name="zz1.ry" armature="0.0032285585889064283">
       <joint joint="seg1_ry" coef="0.5"/>
       <joint joint="seg2_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz2.ry" armature="0.017311697121565196">
+    <fixed name="zz2.ry" armature="0.004327924280391299">
       <joint joint="seg2_ry" coef="0.5"/>
       <joint joint="seg3_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz3.ry" armature="0.0258923411914942">
+    <fixed name="zz3.ry" armature="0.00647308529787355">
       <joint joint="seg3_ry" coef="0.5"/>
       <joint joint="seg4_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz4.ry" armature="0.03341627805710366">
+    <fixed name="zz4.ry" armature="0.008354069514275916">
       <joint joint="seg4_ry" coef="0.5"/>
       <joint joint="seg5_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz5.ry" armature="0.02974343423255569">
+    <fixed name="zz5.ry" armature="0.007435858558138922">
       <joint joint="seg5_ry" coef="0.5"/>
       <joint joint="seg6_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz6.ry" armature="0.021071199390915604">
+    <fixed name="zz6.ry" armature="0.005267799847728901">
       <joint joint="seg6_ry" coef="0.5"/>
       <joint joint="seg7_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz7.ry" armature="0.014585721388794583">
+    <fixed name="zz7.ry" armature="0.0036464303471986457">
       <joint joint="seg7_ry" coef="0.5"/>
       <joint joint="seg8_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz8.ry" armature="0.015091234206378333">
+    <fixed name="zz8.ry" armature="0.0037728085515945833">
       <joint joint="seg8_ry" coef="0.5"/>
       <joint joint="seg9_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz1.rz" armature="0.012914234355625713">
+    <fixed name="zz1.rz" armature="0.0032285585889064283">
       <joint joint="seg1_rz" coef="0.5"/>
       <joint joint="seg2_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz2.rz" armature="0.017311697121565196">
+    <fixed name="zz2.rz" armature="0.004327924280391299">
       <joint joint="seg2_rz" coef="0.5"/>
       <joint joint="seg3_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz3.rz" armature="0.0258923411914942">
+    <fixed name="zz3.rz" armature="0.00647308529787355">
       <joint joint="seg3_rz" coef="0.5"/>
       <joint joint="seg4_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz4.rz" armature="0.03341627805710366">
+    <fixed name="zz4.rz" armature="0.008354069514275916">
       <joint joint="seg4_rz" coef="0.5"/>
       <joint joint="seg5_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz5.rz" armature="0.02974343423255569">
+    <fixed name="zz5.rz" armature="0.007435858558138922">
       <joint joint="seg5_rz" coef="0.5"/>
       <joint joint="seg6_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz6.rz" armature="0.021071199390915604">
+    <fixed name="zz6.rz" armature="0.005267799847728901">
       <joint joint="seg6_rz" coef="0.5"/>
       <joint joint="seg7_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz7.rz" armature="0.014585721388794583">
+    <fixed name="zz7.rz" armature="0.0036464303471986457">
       <joint joint="seg7_rz" coef="0.5"/>
       <joint joint="seg8_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz8.rz" armature="0.015091234206378333">
+    <fixed name="zz8.rz" armature="0.0037728085515945833">
       <joint joint="seg8_rz" coef="0.5"/>
       <joint joint="seg9_rz" coef="-0.5"/>
     </fixed>

@@ -278,91 +278,91 @@
     <fixed name="bend12.rz" stiffness="1224526.841498676" springlength="0">
       <joint joint="seg12_rz" coef="1"/>
     </fixed>
-    <fixed name="zz1.ry" armature="0.014334748747309941">
+    <fixed name="zz1.ry" armature="0.0035836871868274852">
       <joint joint="seg1_ry" coef="0.5"/>
       <joint joint="seg2_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz2.ry" armature="0.01901629724695248">
+    <fixed name="zz2.ry" armature="0.00475407431173812">
       <joint joint="seg2_ry" coef="0.5"/>
       <joint joint="seg3_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz3.ry" armature="0.021509486605152093">
+    <fixed name="zz3.ry" armature="0.005377371651288023">
       <joint joint="seg3_ry" coef="0.5"/>
       <joint joint="seg4_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz4.ry" armature="0.025506715253352966">
+    <fixed name="zz4.ry" armature="0.006376678813338242">
       <joint joint="seg4_ry" coef="0.5"/>
       <joint joint="seg5_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz5.ry" armature="0.03533574951565476">
+    <fixed name="zz5.ry" armature="0.00883393737891369">
       <joint joint="seg5_ry" coef="0.5"/>
       <joint joint="seg6_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz6.ry" armature="0.041762921731811314">
+    <fixed name="zz6.ry" armature="0.010440730432952829">
       <joint joint="seg6_ry" coef="0.5"/>
       <joint joint="seg7_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz7.ry" armature="0.0387798558938248">
+    <fixed name="zz7.ry" armature="0.0096949639734562">
       <joint joint="seg7_ry" coef="0.5"/>
       <joint joint="seg8_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz8.ry" armature="0.0335594906773484">
+    <fixed name="zz8.ry" armature="0.0083898726693371">
       <joint joint="seg8_ry" coef="0.5"/>
       <joint joint="seg9_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz9.ry" armature="0.02395041560213213">
+    <fixed name="zz9.ry" armature="0.005987603900533033">
       <joint joint="seg9_ry" coef="0.5"/>
       <joint joint="seg10_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz10.ry" armature="0.017322024125720762">
+    <fixed name="zz10.ry" armature="0.0043305060314301905">
       <joint joint="seg10_ry" coef="0.5"/>
       <joint joint="seg11_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz11.ry" armature="0.018359984057330046">
+    <fixed name="zz11.ry" armature="0.004589996014332512">
       <joint joint="seg11_ry" coef="0.5"/>
       <joint joint="seg12_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz1.rz" armature="0.014334748747309941">
+    <fixed name="zz1.rz" armature="0.0035836871868274852">
       <joint joint="seg1_rz" coef="0.5"/>
       <joint joint="seg2_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz2.rz" armature="0.01901629724695248">
+    <fixed name="zz2.rz" armature="0.00475407431173812">
       <joint joint="seg2_rz" coef="0.5"/>
       <joint joint="seg3_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz3.rz" armature="0.021509486605152093">
+    <fixed name="zz3.rz" armature="0.005377371651288023">
       <joint joint="seg3_rz" coef="0.5"/>
       <joint joint="seg4_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz4.rz" armature="0.025506715253352966">
+    <fixed name="zz4.rz" armature="0.006376678813338242">
       <joint joint="seg4_rz" coef="0.5"/>
       <joint joint="seg5_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz5.rz" armature="0.03533574951565476">
+    <fixed name="zz5.rz" armature="0.00883393737891369">
       <joint joint="seg5_rz" coef="0.5"/>
       <joint joint="seg6_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz6.rz" armature="0.041762921731811314">
+    <fixed name="zz6.rz" armature="0.010440730432952829">
       <joint joint="seg6_rz" coef="0.5"/>
       <joint joint="seg7_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz7.rz" armature="0.0387798558938248">
+    <fixed name="zz7.rz" armature="0.0096949639734562">
       <joint joint="seg7_rz" coef="0.5"/>
       <joint joint="seg8_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz8.rz" armature="0.0335594906773484">
+    <fixed name="zz8.rz" armature="0.0083898726693371">
       <joint joint="seg8_rz" coef="0.5"/>
       <joint joint="seg9_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz9.rz" armature="0.02395041560213213">
+    <fixed name="zz9.rz" armature="0.005987603900533033">
       <joint joint="seg9_rz" coef="0.5"/>
       <joint joint="seg10_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz10.rz" armature="0.017322024125720762">
+    <fixed name="zz10.rz" armature="0.0043305060314301905">
       <joint joint="seg10_rz" coef="0.5"/>
       <joint joint="seg11_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz11.rz" armature="0.018359984057330046">
+    <fixed name="zz11.rz" armature="0.004589996014332512">
       <joint joint="seg11_rz" coef="0.5"/>
       <joint joint="seg12_rz" coef="-0.5"/>
     </fixed>

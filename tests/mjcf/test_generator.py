@@ -253,9 +253,9 @@ def test_zigzag_inertia_adds_the_designed_mass_matrix():
 
 def test_zigzag_inertia_caps_the_fastest_mode_and_keeps_the_band():
     """Issue 17: on the reference pump (grounded bearings, 20 segments) the zig-zag inertia puts
-    the fastest eigenvalue near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band (from 9.8e4 to 2.0e4
+    the fastest eigenvalue near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band (from 1.0e5 to 3.5e4
     1/s; the RK4 step grows in proportion) while the modes below f_band (1.5x the top speed)
-    move by < 1e-4 relative, at rest and at the top speed (measured 7e-6 and 2.9e-5)."""
+    move by < 3e-5 relative, at rest and at the top speed (measured 1.8e-6 and 7.2e-6)."""
     from rotormj.sim.linearize import linearize
 
     g = importlib.import_module("rotormj.mjcf.generator")
@@ -267,8 +267,8 @@ def test_zigzag_inertia_caps_the_fastest_mode_and_keeps_the_band():
     for w in (0.0, f_band / 1.5 * 2 * np.pi):
         lin_on, lin_off = linearize(on, w), linearize(off, w)
         top_on, top_off = np.abs(lin_on.eigenvalues()).max(), np.abs(lin_off.eigenvalues()).max()
-        assert top_on < 1.2 * w_cap and top_off > 4 * top_on, (w, top_on, top_off, w_cap)
+        assert top_on < 1.2 * w_cap and top_off > 2.5 * top_on, (w, top_on, top_off, w_cap)
         f_on, f_off = lin_on.frequencies_hz(), lin_off.frequencies_hz()
         k = int(np.sum(f_off < f_band))
         assert k >= 2
-        np.testing.assert_allclose(f_on[:k], f_off[:k], rtol=1e-4)
+        np.testing.assert_allclose(f_on[:k], f_off[:k], rtol=3e-5)
