@@ -126,7 +126,10 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     from rotormj.supports.sources import port_labels, support_frf
 
     prog("1 support FRFs", 0, 1)
-    freq = np.linspace(300.0 / st.lines, 300.0, st.lines)
+    from rotormj.api._common import freq_grid
+    from rotormj.supports.sources import support_low_hz
+
+    freq = freq_grid(300.0, st.lines, support_low_hz(case))   # inside a measured support's band
     sup = support_frf(case, freq)
     ob = [b.name for b in case.bearings][-1]
     ib = [b.name for b in case.bearings][0]

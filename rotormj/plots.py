@@ -1,4 +1,10 @@
-"""Matplotlib figures (Agg backend; PNG files).  Units at the edge: rpm, Hz, um, dB, degrees."""
+"""Matplotlib figures (Agg; PNG files).  Units at the edge: rpm, Hz, um, dB, degrees.
+
+Each figure has a builder that returns a :class:`matplotlib.figure.Figure` (``*_figure``; the
+result objects' ``plot()`` methods return these) and a ``plot_*`` wrapper that writes it as a
+PNG and returns the path (what the CLI and the demo call).  Figures are made without pyplot,
+so nothing accumulates in a global figure registry and no backend is needed to draw them.
+"""
 
 from __future__ import annotations
 
@@ -8,102 +14,214 @@ from typing import Sequence
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402,F401  (kept: older callers import plt from here)
 import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+UM = 1e6
+DPI = 120
+# the amplitude axes of responses span at most this many decades below their largest value
+LOG_DECADES = 6.0
+WHIRL_SHORT = {"forward": "fwd", "backward": "bwd", "planar": "planar", "": "?"}
+# forward solid, backward dashed, planar (no whirl sense) dotted: the Campbell and its legend
+WHIRL_STYLE = {"forward": "-", "backward": "--", "planar": ":", "": ":"}
+
+
+def figure(nrows: int = 1, ncols: int = 1, figsize=(8, 6), layout: str | None = "constrained", **kw):
+    """A new pyplot-free figure and its axes (``squeeze`` as matplotlib's ``subplots``)."""
+    fig = Figure(figsize=figsize, layout=layout)
+    axes = fig.subplots(nrows, ncols, **kw)
+    return fig, axes
 
 
 def _save(fig, path) -> Path:
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
+    fig.savefig(p, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)   # a no-op for the pyplot-free figures of this module
     return p
 
 
-def plot_campbell(result, path, rated_speed_rpm: float | None = None, title: str = "") -> Path:
-    """Campbell diagram: tracked branches (solid forward, dashed backward), 1x line, criticals."""
-    fig, ax = plt.subplots(figsize=(8, 5.5))
-    rpm = result.speeds_rpm
-    short = {"forward": "fwd", "backward": "bwd", "planar": "planar"}
+def save(fig, path=None):
+    """Write ``fig`` as a PNG at ``path`` (if given); returns ``fig``."""
+    if path is not None:
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(p, dpi=DPI, bbox_inches="tight")
+    return fig
+
+
+def phase_deg(h) -> np.ndarray:
+    """Phase in degrees, (-180, 180], with NaN where it wraps, so a plot draws no vertical line."""
+    d = np.degrees(np.angle(np.asarray(h)))
+    if d.size > 1:
+        d[1:][np.abs(np.diff(d)) > 180.0] = np.nan
+    return d
+
+
+def log_floor(curves: Sequence[tuple[np.ndarray, np.ndarray]], rated_rpm: float | None = None,
+              decades: float = LOG_DECADES) -> float | None:
+    """The bottom of a log amplitude axis of responses ``[(speed_rpm, amplitude)]``.
+
+    An unbalance response grows as the square of the speed from zero, so the smallest values
+    are those near 0 rpm, which no reader looks at.  The axis starts at half the smallest
+    amplitude above half the rated speed (20 % of the top speed without a rated speed), and
+    never more than ``decades`` below the largest value; None when nothing is positive.
+    """
+    top = max((float(np.nanmax(a)) for _, a in curves if np.size(a)), default=0.0)
+    if not top > 0:
+        return None
+    xmax = max(float(np.nanmax(x)) for x, _ in curves if np.size(x))
+    lo = 0.5 * rated_rpm if rated_rpm else 0.2 * xmax
+    lows = []
+    for x, a in curves:
+        x, a = np.asarray(x, float), np.asarray(a, float)
+        sel = (x >= lo) & (a > 0) & np.isfinite(a)
+        if np.any(sel):
+            lows.append(float(np.min(a[sel])))
+    floor = 0.5 * min(lows) if lows else top * 10 ** -decades
+    return max(floor, top * 10 ** -decades)
+
+
+# --------------------------------------------------------------------------------------- Campbell
+def whirl_segments(whirl: Sequence[str], rpm: np.ndarray) -> list[tuple[str, float, int, int]]:
+    """Runs of equal whirl along one branch: ``[(whirl, start_rpm, i0, i1)]`` (indices, i1 exclusive)."""
+    out, k0 = [], 0
+    for k in range(1, len(whirl) + 1):
+        if k == len(whirl) or whirl[k] != whirl[k0]:
+            out.append((whirl[k0], float(rpm[k0]), k0, k))
+            k0 = k
+    return out
+
+
+def whirl_label(segments) -> str:
+    """``"planar > fwd from 612 rpm > bwd from 3100 rpm"``: the whirl of each run, in order."""
+    return WHIRL_SHORT.get(segments[0][0], segments[0][0]) + "".join(
+        f" > {WHIRL_SHORT.get(w, w)} from {r:.0f} rpm" for w, r, _, _ in segments[1:])
+
+
+def campbell_figure(result, rated_speed_rpm: float | None = None, title: str = "") -> Figure:
+    """Campbell diagram: tracked branches (solid forward, dashed backward, dotted planar), the
+    1x line and its crossings (the critical speeds, labelled with their whirl).
+
+    A branch's whirl can change along the range: each run is drawn in its own style and the
+    legend lists the changes with the speed where they happen."""
+    fig, ax = figure(figsize=(9, 7))
+    rpm = np.asarray(result.speeds_rpm, float)
     for b in range(result.frequency_hz.shape[1]):
         f = result.frequency_hz[:, b]
-        w = [ws[b] for ws in result.whirl]
-        # the whirl of a branch can change along the range: solid where forward, dashed where
-        # not, and the legend lists the changes with the speed where they happen
-        states, k0 = [], 0
-        for k in range(1, len(w) + 1):
-            if k == len(w) or w[k] != w[k0]:
-                seg = slice(k0, min(k + 1, len(w)))
-                ax.plot(rpm[seg], f[seg], "-" if w[k0] == "forward" else "--", color=f"C{b % 10}",
-                        label=None if states else "_")
-                states.append((w[k0], rpm[k0]))
-                k0 = k
-        text = short[states[0][0]] + "".join(f" > {short[s_]} from {r:.0f} rpm" for s_, r in states[1:])
-        ax.plot([], [], "-" if states[0][0] == "forward" else "--", color=f"C{b % 10}", label=f"mode {b} ({text})")
+        if not np.any(np.isfinite(f)):
+            continue
+        segs = whirl_segments([ws[b] for ws in result.whirl], rpm)
+        for w, _, i0, i1 in segs:
+            sl = slice(i0, min(i1 + 1, rpm.size))   # overlap one point: no gap between runs
+            ax.plot(rpm[sl], f[sl], WHIRL_STYLE.get(w, ":"), color=f"C{b % 10}", lw=1.4)
+        ax.plot([], [], WHIRL_STYLE.get(segs[0][0], ":"), color=f"C{b % 10}", lw=1.4,
+                label=f"mode {b} ({whirl_label(segs)})")
     ax.plot(rpm, rpm / 60, "k-", lw=1.2, label="1x")
-    for c in result.critical_speeds:
+    for k, c in enumerate(sorted(result.critical_speeds, key=lambda c: c.speed_rpm)):
         ax.plot(c.speed_rpm, c.frequency_hz, "ko", mfc="none", ms=8)
-        ax.annotate(f"{c.speed_rpm:.0f} rpm", (c.speed_rpm, c.frequency_hz), textcoords="offset points",
-                    xytext=(5, -12), fontsize=8)
+        # right of and below the 1x line; every other one further down so neighbours do not collide
+        ax.annotate(f"{c.speed_rpm:.0f} rpm ({WHIRL_SHORT.get(c.whirl, c.whirl)})", (c.speed_rpm, c.frequency_hz),
+                    textcoords="offset points", xytext=(7, -13 - 11 * (k % 2)), ha="left", fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8})
     if rated_speed_rpm:
-        ax.axvline(rated_speed_rpm, color="grey", ls=":", label=f"rated {rated_speed_rpm:.0f} rpm")
+        ax.axvline(rated_speed_rpm, color="grey", ls="-.", lw=1.0, label=f"rated {rated_speed_rpm:.0f} rpm")
     ax.set_xlabel("spin speed (rpm)")
     ax.set_ylabel("natural frequency (Hz)")
     ax.set_xlim(rpm[0], rpm[-1])
     ax.set_ylim(0, max(np.nanmax(result.frequency_hz) * 1.05, rpm[-1] / 60 * 1.05))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    # outside the axes: a legend inside covers the highest branches
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=2, borderaxespad=0.0,
+              title="whirl along each branch: solid forward, dashed backward, dotted planar", title_fontsize=7)
     ax.set_title(title or "Campbell diagram")
-    return _save(fig, path)
+    return fig
 
 
-def plot_frfs(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, title: str = "", style=None) -> Path:
-    """Magnitude (dB re 1 m/N) and phase of several FRFs: ``curves`` = [(label, freq_hz, h)]."""
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-    for i, (label, f, h) in enumerate(curves):
-        ls = (style or {}).get(label, "-" if i == 0 else "--")
+def plot_campbell(result, path, rated_speed_rpm: float | None = None, title: str = "") -> Path:
+    """:func:`campbell_figure` as a PNG at ``path``."""
+    return _save(campbell_figure(result, rated_speed_rpm, title), path)
+
+
+# -------------------------------------------------------------------------------------------- FRFs
+def frf_figure(curves: Sequence[tuple], title: str = "", style=None) -> Figure:
+    """Magnitude (dB re 1 m/N) and phase (deg) of several FRFs.
+
+    ``curves`` = ``[(label, freq_hz, h)]`` or ``[(label, freq_hz, h, {matplotlib line kwargs})]``
+    (e.g. the same colour for a measured FRF, solid, and its model, dashed).  ``style``:
+    label -> line style string (older callers)."""
+    fig, (a1, a2) = figure(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for i, cv in enumerate(curves):
+        label, f, h = cv[:3]
+        kw = {"ls": (style or {}).get(label, "-" if i == 0 else "--"), "lw": 1.2}
+        if len(cv) > 3 and cv[3]:
+            kw.update(cv[3])
         with np.errstate(divide="ignore"):
-            a1.plot(f, 20 * np.log10(np.abs(h)), ls, label=label, lw=1.2)
-        a2.plot(f, np.degrees(np.angle(h)), ls, lw=1.0)
+            (line,) = a1.plot(f, 20 * np.log10(np.abs(h)), label=label, **kw)
+        a2.plot(f, phase_deg(h), **{**kw, "lw": 0.9 * kw.get("lw", 1.2), "color": line.get_color()})
     a1.set_ylabel("|H| (dB re 1 m/N)")
     a2.set_ylabel("phase (deg)")
     a2.set_xlabel("frequency (Hz)")
     a2.set_yticks([-180, -90, 0, 90, 180])
+    a2.set_ylim(-195, 195)
     for a in (a1, a2):
         a.grid(alpha=0.3)
     a1.legend(fontsize=8)
     a1.set_title(title)
-    return _save(fig, path)
+    return fig
 
 
-def plot_unbalance(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, title: str = "",
-                   criticals_rpm: Sequence[float] = (), rated_speed_rpm: float | None = None) -> Path:
-    """Bode plot of unbalance responses: ``curves`` = [(label, speed_rpm, complex amplitude m)]."""
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+def plot_frfs(curves: Sequence[tuple], path, title: str = "", style=None) -> Path:
+    """:func:`frf_figure` as a PNG at ``path``."""
+    return _save(frf_figure(curves, title, style), path)
+
+
+# --------------------------------------------------------------------------------------- unbalance
+def unbalance_figure(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str = "",
+                     criticals_rpm: Sequence[float] = (), rated_speed_rpm: float | None = None) -> Figure:
+    """Bode plot of unbalance responses: ``curves`` = [(label, speed_rpm, complex amplitude m)].
+
+    Amplitude on a log axis from :func:`log_floor` (not down to the near-zero response at
+    0 rpm); the legend gives each curve's largest amplitude and its speed."""
+    fig, (a1, a2) = figure(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     for i, (label, rpm, x) in enumerate(curves):
         ls = "-" if i % 2 == 0 else "--"
-        a1.semilogy(rpm, np.abs(x) * 1e6, ls, label=label, lw=1.2)
-        a2.plot(rpm, np.degrees(np.angle(x)), ls, lw=1.0)
+        a = np.abs(x) * UM
+        k = int(np.nanargmax(a)) if a.size else 0
+        peak = f" (max {a[k]:.3g} um at {rpm[k]:.0f} rpm)" if a.size else ""
+        (line,) = a1.semilogy(rpm, a, ls, label=label + peak, lw=1.2)
+        a2.plot(rpm, phase_deg(x), ls, lw=1.0, color=line.get_color())
     for c in criticals_rpm:
-        for a in (a1, a2):
-            a.axvline(c, color="k", ls=":", lw=0.8)
+        for ax in (a1, a2):
+            ax.axvline(c, color="k", ls=":", lw=0.8)
     if rated_speed_rpm:
         a1.axvline(rated_speed_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_speed_rpm:.0f} rpm")
-    top = max((np.nanmax(np.abs(x)) for _, _, x in curves), default=0.0) * 1e6
-    if top > 0:
-        a1.set_ylim(bottom=top * 1e-3)   # 60 dB below the largest: not down to 1e-6 um at 0 rpm
+        a2.axvline(rated_speed_rpm, color="grey", ls="-.", lw=0.8)
+    bottom = log_floor([(rpm, np.abs(x) * UM) for _, rpm, x in curves], rated_speed_rpm)
+    if bottom is not None:
+        top = max(float(np.nanmax(np.abs(x))) for _, _, x in curves) * UM
+        a1.set_ylim(bottom, top * 1.6)
     a1.set_ylabel("amplitude (um, 0-peak)")
     a2.set_ylabel("phase (deg)")
     a2.set_xlabel("spin speed (rpm)")
     a2.set_yticks([-180, -90, 0, 90, 180])
-    for a in (a1, a2):
-        a.grid(alpha=0.3, which="both")
-    a1.legend(fontsize=8)
+    a2.set_ylim(-195, 195)
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3, which="both")
+    a1.legend(fontsize=7, loc="upper left")
     a1.set_title(title)
-    return _save(fig, path)
+    return fig
 
 
-def plot_support_fit(fit, path, title: str = "") -> Path:
+def plot_unbalance(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path, title: str = "",
+                   criticals_rpm: Sequence[float] = (), rated_speed_rpm: float | None = None) -> Path:
+    """:func:`unbalance_figure` as a PNG at ``path``."""
+    return _save(unbalance_figure(curves, title, criticals_rpm, rated_speed_rpm), path)
+
+
+# ------------------------------------------------------------------------------------ support fits
+def support_fit_figure(fit, title: str = "") -> Figure:
     """Every entry of the support's FRF matrix beside the chains (the paper's Figure 3, whole).
 
     One panel per bearing direction: the driving point and transfer receptances, the combined
@@ -114,20 +232,21 @@ def plot_support_fit(fit, path, title: str = "") -> Path:
     labels = list(fit.data)
     bearings = list(dict.fromkeys(lab.rsplit(".", 1)[0] for lab in labels))
     dirs = [d for d in ("y", "z") if any(lab.endswith("." + d) for lab in labels)]
-    fig, axes = plt.subplots(len(bearings), len(dirs), figsize=(6.5 * len(dirs), 3.2 * len(bearings)),
-                             squeeze=False, sharex=True)
+    fig, axes = figure(len(bearings), len(dirs), figsize=(6.5 * len(dirs), 3.2 * len(bearings)),
+                       squeeze=False, sharex=True)
     for r, b in enumerate(bearings):
         for c, d in enumerate(dirs):
             ax, lab = axes[r, c], f"{b}.{d}"
             if lab not in fit.data:
                 ax.set_visible(False)
                 continue
+            mine = sorted(((o, i) for (o, i) in fit.entries if o == lab), key=lambda oi: oi[1] != lab)
             with np.errstate(divide="ignore"):
-                for (o, i), (f, h) in fit.entries.items():
-                    if o == lab:
-                        kind = "driving point" if i == lab else "transfer"
-                        ax.plot(f, 20 * np.log10(np.abs(h)), "-" if i == lab else ":", lw=1.0,
-                                color="C0" if i == lab else "C1", label=f"support {o} / {i} ({kind})")
+                for o, i in mine:   # the driving point first, then the transfer terms
+                    f, h = fit.entries[(o, i)]
+                    kind = "driving point" if i == lab else "transfer"
+                    ax.plot(f, 20 * np.log10(np.abs(h)), "-" if i == lab else ":", lw=1.0,
+                            color="C0" if i == lab else "C1", label=f"support {o} / {i} ({kind})")
                 f, h, hf = fit.data[lab]
                 ax.plot(f, 20 * np.log10(np.abs(h)), "-", lw=1.6, color="k", alpha=0.6, label="combined (eq. 12, fitted)")
                 ax.plot(f, 20 * np.log10(np.abs(hf)), "--", lw=1.4, color="C3", label="chain")
@@ -143,30 +262,37 @@ def plot_support_fit(fit, path, title: str = "") -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     fig.suptitle(title)
-    fig.tight_layout()
-    return _save(fig, path)
+    return fig
 
 
-def plot_entry_fits(fit, path, title: str = "") -> Path:
-    """One panel per support FRF entry: |H| of the data against its modal fit, with the fit error.
+def plot_support_fit(fit, path, title: str = "") -> Path:
+    """:func:`support_fit_figure` as a PNG at ``path``."""
+    return _save(support_fit_figure(fit, title), path)
 
-    ``fit.entry_fits`` (from :func:`rotormj.supports.fitting.entry_fits`): ``"o/i"`` ->
-    (freq_hz, h, h_model); the panel title carries ``fit.entry_error_db``.
-    """
-    items = list(fit.entry_fits.items())
+
+def _db_text(e: dict) -> str:
+    def g(k):
+        v = e.get(k, float("nan"))
+        return f"{v:.2g}" if np.isfinite(v) else "n/a"
+    return f"max {g('max')} dB, rms {g('rms')} dB"
+
+
+def entry_grid_figure(items: Sequence[tuple[str, np.ndarray, np.ndarray, np.ndarray, dict]], model_label: str,
+                      title: str = "") -> Figure:
+    """One panel per FRF entry: ``items`` = [(name, freq_hz, h_data, h_model, error dB dict)],
+    |H| in dB re 1 m/N, the data solid and the model dashed, the error in the panel title."""
     if not items:
         from rotormj.errors import RotormjError
 
-        raise RotormjError("plot_entry_fits: no FRF entries were fitted")
+        raise RotormjError("no FRF entries to plot")
     ncol = min(4, len(items))
     nrow = -(-len(items) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 2.6 * nrow), squeeze=False, sharex=True)
-    for ax, (name, (f, h, hm)) in zip(axes.flat, items):
-        e = fit.entry_error_db.get(name, {})
-        ax.semilogy(f, np.abs(h), "-", lw=0.9, color="C0", label="data")
-        ax.semilogy(f, np.abs(hm), "--", lw=1.1, color="C3", label="modal fit")
-        ax.set_title(f"{name}: max {e.get('max', float('nan')):.2f} dB, rms {e.get('rms', float('nan')):.2f} dB",
-                     fontsize=8)
+    fig, axes = figure(nrow, ncol, figsize=(3.8 * ncol, 2.8 * nrow), squeeze=False, sharex=True)
+    for ax, (name, f, h, hm, e) in zip(axes.flat, items):
+        with np.errstate(divide="ignore"):
+            ax.plot(f, 20 * np.log10(np.abs(h)), "-", lw=1.0, color="C0", label="data")
+            ax.plot(f, 20 * np.log10(np.abs(hm)), "--", lw=1.1, color="C3", label=model_label)
+        ax.set_title(f"{name}: {_db_text(e)}", fontsize=8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
     for ax in list(axes.flat)[len(items):]:
@@ -174,7 +300,38 @@ def plot_entry_fits(fit, path, title: str = "") -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     for ax in axes[:, 0]:
-        ax.set_ylabel("|H| (m/N)")
+        ax.set_ylabel("|H| (dB re 1 m/N)")
     fig.suptitle(title)
-    fig.tight_layout()
-    return _save(fig, path)
+    return fig
+
+
+def entry_fits_figure(fit, title: str = "") -> Figure:
+    """One panel per support FRF entry: the data against its modal fit, with the fit error.
+
+    ``fit.entry_fits`` (from :func:`rotormj.supports.fitting.entry_fits`): ``"o/i"`` ->
+    (freq_hz, h, h_model); the panel title carries ``fit.entry_error_db``.
+    """
+    items = [(name, f, h, hm, fit.entry_error_db.get(name, {})) for name, (f, h, hm) in fit.entry_fits.items()]
+    if not items:
+        from rotormj.errors import RotormjError
+
+        raise RotormjError("plot_entries: no FRF entry was fitted: the chains come from the support's structural "
+                           "model (its exact modes), not from a modal fit of measured FRFs; plot shows every entry "
+                           "against the chains")
+    return entry_grid_figure(items, "modal fit", title)
+
+
+def plot_entry_fits(fit, path, title: str = "") -> Path:
+    """:func:`entry_fits_figure` as a PNG at ``path``."""
+    return _save(entry_fits_figure(fit, title), path)
+
+
+def network_fit_figure(fit, title: str = "") -> Figure:
+    """Every support FRF entry (upper triangle) against the network's, one panel each."""
+    d = fit.data
+    f, h, hn = d["freq_hz"], d["h_data"], d["h_network"]
+    ports = fit.network.ports
+    items = [(f"{a}/{b}", f, h[:, i, j], hn[:, i, j], fit.fit_error_db[f"{a}/{b}"])
+             for i, a in enumerate(ports) for j, b in enumerate(ports)
+             if j >= i and f"{a}/{b}" in fit.fit_error_db]
+    return entry_grid_figure(items, "network", title)

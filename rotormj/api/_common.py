@@ -118,9 +118,15 @@ def speed_range(from_rpm: float, to_rpm: float) -> tuple[float, float]:
     return lo, hi
 
 
-def freq_grid(to_hz: float, lines: int) -> np.ndarray:
-    """``lines`` lines up to ``to_hz``; no 0 Hz line: free-free substructures are singular there."""
-    return np.linspace(to_hz / lines, to_hz, lines)
+def freq_grid(to_hz: float, lines: int, low_hz: float | None = None) -> np.ndarray:
+    """``lines`` lines up to ``to_hz``; no 0 Hz line: free-free substructures are singular there.
+
+    ``low_hz``: the lowest frequency of measured data the lines must stay inside (a support
+    FRF file starting at 0.5 Hz); the first line is then ``max(to_hz / lines, low_hz)``."""
+    lo = to_hz / lines
+    if low_hz is not None and lo < low_hz < to_hz:
+        lo = float(low_hz)
+    return np.linspace(lo, to_hz, lines)
 
 
 def peaks(x: np.ndarray, y: np.ndarray, xname: str, yname: str) -> list[dict]:

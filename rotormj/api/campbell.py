@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, speed_range
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from rotormj.analysis.campbell import CampbellResult as CampbellDiagram
 
 
@@ -68,11 +69,12 @@ class CampbellResult(CommandResult):
         """The 1x critical speeds, rpm, ascending."""
         return np.array([c.speed_rpm for c in self.diagram.critical_speeds], float)
 
-    def plot(self, path: PathLike) -> Path:
-        """Write the Campbell diagram PNG (the CLI's ``--plot``); returns the path."""
-        from rotormj.plots import plot_campbell  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """The Campbell diagram (the CLI's ``--plot``): a matplotlib Figure, also written as a
+        PNG at ``path`` if given. One axes: a line per branch run, the 1x line, the criticals."""
+        from rotormj.plots import campbell_figure, save  # noqa: PLC0415
 
-        return plot_campbell(self.diagram, path, self.rated_speed_rpm, f"{self.case}: Campbell diagram")
+        return save(campbell_figure(self.diagram, self.rated_speed_rpm, f"{self.case}: Campbell diagram"), path)
 
     def _doc(self) -> dict:
         doc = {"case": self.case, "model": self.model, **self.diagram.to_dict()}

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -63,19 +67,13 @@ class NetworkFitResult(CommandResult):
 
         return write_case(self.case_with_network(), path)
 
-    def plot(self, path: PathLike) -> Path:
-        """Every support FRF entry beside the network's, as a PNG."""
-        from rotormj.plots import plot_frfs  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """Every support FRF entry (upper triangle) against the network's, one axes each with the
+        entry's fit error (the CLI's ``--plot``): a matplotlib Figure, also written as a PNG at
+        ``path`` if given."""
+        from rotormj.plots import network_fit_figure, save  # noqa: PLC0415
 
-        d = self.fit.data
-        f, h, hn = d["freq_hz"], d["h_data"], d["h_network"]
-        ports = self.fit.network.ports
-        curves = []
-        for i, a in enumerate(ports):
-            for j, b in enumerate(ports):
-                if j >= i and f"{a}/{b}" in self.fit.fit_error_db:
-                    curves += [(f"support {a}/{b}", f, h[:, i, j]), (f"network {a}/{b}", f, hn[:, i, j])]
-        return plot_frfs(curves, path, f"{self.case}: support FRF matrix vs network")
+        return save(network_fit_figure(self.fit, f"{self.case}: support FRF entries against the network"), path)
 
     def _doc(self) -> dict:
         from rotormj.supports.network import network_elements  # noqa: PLC0415

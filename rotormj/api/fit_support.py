@@ -12,6 +12,7 @@ from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from rotormj.api.fit_network import NetworkFitResult
     from rotormj.supports.fitting import SupportFit
 
@@ -78,12 +79,23 @@ class SupportFitResult(CommandResult):
 
         return write_case(self.case_with_chains(), path)
 
-    def plot(self, path: PathLike) -> Path:
+    def plot(self, path: PathLike | None = None) -> "Figure":
         """Every support FRF entry beside the combined FRF and the chain, modes not carried marked
-        (the paper's Figure 3, whole) as a PNG; returns the path."""
-        from rotormj.plots import plot_support_fit  # noqa: PLC0415
+        (the paper's Figure 3, whole; the CLI's ``--plot``): a matplotlib Figure with one axes per
+        bearing direction, also written as a PNG at ``path`` if given."""
+        from rotormj.plots import save, support_fit_figure  # noqa: PLC0415
 
-        return plot_support_fit(self.fit, path, f"{self.case}: support FRFs and equivalent chains (eq. 12)")
+        return save(support_fit_figure(self.fit, f"{self.case}: support FRFs and equivalent chains (eq. 12)"), path)
+
+    def plot_entries(self, path: PathLike | None = None) -> "Figure":
+        """One axes per support FRF entry, the data against its modal fit (the CLI's
+        ``--plot-entries``): a matplotlib Figure, also written as a PNG at ``path`` if given.
+
+        Raises RotormjError for a support with a structural model (its chains come from its
+        exact modes: no entry was fitted)."""
+        from rotormj.plots import entry_fits_figure, save  # noqa: PLC0415
+
+        return save(entry_fits_figure(self.fit, f"{self.case}: support FRF entries against their modal fit"), path)
 
     def _doc(self) -> dict:
         fit = self.fit
@@ -243,9 +255,7 @@ def fit_support(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dof
         res.plot(plot)
         res = replace(res, plot_path=str(plot))
     if plot_entries is not None:
-        from rotormj.plots import plot_entry_fits  # noqa: PLC0415
-
-        plot_entry_fits(fit, plot_entries, f"{c.name}: support FRF entries against their modal fit")
+        res.plot_entries(plot_entries)
         res = replace(res, entries_plot_path=str(plot_entries))
     if write_case is not None:
         res.write_case(write_case)

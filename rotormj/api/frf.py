@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
@@ -14,6 +14,9 @@ from rotormj.api._common import (
 )
 from rotormj.errors import FRFError, RotormjError
 from rotormj.frf.core import FRF
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -68,12 +71,14 @@ class FRFResult(CommandResult):
         """Resonance peaks of |h| of one pair: ``[{"frequency_hz", "magnitude_m_per_n"}]``."""
         return peaks(self.frf.freq_hz, np.abs(self.values(output, input)), "frequency_hz", "magnitude_m_per_n")
 
-    def plot(self, path: PathLike) -> Path:
-        """Magnitude and phase of every pair as a PNG (the CLI's ``--plot``); returns the path."""
-        from rotormj.plots import plot_frfs  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """Magnitude (dB re 1 m/N) and phase of every output/input pair (the CLI's ``--plot``): a
+        matplotlib Figure (two axes, a line per pair), also written as a PNG at ``path`` if given."""
+        from rotormj.plots import frf_figure, save  # noqa: PLC0415
 
         r = self.frf
-        return plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], path, self.title)
+        return save(frf_figure([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs],
+                               self.title), path)
 
     def to_csv(self, path: PathLike) -> Path:
         """Write the FRF as CSV (the CLI's ``--csv``, readable by ``--support-frf``)."""
@@ -227,6 +232,8 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
             files = [data] if isinstance(data, (str, Path)) else list(data)
             sd = read_user_support(c, files, node_map, pairs, notes)
             data = sd.require(ports, "couple: support_frf")
+            # the lines start inside the data (a file from 0.5 Hz), as for the case's own files
+            freq = freq_grid(float(freq[-1]), freq.size, float(data.freq_hz[0]))
             try:
                 sup = data.select(ports, ports).interpolate(freq)
             except FRFError as e:
@@ -235,7 +242,12 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
                     msg = f"{', '.join(str(x) for x in files)}: {msg}"
                 raise FRFError(msg) from None
         else:
+            freq = freq_grid(float(freq[-1]), freq.size, float(data.freq_hz[0]))
             sup = data.select(ports, ports).interpolate(freq)
+    else:
+        from rotormj.supports.sources import support_low_hz  # noqa: PLC0415
+
+        freq = freq_grid(float(freq[-1]), freq.size, support_low_hz(c))
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous, support=sup)
     return _finish(FRFResult(c.name, "impedance coupling", "synchronous" if synchronous else speed, r,
                              f"{c.name}: coupled receptance"), csv, plot)

@@ -4,15 +4,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
-
-from typing import TYPE_CHECKING
 
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, peaks, speed_range
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from rotormj.analysis.unbalance import UnbalanceResponse
 
 
@@ -77,16 +76,18 @@ class UnbalanceResult(CommandResult):
         return {s: {d: peaks(r.speeds_rpm, np.abs(x), "speed_rpm", "amplitude_m") for d, x in zip(("y", "z"), r.at(s))}
                 for s in r.stations}
 
-    def plot(self, path: PathLike) -> Path:
-        """Bode plot of the first two stations (the CLI's ``--plot``); returns the path."""
-        from rotormj.plots import plot_unbalance  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """Bode plot of the first two stations (the CLI's ``--plot``): a matplotlib Figure (amplitude
+        and phase axes, a line per station and direction), also written as a PNG at ``path`` if given."""
+        from rotormj.plots import save, unbalance_figure  # noqa: PLC0415
 
         r = self.response
         curves = []
         for s in r.stations[:2]:
             y, z = r.at(s)
             curves += [(f"{s}.y", r.speeds_rpm, y), (f"{s}.z", r.speeds_rpm, z)]
-        return plot_unbalance(curves, path, f"{self.case}: unbalance response", rated_speed_rpm=self.rated_speed_rpm)
+        return save(unbalance_figure(curves, f"{self.case}: unbalance response", rated_speed_rpm=self.rated_speed_rpm),
+                    path)
 
     def _doc(self) -> dict:
         doc = {"case": self.case, "model": self.model, **self.response.to_dict(), "peaks": self.peaks}

@@ -40,7 +40,10 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
         from rotormj.case.defaults import top_speed_rpm
 
         to_rpm = top_speed_rpm(case)
-    freq = np.linspace(to_hz / lines, to_hz, lines)
+    from rotormj.api._common import freq_grid
+    from rotormj.supports.sources import support_low_hz
+
+    freq = freq_grid(to_hz, lines, support_low_hz(case))   # inside a measured support's band
     station = compare_station(case)
     dofs = [f"{station}.y", f"{station}.z"]
     has_full = case.support.source == "chains" or support_structure(case) is not None

@@ -106,6 +106,14 @@ def support_frf(case: Case, freq_hz: np.ndarray) -> FRF:
     raise RotormjError(f"support.source {spec.source!r} not handled")
 
 
+def support_low_hz(case: Case) -> float | None:
+    """The lowest frequency of a ``source = "frf"`` support's data (None for other supports):
+    frequency grids of the support start there, FRF data are not extrapolated."""
+    if case.support is None or case.support.source != "frf":
+        return None
+    return float(support_data(case).frf.freq_hz[0])
+
+
 def support_data(case: Case):
     """The measured support of a ``source = "frf"`` case as
     :class:`~rotormj.frf.assemble.SupportData` (files, ``nodes``, ``pairs`` of ``[support]``).
