@@ -10,7 +10,7 @@ from typing import Sequence
 
 import numpy as np
 
-from rotormj.plots import _save, plt
+from rotormj.plots import _save, figure, phase_deg
 
 UM = 1e6
 
@@ -30,9 +30,10 @@ def _mark_criticals(axes, crits, rated):
             txt += f", SM {c.separation_margin_pct:.1f} % (req. {c.required_margin_pct:.1f} %)"
         lines.append(f"{txt}: {c.verdict}")
     if lines:
-        axes[0].text(0.99, 0.98, "critical speeds (API 684, half-power AF)\n" + "\n".join(lines),
-                     transform=axes[0].transAxes, ha="right", va="top", fontsize=7,
-                     bbox={"boxstyle": "round", "fc": "white", "ec": "0.7", "alpha": 0.9})
+        # under the phase axes, not over the amplitude curves (it hid the z peak)
+        axes[-1].text(0.0, -0.32, "critical speeds (API 684, half-power AF)\n" + "\n".join(lines),
+                      transform=axes[-1].transAxes, ha="left", va="top", fontsize=7,
+                      bbox={"boxstyle": "round", "fc": "white", "ec": "0.7"})
     if rated:
         for a in axes:
             a.axvline(rated, color="grey", ls="-.", lw=0.9)
@@ -42,11 +43,19 @@ def _mark_criticals(axes, crits, rated):
 
 def plot_bode(track, station: str, path, criticals=(), prediction=None, rated_speed_rpm=None,
               title: str = "") -> Path:
-    """Amplitude (um, 0-peak) and phase (deg) of the 1x (and 2x) response of one station vs rpm."""
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    """:func:`bode_figure` as a PNG at ``path``."""
+    return _save(bode_figure(track, station, criticals, prediction, rated_speed_rpm, title), path)
+
+
+def bode_figure(track, station: str, criticals=(), prediction=None, rated_speed_rpm=None, title: str = ""):
+    """Amplitude (um, 0-peak) and phase (deg) of the 1x (and 2x) response of one station vs rpm;
+    the critical speeds (API 684) marked and listed under the axes."""
+    fig, (a1, a2) = figure(2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     rpm = track.speed_rpm
+    top = 0.0
     for d, color in (("y", "C0"), ("z", "C1")):
         x1 = track.get(station, d, 1)
+        top = max(top, float(np.nanmax(np.abs(x1))) if x1.size else 0.0)
         a1.plot(rpm, np.abs(x1) * UM, "-", color=color, lw=1.3, label=f"{station}.{d} 1x")
         a2.plot(rpm, np.degrees(np.angle(x1)), ".", color=color, ms=3)
         if 2 in track.orders:
@@ -54,10 +63,13 @@ def plot_bode(track, station: str, path, criticals=(), prediction=None, rated_sp
                     label=f"{station}.{d} 2x")
         if prediction is not None and (station, d) in prediction.predicted:
             p = prediction.predicted[(station, d)]
+            top = max(top, float(np.nanmax(np.abs(p))) if p.size else 0.0)
             a1.plot(prediction.speed_rpm, np.abs(p) * UM, "--", color="k" if d == "y" else "C3", lw=1.0,
                     label=f"{station}.{d} predicted ({prediction.method.split(' (')[0]})")
-            a2.plot(prediction.speed_rpm, np.degrees(np.angle(p)), "--", color="k" if d == "y" else "C3", lw=0.8)
-    a1.set_ylim(bottom=0)
+            a2.plot(prediction.speed_rpm, phase_deg(p), "--", color="k" if d == "y" else "C3", lw=0.8)
+    top = max([top] + [float(c.amplitude_m) for c in criticals if np.isfinite(c.amplitude_m)])
+    # every peak, star and the legend inside: headroom above the largest value
+    a1.set_ylim(0, top * UM * 1.25 if top > 0 else 1.0)
     _mark_criticals((a1, a2), criticals, rated_speed_rpm)
     a1.set_ylabel("amplitude (um, 0-peak)")
     a2.set_ylabel("phase (deg)")
@@ -68,18 +80,43 @@ def plot_bode(track, station: str, path, criticals=(), prediction=None, rated_sp
         a.grid(alpha=0.3)
     a1.legend(fontsize=7, loc="upper left")
     a1.set_title(title or f"{station}: order-tracked response (Bode)")
-    return _save(fig, path)
+    return fig
+
+
+def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06) -> list[int]:
+    """Indices of ``n`` points equally spaced along the length of the curve ``z`` (complex),
+    skipping any closer than ``min_gap`` x the curve's extent to one already chosen: speed
+    labels spread where the phasor moves, not piled up near the origin at low speed."""
+    z = np.asarray(z)
+    ok = np.isfinite(z)
+    if not np.any(ok):
+        return []
+    idx = np.flatnonzero(ok)
+    s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z[idx])))])
+    if s[-1] <= 0:
+        return [int(idx[0])]
+    ext = max(np.ptp(z[idx].real), np.ptp(z[idx].imag), 1e-300)
+    picked: list[int] = []
+    for target in np.linspace(0, s[-1], n):
+        k = int(idx[min(np.searchsorted(s, target), idx.size - 1)])
+        if all(abs(z[k] - z[j]) >= min_gap * ext for j in picked):
+            picked.append(k)
+    return picked
 
 
 def plot_polar(track, station: str, path, criticals=(), title: str = "") -> Path:
+    """:func:`polar_figure` as a PNG at ``path``."""
+    return _save(polar_figure(track, station, criticals, title), path)
+
+
+def polar_figure(track, station: str, criticals=(), title: str = ""):
     """Polar (Nyquist) plot of the 1x phasors of one station: Re and Im in um, speeds labelled."""
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = figure(figsize=(7, 7))
     rpm = track.speed_rpm
     for d, color in (("y", "C0"), ("z", "C1")):
         x1 = track.get(station, d, 1) * UM
         ax.plot(x1.real, x1.imag, "-", color=color, lw=1.1, label=f"{station}.{d} 1x")
-        n = x1.size
-        for i in np.linspace(0, n - 1, 6).astype(int):
+        for i in label_points(x1):
             ax.plot(x1.real[i], x1.imag[i], "o", color=color, ms=3)
             ax.annotate(f"{rpm[i]:.0f}", (x1.real[i], x1.imag[i]), fontsize=7, textcoords="offset points",
                         xytext=(3, 3), color=color)
@@ -97,10 +134,15 @@ def plot_polar(track, station: str, path, criticals=(), title: str = "") -> Path
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(title or f"{station}: 1x polar plot (labels: rpm)")
-    return _save(fig, path)
+    return fig
 
 
 def plot_orbits(orbits: Sequence, path, title: str = "", critical_speeds=()) -> Path:
+    """:func:`orbits_figure` as a PNG at ``path``."""
+    return _save(orbits_figure(orbits, title, critical_speeds), path)
+
+
+def orbits_figure(orbits: Sequence, title: str = "", critical_speeds=()):
     """Orbits of several stations at one speed: raw trace (mean removed) and the 1x ellipse.
 
     The title of each orbit says how the 1x orbit itself whirls; a critical whose half-power
@@ -110,7 +152,8 @@ def plot_orbits(orbits: Sequence, path, title: str = "", critical_speeds=()) -> 
     n = len(orbits)
     ncol = min(n, 3)
     nrow = int(np.ceil(n / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 4.2 * nrow), squeeze=False)
+    # constrained layout: the three-line titles of a row stay clear of the x labels above them
+    fig, axes = figure(nrow, ncol, figsize=(4.2 * ncol, 4.6 * nrow), squeeze=False)
     for ax, o in zip(axes.flat, orbits):
         ax.plot(o.raw_y_m * UM, o.raw_z_m * UM, "-", color="0.6", lw=0.7, label="raw (mean removed)")
         ax.plot(o.filtered_y_m * UM, o.filtered_z_m * UM, "-", color="C0", lw=1.5, label="1x filtered")
@@ -126,13 +169,19 @@ def plot_orbits(orbits: Sequence, path, title: str = "", critical_speeds=()) -> 
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     axes.flat[0].legend(fontsize=7, loc="upper right")
-    fig.suptitle(title or f"orbits at {orbits[0].requested_rpm:.0f} rpm", y=1.0 + 0.06 / nrow)
-    return _save(fig, path)
+    fig.suptitle(title or f"orbits at {orbits[0].requested_rpm:.0f} rpm")
+    return fig
 
 
 def plot_spectrogram(spec, path, orders=(1, 2), title: str = "") -> Path:
-    """Spectrogram: frequency (Hz) against rpm (or time if the speed is not monotonic), dB re 1 um."""
-    fig, ax = plt.subplots(figsize=(9, 5.5))
+    """:func:`spectrogram_figure` as a PNG at ``path``."""
+    return _save(spectrogram_figure(spec, orders, title), path)
+
+
+def spectrogram_figure(spec, orders=(1, 2), title: str = ""):
+    """Spectrogram: frequency (Hz) against rpm (or time if the speed is not monotonic), dB re 1 um;
+    the title gives the frequency resolution (bin width) and the segment length."""
+    fig, ax = figure(figsize=(9, 5.5))
     x = spec.speed_rpm if spec.by_speed else spec.t_s
     with np.errstate(divide="ignore"):
         db = 20 * np.log10(np.maximum(spec.amplitude_m * UM, 1e-12))
@@ -145,5 +194,7 @@ def plot_spectrogram(spec, path, orders=(1, 2), title: str = "") -> Path:
     ax.set_xlabel("spin speed (rpm)" if spec.by_speed else "time (s)")
     ax.set_ylabel("frequency (Hz)")
     ax.legend(fontsize=8, loc="upper left")
-    ax.set_title(title or f"{spec.field}: spectrogram (segment {spec.nperseg} samples)")
-    return _save(fig, path)
+    df = spec.freq_hz[1] - spec.freq_hz[0] if spec.freq_hz.size > 1 else float("nan")
+    res = f"bins {df:.2g} Hz, segment {spec.nperseg} samples"
+    ax.set_title(f"{title} ({res})" if title else f"{spec.field}: spectrogram ({res})")
+    return fig

@@ -39,12 +39,35 @@ class Spectrogram:
                 "amplitude_m": self.amplitude_m.tolist()}
 
 
+def segment_samples(speed_rpm: np.ndarray, t_s: np.ndarray, fs: float, n: int) -> int:
+    """Segment length (samples, a power of two) that makes the 1x line of a run-up narrowest.
+
+    In a segment of T seconds the 1x frequency sweeps a*T Hz (a: the sweep rate, Hz/s) and
+    the Hann window's main lobe is about 2/T Hz wide; their sum is smallest at T = sqrt(2/a),
+    a bin width 1/T = sqrt(a/2) (0.7 Hz at 1 Hz/s, 5 Hz at 50 Hz/s).  At a constant speed
+    (a = 0) the segments are an eighth of the record.  Between 256 samples and a quarter of the
+    record (at least four segments).
+    """
+    hz = np.asarray(speed_rpm, float) / 60.0
+    t = np.asarray(t_s, float)
+    rate = 0.0
+    if hz.size > 2 and t[-1] > t[0]:
+        g = np.abs(np.gradient(hz, t))
+        rate = float(np.median(g[np.isfinite(g)])) if np.any(np.isfinite(g)) else 0.0
+    n_opt = fs * np.sqrt(2.0 / rate) if rate > 0 else n / 8.0
+    lo, hi = 256, max(16, n // 4)
+    nseg = int(2 ** np.round(np.log2(min(max(n_opt, lo), hi))))
+    return int(min(max(nseg, 16), 2 ** int(np.floor(np.log2(max(n, 16))))))
+
+
 def spectrogram(sig: RunSignals, station: str, direction: str = "y", *, max_segments: int = 160,
                 max_order: float = 4.0) -> Spectrogram:
-    """Hann-windowed spectrogram (scipy.signal.spectrogram, 50 % overlap) of one displacement.
+    """Hann-windowed spectrogram (scipy.signal.spectrogram) of one displacement.
 
-    The segment length is the power of two that gives about ``max_segments`` segments (at
-    least 256 samples); frequencies up to ``max_order`` times the top spin frequency are kept.
+    The segment length is :func:`segment_samples` (the narrowest 1x line for the run's sweep
+    rate, so the bins are as fine as the run allows, not a fixed fraction of its length);
+    ``max_segments`` overlapping segments (more, without overlap, on a record longer than
+    ``max_segments`` segments); frequencies up to ``max_order`` times the top spin frequency are kept.
     Amplitudes are 0-peak: sqrt(2 x power spectrum).
     """
     from scipy.signal import spectrogram as sp_spec
@@ -52,11 +75,11 @@ def spectrogram(sig: RunSignals, station: str, direction: str = "y", *, max_segm
     y = (sig.y_m if direction == "y" else sig.z_m)[station]
     fs = sig.record_rate_hz
     n = y.size
-    nperseg = int(2 ** np.ceil(np.log2(max(256, 2 * n / (max_segments + 1)))))
-    nperseg = min(nperseg, int(2 ** np.floor(np.log2(n))))
-    if nperseg < 16:
+    if n < 32:
         raise ReviewError("spectrogram: too few samples")
-    f, tt, sxx = sp_spec(y - np.mean(y), fs=fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2,
+    nperseg = segment_samples(sig.speed_rpm, sig.t_s, fs, n)
+    hop = min(max(1, -(-(n - nperseg) // max(1, max_segments - 1))), nperseg)
+    f, tt, sxx = sp_spec(y - np.mean(y), fs=fs, window="hann", nperseg=nperseg, noverlap=nperseg - hop,
                          scaling="spectrum", mode="psd", detrend="constant")
     amp = np.sqrt(2.0 * sxx)
     fmax = max(max_order * np.nanmax(sig.speed_rpm) / 60.0, 10 * fs / nperseg)
