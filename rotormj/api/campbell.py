@@ -10,9 +10,11 @@ import numpy as np
 
 from typing import TYPE_CHECKING
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, speed_range
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from rotormj.analysis.campbell import CampbellResult as CampbellDiagram
 
 
@@ -68,11 +70,12 @@ class CampbellResult(CommandResult):
         """The 1x critical speeds, rpm, ascending."""
         return np.array([c.speed_rpm for c in self.diagram.critical_speeds], float)
 
-    def plot(self, path: PathLike) -> Path:
-        """Write the Campbell diagram PNG (the CLI's ``--plot``); returns the path."""
-        from rotormj.plots import plot_campbell  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """The Campbell diagram (the CLI's ``--plot``): a matplotlib Figure, also written as a
+        PNG at ``path`` if given. One axes: a line per branch run, the 1x line, the criticals."""
+        from rotormj.plots import campbell_figure, save  # noqa: PLC0415
 
-        return plot_campbell(self.diagram, path, self.rated_speed_rpm, f"{self.case}: Campbell diagram")
+        return save(campbell_figure(self.diagram, self.rated_speed_rpm, f"{self.case}: Campbell diagram"), path)
 
     def _doc(self) -> dict:
         doc = {"case": self.case, "model": self.model, **self.diagram.to_dict()}
@@ -83,7 +86,7 @@ class CampbellResult(CommandResult):
 
 def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: float = 0.0, speeds: int = 50,
              modes: int = 8, plot: PathLike | None = None, model: str = "auto",
-             progress: Callable[[int, int], None] | None = None) -> CampbellResult:
+             progress: Callable[[int, int], None] | None = None, force: bool = False) -> CampbellResult:
     """Campbell diagram with tracked modes and 1x critical speeds (``rotormj campbell``).
 
     Parameters
@@ -106,6 +109,9 @@ def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: fl
     progress : callable(done, total), optional
         Called after each speed.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     CampbellResult
@@ -114,12 +120,14 @@ def campbell(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: fl
     from rotormj.analysis.campbell import campbell as run  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot)], inputs=case_inputs(case))
     c = as_case(case)
-    if to_rpm is None:
+    defaulted = to_rpm is None
+    if defaulted:
         from rotormj.case.defaults import top_speed_rpm  # noqa: PLC0415
 
         to_rpm = top_speed_rpm(c)
-    lo, hi = speed_range(from_rpm, to_rpm)
+    lo, hi = speed_range(from_rpm, to_rpm, defaulted)
     speeds = check_int("speeds", speeds, 2)
     modes = check_int("modes", modes, 1)
     sys_ = build_system(c, model)

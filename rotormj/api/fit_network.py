@@ -4,11 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import CaseLike, CommandResult, PathLike, as_case, read_user_support
 from rotormj.case.schema import Case
 from rotormj.errors import RotormjError
 from rotormj.frf.core import FRF
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -46,7 +51,7 @@ class NetworkFitResult(CommandResult):
     def case_with_network(self) -> Case:
         """The case with ``[support] source = "network"`` holding the network (reads back)."""
         from rotormj.case.schema import SupportSpec  # noqa: PLC0415
-        from rotormj.case.writer import case_to_toml  # noqa: PLC0415
+        from rotormj.case.writer import case_text  # noqa: PLC0415
 
         net = self.fit.network
         spec = {"dofs": net.dofs, "ports": net.ports, "mass_kg": tuple(net.mass_kg.tolist()),
@@ -56,26 +61,21 @@ class NetworkFitResult(CommandResult):
         if missing:
             raise RotormjError(f"write_case: the network has no housing point for {', '.join(missing)}")
         c = replace(self.base_case, support=SupportSpec("network", network=spec, equivalent="network"))
-        return c.replace(source_text=case_to_toml(c))
+        # over the user's own text: their comments and number spellings stay (rotormj.case.writer.case_text)
+        return c.replace(source_text=case_text(c, self.base_case))
 
     def write_case(self, path: PathLike) -> Path:
         from rotormj.case.writer import write_case  # noqa: PLC0415
 
-        return write_case(self.case_with_network(), path)
+        return write_case(self.case_with_network(), path, base=self.base_case)
 
-    def plot(self, path: PathLike) -> Path:
-        """Every support FRF entry beside the network's, as a PNG."""
-        from rotormj.plots import plot_frfs  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """Every support FRF entry (upper triangle) against the network's, one axes each with the
+        entry's fit error (the CLI's ``--plot``): a matplotlib Figure, also written as a PNG at
+        ``path`` if given."""
+        from rotormj.plots import network_fit_figure, save  # noqa: PLC0415
 
-        d = self.fit.data
-        f, h, hn = d["freq_hz"], d["h_data"], d["h_network"]
-        ports = self.fit.network.ports
-        curves = []
-        for i, a in enumerate(ports):
-            for j, b in enumerate(ports):
-                if j >= i and f"{a}/{b}" in self.fit.fit_error_db:
-                    curves += [(f"support {a}/{b}", f, h[:, i, j]), (f"network {a}/{b}", f, hn[:, i, j])]
-        return plot_frfs(curves, path, f"{self.case}: support FRF matrix vs network")
+        return save(network_fit_figure(self.fit, f"{self.case}: support FRF entries against the network"), path)
 
     def _doc(self) -> dict:
         from rotormj.supports.network import network_elements  # noqa: PLC0415
@@ -96,7 +96,7 @@ class NetworkFitResult(CommandResult):
 
 def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, drop_unrealizable: bool | None = None,
                 plot: PathLike | None = None, write_case: PathLike | None = None, node_map=None,
-                pairs: str | None = None, notes=None) -> NetworkFitResult:
+                pairs: str | None = None, notes=None, force: bool = False) -> NetworkFitResult:
     """The support's multi-port network (``rotormj fit-support --equivalent network``).
 
     From the case's ``[support]`` (exact from the modes of a structural or modal support, one
@@ -107,6 +107,8 @@ def fit_network(case: CaseLike = None, *, frf: PathLike | FRF | None = None, dro
     from rotormj.supports.network import fit_support_network  # noqa: PLC0415
     from rotormj.supports.sources import port_labels  # noqa: PLC0415
 
+    files_in = [frf] if isinstance(frf, (str, Path)) else (list(frf) if frf is not None and not isinstance(frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--write-case", write_case)], inputs=case_inputs(case) + files_in)
     c = as_case(case)
     ports = port_labels(c)
     if frf is not None:

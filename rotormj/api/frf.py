@@ -4,16 +4,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import (
     RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, check_number, freq_grid, peaks,
     read_user_support,
 )
 from rotormj.errors import FRFError, RotormjError
 from rotormj.frf.core import FRF
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -68,12 +72,14 @@ class FRFResult(CommandResult):
         """Resonance peaks of |h| of one pair: ``[{"frequency_hz", "magnitude_m_per_n"}]``."""
         return peaks(self.frf.freq_hz, np.abs(self.values(output, input)), "frequency_hz", "magnitude_m_per_n")
 
-    def plot(self, path: PathLike) -> Path:
-        """Magnitude and phase of every pair as a PNG (the CLI's ``--plot``); returns the path."""
-        from rotormj.plots import plot_frfs  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """Magnitude (dB re 1 m/N) and phase of every output/input pair (the CLI's ``--plot``): a
+        matplotlib Figure (two axes, a line per pair), also written as a PNG at ``path`` if given."""
+        from rotormj.plots import frf_figure, save  # noqa: PLC0415
 
         r = self.frf
-        return plot_frfs([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs], path, self.title)
+        return save(frf_figure([(f"{o} / {n}", r.freq_hz, r.values(o, n)) for o in r.outputs for n in r.inputs],
+                               self.title), path)
 
     def to_csv(self, path: PathLike) -> Path:
         """Write the FRF as CSV (the CLI's ``--csv``, readable by ``--support-frf``)."""
@@ -117,8 +123,21 @@ def _labels(c, outputs, inputs):
     from rotormj.case.defaults import default_station  # noqa: PLC0415
 
     here = None if outputs is not None and inputs is not None else f"{default_station(c)}.y"
-    return (check_labels("outputs", outputs if outputs is not None else here),
-            check_labels("inputs", inputs if inputs is not None else here))
+    return (_housing_alias(c, check_labels("outputs", outputs if outputs is not None else here)),
+            _housing_alias(c, check_labels("inputs", inputs if inputs is not None else here)))
+
+
+def _housing_alias(c, labels: tuple[str, ...]) -> tuple[str, ...]:
+    """``<bearing>.support.<d>`` (the name older logs used) is ``<bearing>.housing.<d>``, the
+    bearing's outer end: accepted on input so that scripts written for the logs' name work."""
+    bearings = {b.name for b in c.bearings}
+    out = []
+    for lab in labels:
+        parts = lab.split(".")
+        if len(parts) == 3 and parts[1] == "support" and parts[0] in bearings:
+            lab = f"{parts[0]}.housing.{parts[2]}"
+        out.append(lab)
+    return tuple(out)
 
 
 def _grid(to_hz, lines, speed_rpm, synchronous):
@@ -136,7 +155,7 @@ def _grid(to_hz, lines, speed_rpm, synchronous):
 def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
         inputs: str | Sequence[str] | None = None, to_hz: float = 300.0, lines: int = 1000,
         speed_rpm: float = 0.0, synchronous: bool = False, plot: PathLike | None = None, csv: PathLike | None = None,
-        model: str = "auto") -> FRFResult:
+        model: str = "auto", force: bool = False) -> FRFResult:
     """Receptance between DOFs of the assembled system (``rotormj frf``).
 
     Parameters
@@ -158,6 +177,9 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     model : {"auto", "rotor", "improved", "full"}, default "auto"
         See :func:`rotormj.modal`.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     FRFResult
@@ -171,6 +193,7 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     from rotormj.analysis.frf import receptance  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot), ("--csv", csv)], inputs=case_inputs(case))
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)
@@ -185,7 +208,7 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
            speed_rpm: float = 0.0, synchronous: bool = False,
            support_frf: PathLike | Sequence[PathLike] | FRF | None = None,
            plot: PathLike | None = None, csv: PathLike | None = None, node_map=None, pairs: str | None = None,
-           notes=None) -> FRFResult:
+           notes=None, force: bool = False) -> FRFResult:
     """Impedance coupling of the rotor with the support's FRFs (eq. 24; ``rotormj couple``).
 
     Parameters
@@ -207,6 +230,9 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     notes : callable(str), optional
         Receives what was done to the files' pairs (filled, skipped, averaged).
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     FRFResult
@@ -214,6 +240,12 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     """
     from rotormj.coupling.paths import coupled_receptance  # noqa: PLC0415
 
+    files_in = [support_frf] if isinstance(support_frf, (str, Path)) else (
+        list(support_frf) if support_frf is not None and not isinstance(support_frf, FRF) else [])
+    check_outputs(force=force, files=[("--plot", plot), ("--csv", csv)], inputs=case_inputs(case) + files_in)
+    if support_frf is None and (node_map or pairs):
+        raise RotormjError("couple: --node-map and --pairs apply to --support-frf files (or set [support] nodes / "
+                           "pairs in the case)")
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)
@@ -227,6 +259,8 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
             files = [data] if isinstance(data, (str, Path)) else list(data)
             sd = read_user_support(c, files, node_map, pairs, notes)
             data = sd.require(ports, "couple: support_frf")
+            # the lines start inside the data (a file from 0.5 Hz), as for the case's own files
+            freq = freq_grid(float(freq[-1]), freq.size, float(data.freq_hz[0]))
             try:
                 sup = data.select(ports, ports).interpolate(freq)
             except FRFError as e:
@@ -235,7 +269,12 @@ def couple(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
                     msg = f"{', '.join(str(x) for x in files)}: {msg}"
                 raise FRFError(msg) from None
         else:
+            freq = freq_grid(float(freq[-1]), freq.size, float(data.freq_hz[0]))
             sup = data.select(ports, ports).interpolate(freq)
+    else:
+        from rotormj.supports.sources import support_low_hz  # noqa: PLC0415
+
+        freq = freq_grid(float(freq[-1]), freq.size, support_low_hz(c))
     r = coupled_receptance(c, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous, support=sup)
     return _finish(FRFResult(c.name, "impedance coupling", "synchronous" if synchronous else speed, r,
                              f"{c.name}: coupled receptance"), csv, plot)

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from rotormj.api._common import check_outputs
 from rotormj.api._common import CommandResult, PathLike, check_optional_int, slug
 from rotormj.errors import RotormjError
 
@@ -136,6 +137,7 @@ def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str
         out = Path("logs") / stem
     if batch and scheduler:
         raise RotormjError("--batch runs on this machine; it cannot be combined with --scheduler")
+    check_outputs(dirs=[("--out", out)], inputs=[study] if isinstance(study, (str, Path)) and "\n" not in str(study) else [])
     r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress,
                   batch=batch, messages=messages)
     return SweepResult(st.name, r)

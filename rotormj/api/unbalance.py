@@ -4,15 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from typing import TYPE_CHECKING
-
+from rotormj.api._common import case_inputs, check_outputs
 from rotormj.api._common import RPM, CaseLike, CommandResult, PathLike, as_case, check_int, check_labels, peaks, speed_range
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from rotormj.analysis.unbalance import UnbalanceResponse
 
 
@@ -77,16 +77,18 @@ class UnbalanceResult(CommandResult):
         return {s: {d: peaks(r.speeds_rpm, np.abs(x), "speed_rpm", "amplitude_m") for d, x in zip(("y", "z"), r.at(s))}
                 for s in r.stations}
 
-    def plot(self, path: PathLike) -> Path:
-        """Bode plot of the first two stations (the CLI's ``--plot``); returns the path."""
-        from rotormj.plots import plot_unbalance  # noqa: PLC0415
+    def plot(self, path: PathLike | None = None) -> "Figure":
+        """Bode plot of the first two stations (the CLI's ``--plot``): a matplotlib Figure (amplitude
+        and phase axes, a line per station and direction), also written as a PNG at ``path`` if given."""
+        from rotormj.plots import save, unbalance_figure  # noqa: PLC0415
 
         r = self.response
         curves = []
         for s in r.stations[:2]:
             y, z = r.at(s)
             curves += [(f"{s}.y", r.speeds_rpm, y), (f"{s}.z", r.speeds_rpm, z)]
-        return plot_unbalance(curves, path, f"{self.case}: unbalance response", rated_speed_rpm=self.rated_speed_rpm)
+        return save(unbalance_figure(curves, f"{self.case}: unbalance response", rated_speed_rpm=self.rated_speed_rpm),
+                    path)
 
     def _doc(self) -> dict:
         doc = {"case": self.case, "model": self.model, **self.response.to_dict(), "peaks": self.peaks}
@@ -97,7 +99,7 @@ class UnbalanceResult(CommandResult):
 
 def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: float = 0.0, speeds: int = 1000,
               at: str | Sequence[str] | None = None, plot: PathLike | None = None,
-              model: str = "auto") -> UnbalanceResult:
+              model: str = "auto", force: bool = False) -> UnbalanceResult:
     """Synchronous unbalance response: amplitude, phase and orbit ellipse per station
     (``rotormj unbalance``).
 
@@ -119,6 +121,9 @@ def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: f
     model : {"auto", "rotor", "improved", "full"}, default "auto"
         See :func:`rotormj.modal`.
 
+    force : bool, default False
+        Overwrite existing output files (``--force``); an input file is never overwritten.
+        Every output path is checked before any work (:mod:`rotormj.outputs`).
     Returns
     -------
     UnbalanceResult
@@ -129,12 +134,14 @@ def unbalance(case: CaseLike = None, *, to_rpm: float | None = None, from_rpm: f
     from rotormj.analysis.unbalance import unbalance_response  # noqa: PLC0415
     from rotormj.models import build_system  # noqa: PLC0415
 
+    check_outputs(force=force, files=[("--plot", plot)], inputs=case_inputs(case))
     c = as_case(case)
-    if to_rpm is None:
+    defaulted = to_rpm is None
+    if defaulted:
         from rotormj.case.defaults import top_speed_rpm  # noqa: PLC0415
 
         to_rpm = top_speed_rpm(c)
-    lo, hi = speed_range(from_rpm, to_rpm)
+    lo, hi = speed_range(from_rpm, to_rpm, defaulted)
     speeds = check_int("speeds", speeds, 2)
     st = list(check_labels("at", at)) if at is not None else [d.name for d in c.disks] + [b.name for b in c.bearings]
     sys_ = build_system(c, model)

@@ -40,7 +40,10 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
         from rotormj.case.defaults import top_speed_rpm
 
         to_rpm = top_speed_rpm(case)
-    freq = np.linspace(to_hz / lines, to_hz, lines)
+    from rotormj.api._common import freq_grid
+    from rotormj.supports.sources import support_low_hz
+
+    freq = freq_grid(to_hz, lines, support_low_hz(case))   # inside a measured support's band
     station = compare_station(case)
     dofs = [f"{station}.y", f"{station}.z"]
     has_full = case.support.source == "chains" or support_structure(case) is not None
@@ -49,7 +52,8 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
     if given:  # a network passed in
         net_fit, network, chains = None, chains, None
     else:
-        net_fit = fit_case_network(case) if case.support.source != "chains" else None
+        # errors and the network only: a stored fit will do
+        net_fit = fit_case_network(case, use_cache=True) if case.support.source != "chains" else None
         network = net_fit.network if net_fit is not None else None
     if chains is None:
         if case.support.source == "chains":

@@ -14,7 +14,7 @@ Recorded signals (SI, stationary frame)
 ``<station>.y``, ``<station>.z``, ``<station>.vy``, ``<station>.vz`` for every disk, bearing,
 unbalance and user station (m, m/s); ``<bearing>.force_y``, ``<bearing>.force_z``: the force
 the bearing transmits to its housing, ``k (q_shaft - q_housing) + c (...)'`` (N); with a
-support chain ``<bearing>.support.y``, ``.z``, ``.vy``, ``.vz``: motion of the chain's top
+support chain ``<bearing>.housing.y``, ``.z``, ``.vy``, ``.vz``: motion of the chain's top
 mass m1 (m, m/s).  Events: ``keyphasor`` once per revolution (when the spin angle passes a
 multiple of 2 pi, interpolated), with the revolution number.
 """
@@ -134,7 +134,7 @@ class _Signals:
                 top = next((f"{b.name}.{t}.{d}" for t in ("chain1", "housing") if f"{b.name}.{t}.{d}.pos" in sens), None)
                 if top is not None:
                     p, v = sens[f"{top}.pos"], sens[f"{top}.vel"]
-                    self.fields += [f"{b.name}.support.{d}", f"{b.name}.support.v{d}"]
+                    self.fields += [f"{b.name}.housing.{d}", f"{b.name}.housing.v{d}"]
                     # the chain's top mass rests at -lever along d
                     cols += [("s", p + 1 + j, 1.0, LEVER_M), ("s", v + 1 + j, 1.0, 0.0)]
         self.cols = cols
@@ -283,7 +283,8 @@ def initial_data(plan: RunPlan, initial_qpos: dict | None = None) -> mujoco.MjDa
 class Schedule:
     """The spin servo's input per sample interval, precomputed from the profile.
 
-    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``): the profile's speed at the
+    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``, shifted by one step: see
+    :func:`step_block`): the profile's speed at the
     interval's middle plus the feed-forward ``J alpha / kv`` of the ramp, so the servo tracks
     without lag.  ``target_rpm[i]`` is the profile's speed at the sample time.
     """
@@ -296,7 +297,8 @@ class Schedule:
 def control_schedule(plan: RunPlan) -> Schedule:
     p, dt = plan.profile, plan.sample_interval_s
     t_end = (np.arange(plan.n_samples) + 1) * dt
-    t_mid = t_end - 0.5 * dt
+    # ctrl[i] is held over the steps from t_end[i-1] + h to t_end[i] + h (step_block's lead step)
+    t_mid = t_end - 0.5 * dt + plan.timestep_s
     ctrl = p.speed_rad_s(t_mid) + plan.spin_inertia_kg_m2 * p.accel_rad_s2(t_mid) / plan.servo_kv_n_m_s
     return Schedule(_ro(t_end), _ro(p.speed_rpm(t_end)), _ro(ctrl))
 
@@ -328,6 +330,16 @@ def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: i
     step = mujoco.mj_step
     warn = d.warning
     nb = 0
+    if b0 == 0:
+        # mj_step evaluates the sensors at the START of its last step (its mj_forward comes
+        # before the RK4 update), so after k steps sensordata is the state one step before the
+        # sample time.  One lead step at the start makes every sample exactly the state at its
+        # time stamp (the lag was one step h: 1.8 degrees of 1x phase at 6000 rpm and h = 50 us
+        # against the time axis; the schedule's servo inputs are shifted by h to match).
+        d.ctrl[aid] = ctrl[0] if len(ctrl) else d.ctrl[aid]
+        step(model, d)
+        if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn0:
+            return 0, "diverged"
     for i in range(b0, b1):
         d.ctrl[aid] = ctrl[i]
         step(model, d, nstep=k)
@@ -425,15 +437,17 @@ class RunFeed:
             from rotormj.record.scene import scene_geometry
 
             att = {"model.xml": plan.spec.to_xml().encode()} if plan.spec is not None else {}
-            if case.source_text:
-                att["case.toml"] = case.source_text.encode()
+            from rotormj.case.writer import log_text
+
+            # the user's text, support file paths absolute: review --predict works from any directory
+            att["case.toml"] = log_text(case).encode()
             self.path = str(out)
             # the 3D view: scene frames 5 times per simulated second (rotormj.record.scene)
             self.rec = Recorder(self.path, sig.fields, metadata=self.meta, attachments=att, scene=scene_geometry(case))
         self.progress, self.keep_arrays = progress, keep_arrays
         # sensordata columns that are displacements (station and support positions)
         self.pos_cols = np.array(sorted({sig.idx[j] for j, f in enumerate(sig.fields)
-                                         if f.endswith((".y", ".z")) and ".support." not in f and sig.cols[j] is not None}),
+                                         if f.endswith((".y", ".z")) and ".housing." not in f and sig.cols[j] is not None}),
                                  dtype=int)
         self.growth = GrowthWindow([(sig.idx[sig.fields.index(f"{st}.y")], sig.idx[sig.fields.index(f"{st}.z")])
                                     for st in case.named_positions()])
