@@ -45,6 +45,8 @@ from rotormj.sim.runup import BLOCK_SAMPLES, FIRST_BLOCK_SAMPLES, RunFeed, RunPl
 #: Upper bound of the rollout's output arrays (state and sensordata of every step of a block), bytes.
 BLOCK_BYTES = 32 * 2**20
 _FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
+#: RK4 steps before the first sample, as the single run takes (rotormj.sim.runup.step_block).
+LEAD_STEPS = 1
 #: Offset of the simulation time inside a batch (s).  Nothing in the model depends on time, so
 #: the states are those of the single run; ``mj_step``'s reset of a diverged state (time 0)
 #: then stands out from every time of the run.
@@ -172,20 +174,23 @@ def run_batch(plans: Sequence[RunPlan], outs: Sequence | None = None, *, nthread
 
         def launch(b0, b1, act):
             """Start the rollout of samples b0 .. b1 of ``act`` on the stepping thread."""
-            nstep = (b1 - b0) * k
+            # the single run's lead step before the first sample (rotormj.sim.runup.step_block)
+            lead = LEAD_STEPS if b0 == 0 else 0
+            nstep = lead + (b1 - b0) * k
             ctrl = np.zeros((len(act), nstep, m0.nu))
             for i, q in enumerate(act):
                 c = q.feed.schedule.ctrl
                 seg = c[b0:min(b1, c.size)]
                 # a point with fewer samples holds its last input over the extra steps (discarded)
                 seg = np.r_[seg, np.full(b1 - b0 - seg.size, c[-1])] if seg.size < b1 - b0 else seg
-                ctrl[i, :, q.plan.servo] = np.repeat(seg, k)
+                ctrl[i, lead:, q.plan.servo] = np.repeat(seg, k)
+                ctrl[i, :lead, q.plan.servo] = c[0]
             state = np.empty((len(act), nstep, nstate))
             sens = np.empty((len(act), nstep, nsens))
             start = np.array([q.state for q in act])
             fut = stepper.submit(ro.rollout, [q.plan.model for q in act], datas, start, ctrl, state=state,
                                  sensordata=sens)
-            return b0, b1, act, start, ctrl, state, sens, fut
+            return b0, b1, lead, act, start, ctrl, state, sens, fut
 
         bounds = _bounds(n_max, block)
         wall0 = time.perf_counter()
@@ -194,7 +199,7 @@ def run_batch(plans: Sequence[RunPlan], outs: Sequence | None = None, *, nthread
             pending = launch(*bounds[0], [q for q in pts if q.plan.n_samples > 0])
             try:
                 while pending is not None:
-                    b0, b1, act, start, ctrl, state, sens, fut = pending
+                    b0, b1, lead, act, start, ctrl, state, sens, fut = pending
                     fut.result()
                     pending = None
                     cut = []
@@ -202,8 +207,8 @@ def run_batch(plans: Sequence[RunPlan], outs: Sequence | None = None, *, nthread
                         nb = min(b1, q.plan.n_samples) - b0
                         r = _follow(q.plan.model, datas[0], start[i], ctrl[i], state[i], sens[i])
                         # the samples before the one MuJoCo reset are valid (the single run drops that one)
-                        cut.append((nb, min(nb, r // k)))
-                        q.state = state[i, nb * k - 1].copy()
+                        cut.append((nb, min(nb, max(0, r - lead) // k)))
+                        q.state = state[i, lead + nb * k - 1].copy()
                     nxt = [q for q, (nb, good) in zip(act, cut) if good == nb and q.plan.n_samples > b1 and not q.done]
                     after = next((b for b in bounds if b[0] == b1), None)
                     if nxt and after is not None and not (stop_flag is not None and stop_flag):
@@ -212,7 +217,7 @@ def run_batch(plans: Sequence[RunPlan], outs: Sequence | None = None, *, nthread
                         if q.done:  # ended by the state check of the block before (its steps run on, unused)
                             continue
                         # each sample's sensordata is that after its last step (as the single run reads it)
-                        sd = np.ascontiguousarray(sens[i, k - 1::k][:good])
+                        sd = np.ascontiguousarray(sens[i, lead + k - 1::k][:good])
                         if q.feed.feed(b0, sd, "diverged" if good < nb else "completed") != "completed":
                             q.done = True
                         elif b0 + nb >= q.plan.n_samples:
