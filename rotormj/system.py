@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
+import scipy.sparse
 
 from rotormj.errors import DOFError, RotormjError
 from rotormj.arrays import readonly_float as _ro
@@ -107,21 +108,28 @@ class LinearSystem:
 
     def __post_init__(self):
         n = len(self.labels)
+        # sparse (scipy.sparse) matrices stay sparse, as CSR: a large mesh (rotormj.rotor.sparse)
+        sparse = any(scipy.sparse.issparse(getattr(self, key)) for key in ("M", "C", "G", "K"))
         for key in ("M", "C", "G", "K"):
-            a = np.asarray(getattr(self, key), dtype=float)
+            a = getattr(self, key)
+            a = scipy.sparse.csr_array(a, dtype=float) if sparse else np.asarray(a, dtype=float)
             if a.shape != (n, n):
                 raise RotormjError(f"LinearSystem.{key}: expected shape ({n}, {n}) to match the labels, got {a.shape}")
-            if not np.all(np.isfinite(a)):
+            if not np.all(np.isfinite(a.data if sparse else a)):
                 raise RotormjError(f"LinearSystem.{key}: contains non-finite values")
-            object.__setattr__(self, key, _ro(a))
+            object.__setattr__(self, key, a if sparse else _ro(a))
+        object.__setattr__(self, "_sparse", sparse)
         if len(set(self.labels)) != n:
             raise RotormjError("LinearSystem.labels: duplicate DOF labels")
-        scale = np.max(np.abs(self.M)) or 1.0
-        if np.max(np.abs(self.M - self.M.T)) > 1e-10 * scale:
+        M = self.M
+        scale = (abs(M).max() if sparse else np.max(np.abs(M))) or 1.0
+        asym = abs(M - M.T).max() if sparse else np.max(np.abs(M - M.T))
+        if asym > 1e-10 * scale:
             raise RotormjError("LinearSystem.M: not symmetric")
-        if np.any(np.diag(self.M) <= 0):
-            i = int(np.flatnonzero(np.diag(self.M) <= 0)[0])
-            raise RotormjError(f"LinearSystem.M: DOF {self.labels[i]} has no mass (diagonal {self.M[i, i]:g})")
+        diag = M.diagonal()
+        if np.any(diag <= 0):
+            i = int(np.flatnonzero(diag <= 0)[0])
+            raise RotormjError(f"LinearSystem.M: DOF {self.labels[i]} has no mass (diagonal {diag[i]:g})")
         object.__setattr__(self, "labels", tuple(self.labels))
         object.__setattr__(self, "aliases", MappingProxyType(dict(self.aliases)))
         object.__setattr__(self, "node_x_m", _ro(self.node_x_m))
@@ -133,6 +141,12 @@ class LinearSystem:
             if any(i < 0 or i >= n for i in t.idx):
                 raise RotormjError(f"LinearSystem.speed_terms: bearing {t.bearing.name!r} acts on DOFs outside the system")
         object.__setattr__(self, "speed_terms", terms)
+
+    @property
+    def sparse(self) -> bool:
+        """True if M, C, G, K are ``scipy.sparse`` CSR arrays (a mesh assembled sparse; only
+        the analyses that say so take it: modal, receptance)."""
+        return self._sparse
 
     @property
     def speed_dependent(self) -> bool:
@@ -148,11 +162,22 @@ class LinearSystem:
         """
         if not self.speed_terms:
             return self
+        if self.sparse:
+            K, C = self.K.tolil(), self.C.tolil()
+            for t in self.speed_terms:
+                kt, ct = t.matrices_at([speed_rad_s])
+                ix = np.ix_(t.idx, t.idx)
+                K[ix] = K[ix].toarray() + kt[0]
+                C[ix] = C[ix].toarray() + ct[0]
+            return LinearSystem(self.M, C.tocsr(), self.G, K.tocsr(), self.labels, self.aliases, self.node_x_m, self.name)
         K, C = self.stiffness_damping_at([speed_rad_s])
         return LinearSystem(self.M, C[0], self.G, K[0], self.labels, self.aliases, self.node_x_m, self.name)
 
     def stiffness_damping_at(self, speeds_rad_s) -> tuple[np.ndarray, np.ndarray]:
         """K and C at each of ``speeds_rad_s``: two arrays of shape (ns, n, n)."""
+        if self.sparse:
+            raise RotormjError(f"{self.name or 'system'}: {self.n} DOFs assembled sparse; K and C over speed are "
+                               "dense (ns, n, n): use at_speed(speed) one speed at a time")
         w = np.atleast_1d(np.asarray(speeds_rad_s, dtype=float))
         K = np.repeat(self.K[None], w.size, axis=0)
         C = np.repeat(self.C[None], w.size, axis=0)

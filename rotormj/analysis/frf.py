@@ -55,7 +55,16 @@ def receptance(system: LinearSystem, freq_hz: np.ndarray, outputs: Sequence[str]
     if method not in ("auto", "modal", "direct"):
         raise RotormjError(f"method: expected auto, modal or direct, got {method!r}")
     h = None
-    if synchronous and system.speed_dependent:
+    if system.sparse:   # a large mesh: one sparse LU per line (rotormj.analysis.sparse)
+        from rotormj.analysis.sparse import sparse_receptance  # noqa: PLC0415
+
+        if method == "modal":
+            raise RotormjError("method='modal': a sparse system (a large mesh) has no full modal decomposition; "
+                               "use 'auto' or 'direct'")
+        if not synchronous:
+            system = system.at_speed(speed_rad_s)
+        h = sparse_receptance(system, omega, oi, ii, speed_rad_s=speed_rad_s, synchronous=synchronous)
+    elif synchronous and system.speed_dependent:
         if method == "modal":
             raise RotormjError("method='modal': the bearing coefficients depend on speed, so the synchronous receptance "
                                "has no single modal decomposition; use 'auto' or 'direct'")

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sl
 
+from rotormj.errors import RotormjError
 from rotormj.system import LinearSystem
 from rotormj.arrays import readonly as _ro
 
@@ -144,6 +145,10 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
     Modes with Im(lambda) > 0 are kept (one of each conjugate pair); rigid-body roots (below
     ``min_frequency_hz``) and overdamped ones (damping ratio >= ``OVERDAMPED_ZETA``) are dropped.
 
+    A sparse system (a large mesh, :attr:`LinearSystem.sparse`) gives its ``n_modes`` lowest
+    modes (default :data:`rotormj.analysis.sparse.DEFAULT_SPARSE_MODES`) by shift-invert
+    Arnoldi (:mod:`rotormj.analysis.sparse`).
+
     Parameters
     ----------
     basis : ndarray, shape (n, nb), optional
@@ -152,6 +157,13 @@ def modal_analysis(system: LinearSystem, speed_rad_s: float = 0.0, n_modes: int 
         (K, M), so their whirl is planar.
     """
     system = system.at_speed(speed_rad_s)
+    if system.sparse:
+        if basis is not None:
+            raise RotormjError("modal_analysis: basis= needs a dense system")
+        from rotormj.analysis.sparse import sparse_modes  # noqa: PLC0415
+
+        lam, V = sparse_modes(system, speed_rad_s, n_modes, min_frequency_hz, OVERDAMPED_ZETA)
+        return modal_result(system, speed_rad_s, lam, V, n_modes)
     n = system.n
     sym = np.allclose(system.K, system.K.T, rtol=0, atol=1e-12 * np.max(np.abs(system.K)))
     if speed_rad_s == 0 and not np.any(system.C) and sym and basis is None:

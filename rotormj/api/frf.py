@@ -192,7 +192,7 @@ def frf(case: CaseLike = None, *, outputs: str | Sequence[str] | None = None,
     freq, speed = _grid(to_hz, lines, speed_rpm, synchronous)
     c = as_case(case)
     outs, ins = _labels(c, outputs, inputs)
-    sys_ = build_system(c, model)
+    sys_ = build_system(c, model, sparse=None)   # a large mesh is assembled sparse (rotormj.analysis.sparse)
     r = receptance(sys_, freq, list(outs), list(ins), speed_rad_s=speed * RPM, synchronous=synchronous)
     title = f"{c.name}: receptance at {'synchronous speed' if synchronous else f'{speed:g} rpm'}"
     return _finish(FRFResult(c.name, sys_.name, "synchronous" if synchronous else speed, r, title), csv, plot)

@@ -93,6 +93,6 @@ def modal(case: CaseLike = None, *, speed_rpm: float | Sequence[float] = 0.0, mo
     speeds = [check_number("speed_rpm", s) for s in given] or [0.0]
     modes = check_int("modes", modes, 1)
     c = as_case(case)
-    sys_ = build_system(c, model)
+    sys_ = build_system(c, model, sparse=None)   # a large mesh is assembled sparse (rotormj.analysis.sparse)
     results = [modal_analysis(sys_, s * RPM, n_modes=modes) for s in speeds]
     return ModalResult(c.name, sys_.name, np.array(speeds), tuple(results), tuple(sys_.labels))

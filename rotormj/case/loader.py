@@ -145,7 +145,7 @@ _UNIT_NAMES = {"_pa": "Pa", "_kg_m3": "kg/m^3", "_kg_m2": "kg m^2", "_kg_m": "kg
                "_rpm_per_s": "rpm/s", "_hz": "Hz", "_1_per_s": "1/s", "_s": "s", "_deg": "deg"}
 #: Largest number of [[shaft]] sections and of elements asked for one section.
 MAX_SECTIONS = 1000
-MAX_ELEMENTS_PER_SECTION = 1000
+MAX_ELEMENTS_PER_SECTION = 20000   # = rotormj.rotor.mesh.MAX_ELEMENTS (the whole mesh's limit)
 
 
 def _limits(key: str):

@@ -15,10 +15,18 @@ from rotormj.errors import CaseError
 # ``elements`` overrides it per section.
 DEFAULT_ELEMENTS_PER_SHAFT = 24
 MERGE_TOL_M = 1e-9
-#: Largest mesh accepted (elements over the whole shaft): 1000 elements are 4004 DOFs, whose
-#: dense M, C, G, K take 128 MB each; beyond that a case is refused before any allocation
-#: (documented in README.md, case file limits).
-MAX_ELEMENTS = 1000
+#: Largest mesh assembled dense (elements over the whole shaft): 1000 elements are 4004 DOFs,
+#: whose dense M, C, G, K take 128 MB each.  Larger meshes are assembled sparse
+#: (``scipy.sparse``, about 1 kB per element), which ``modal`` and ``frf`` take; the other
+#: analyses refuse them with a message (rotormj.rotor.assembly).  Documented in README.md.
+DENSE_MAX_ELEMENTS = 1000
+#: Where ``sparse=None`` (modal, frf) switches to sparse assembly: at 300 elements the dense
+#: eigensolution of the 2456-state pump takes ~30 s, the sparse one 0.05 s, with frequencies
+#: equal to 2e-10 (benchmarks/bench_sparse.py, tests/analysis/test_sparse.py).
+SPARSE_FROM_ELEMENTS = 200
+#: Largest mesh accepted at all (refused before any allocation): 20000 elements are 80004 DOFs,
+#: about 20 MB of sparse matrices; the lowest modes take seconds, not hours.
+MAX_ELEMENTS = 20000
 
 
 @dataclass(frozen=True)
