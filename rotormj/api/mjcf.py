@@ -26,7 +26,10 @@ class MJCFResult(CommandResult):
         Why this segment count, when it was chosen automatically.
     shear : bool
         Whether the shaft carries shear (``[simulation] shear``); with it, ``ntendon`` also
-        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge).
+        counts the bending tendons ``bend{k}.ry|rz`` (2 per hinge) and
+        ``<disk>.disk.shear.ry|rz`` (2 per disk: its tilt hinge).  With ``[simulation]
+        zigzag_inertia`` (the default) it also counts the zig-zag inertia tendons
+        ``zz{k}.ry|rz`` (2 per pair of neighbouring segment hinges).
     """
 
     case: str
