@@ -60,13 +60,61 @@ def pedestal_params(case: Case):
         raise CaseError("support.pedestal", str(e)) from None
 
 
+#: The built-in pedestal's two bearing housings: ``ib`` (the first, at ``x_ib_m``) and ``ob``.
+PEDESTAL_HOUSINGS = ("ib", "ob")
+
+
+def pedestal_housing_map(case: Case) -> dict[str, str]:
+    """Pedestal housing -> case bearing: by name if the case's bearings are ``ib`` and ``ob``,
+    else by order (the first ``[[bearing]]`` sits in housing ``ib``, the second in ``ob``).
+
+    Raises
+    ------
+    CaseError
+        Unless the case has exactly two bearings.
+    """
+    names = [b.name for b in case.bearings]
+    if len(names) != 2:
+        raise CaseError("support.source", f'the built-in "pedestal" support has two bearing housings (ib, ob); the '
+                        f"case has {len(names)} bearing(s) ({', '.join(names) or 'none'}): give two [[bearing]] "
+                        "tables (the first goes in housing ib, the second in ob) or another [support] source")
+    if sorted(names) == sorted(PEDESTAL_HOUSINGS):
+        return {h: h for h in PEDESTAL_HOUSINGS}
+    return dict(zip(PEDESTAL_HOUSINGS, names))
+
+
+def pedestal_on_bearings(structure, case: Case):
+    """The pedestal :class:`StructureModel` with its housing DOFs named after the case's bearings
+    (:func:`pedestal_housing_map`): ports ``<first>.y, <second>.y, <first>.z, <second>.z``."""
+    from dataclasses import replace
+
+    m = pedestal_housing_map(case)
+    if all(k == v for k, v in m.items()):
+        return structure
+    head = {f"{h}.": f"{b}." for h, b in m.items()}
+
+    def rename(label: str) -> str:
+        for old, new in head.items():
+            if label.startswith(old):
+                return new + label[len(old):]
+        return label
+
+    labels = tuple(rename(x) for x in structure.dof_labels)
+    clash = sorted({x for x in labels if labels.count(x) > 1})
+    if clash:
+        raise CaseError("bearing", f"bearing names {', '.join(m.values())} clash with the pedestal model's own DOFs "
+                        f"({', '.join(clash[:3])}); rename the bearings")
+    meta = dict(structure.meta, housings=dict(m))
+    return replace(structure, dof_labels=labels, ports=tuple(rename(x) for x in structure.ports), meta=meta)
+
+
 def support_structure(case: Case):
     """The support's :class:`StructureModel` where one exists (``pedestal``), else None."""
     spec = _spec(case)
     if spec.source == "pedestal":
         from rotormj.supports.pedestal import pedestal_support
 
-        return pedestal_support(pedestal_params(case))
+        return pedestal_on_bearings(pedestal_support(pedestal_params(case)), case)
     if spec.source == "network":
         from rotormj.supports.equivalent import case_network_from_spec
         from rotormj.supports.network import network_structure
