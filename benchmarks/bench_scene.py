@@ -1,5 +1,7 @@
-"""Cost of the Foxglove scene and orbit channels (/rotor/scene, /rotor/orbit at 10 frames per
-simulated second): recording time and file size with and without them, same samples, same run.
+"""Cost of the Foxglove scene and orbit channels (/rotor/scene, /rotor/orbit at 5 frames per
+simulated second, the default, and 10): recording time and file size with and without them, same
+samples, same run.  The load average is printed: on a shared machine the CPU time is the steadier
+figure (best of 5, interleaved).
 
 Two measures: (1) the Recorder alone writing a synthetic 20 s run of the reference pump's
 recorded fields at 10 kHz (the strictest: no simulation time to hide in); (2) with --sim, a real
@@ -61,13 +63,14 @@ def main(seconds=20.0, sim=False):
     res = {}
     cases = (("without scene", None, 5.0), ("with scene, 5 fps (default)", geom, 5.0), ("with scene, 10 fps", geom, 10.0))
     with tempfile.TemporaryDirectory() as d:
-        for rep in range(3):  # interleaved, best of three: the machine is shared
+        for rep in range(5):  # interleaved, best of five: the machine is shared
             for label, sc, fps in cases:
                 w, c, size = record(Path(d) / f"{rep}.mcap", fields, t, v, sc, fps=fps)
                 b = res.get(label)
                 res[label] = (min(w, b[0]) if b else w, min(c, b[1]) if b else c, size)
     w0, c0, s0 = res["without scene"]
-    print(f"Recorder alone: {seconds:g} s at 10 kHz, {len(fields)} fields (best of 3, interleaved)")
+    print(f"load average {os.getloadavg()[0]:.1f} (2 cores)")
+    print(f"Recorder alone: {seconds:g} s at 10 kHz, {len(fields)} fields (best of 5, interleaved)")
     print(f"  {'without scene':28s}: {w0:.2f} s wall, {c0:.2f} s CPU, {s0 / 1e6:.2f} MB")
     for label, _, fps in cases[1:]:
         w1, c1, s1 = res[label]

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import functools
 import math
+import struct
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -200,6 +201,58 @@ def scene_geometry(case, scale: float | None = None) -> SceneGeometry:
 
 _ROT_X_TO_CYL = (0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5))  # cylinders' axis is z: turn it onto x (about y)
 
+# protobuf wire format (https://protobuf.dev/programming-guides/encoding/), for the fixed shapes of
+# our frames: a Point3 (x, y, z doubles) as a length-delimited field 5 of a LinePrimitive
+_POINT3 = np.dtype([("tag", "u1"), ("len", "u1"), ("tx", "u1"), ("x", "<f8"), ("ty", "u1"), ("y", "<f8"),
+                    ("tz", "u1"), ("z", "<f8")])
+
+
+def _uvarint(v: int) -> bytes:
+    if 0 <= v < _SMALL:
+        return _SMALL_VARINTS[v]
+    return _uvarint_slow(v)
+
+
+def _uvarint_slow(v: int) -> bytes:
+    out = bytearray()
+    v &= (1 << 64) - 1  # negative int64 as two's complement, 10 bytes
+    while True:
+        b = v & 0x7F
+        v >>= 7
+        if v:
+            out.append(b | 0x80)
+        else:
+            out.append(b)
+            return bytes(out)
+
+
+_SMALL = 1 << 14  # lengths and keys of a frame's fields: one table look-up instead of a loop
+_SMALL_VARINTS = tuple(_uvarint_slow(v) for v in range(_SMALL))
+
+
+@functools.lru_cache(maxsize=64)
+def _picks(n: int) -> np.ndarray:
+    """Rows drawn of a revolution of n samples: at most ORBIT_POINTS, evenly spaced, the last included."""
+    return np.linspace(0, n - 1, ORBIT_POINTS).astype(int)
+
+
+def _ld(num: int, payload: bytes) -> bytes:
+    """Length-delimited field (a message, string, bytes or packed array)."""
+    return _uvarint(num << 3 | 2) + _uvarint(len(payload)) + payload
+
+
+def _varint_field(num: int, v: int) -> bytes:
+    return _uvarint(num << 3) + _uvarint(int(v))
+
+
+def _doubles(nums, values) -> bytes:
+    """Double fields ``nums`` (each < 16: one key byte) with ``values``."""
+    return struct.pack("<" + "Bd" * len(nums), *[x for n, v in zip(nums, values) for x in ((n << 3) | 1, v)])
+
+
+def _color(r, g, b, a) -> bytes:
+    return _doubles((1, 2, 3, 4), (r, g, b, a))
+
 
 class SceneWriter:
     """Builds ``foxglove.SceneUpdate`` and ``rotormj.Orbit`` message bytes from recorded samples."""
@@ -216,6 +269,18 @@ class SceneWriter:
         self.speed_col = idx.get("speed_rpm")
         self.angle_col = idx.get("spin_angle_rad")
         self.orbit_cols = [(n, iy, iz) for n, _, iy, iz in self.st]
+        yz = [c for _, iy, iz in self.orbit_cols for c in (iy, iz)]
+        # the columns an orbit frame reads (the recorder gathers only these of the last revolution)
+        self.orbit_need = np.array(sorted({*yz, *(c for c in (self.speed_col, self.angle_col) if c is not None)}),
+                                   dtype=np.intp)
+        at = {int(c): i for i, c in enumerate(self.orbit_need)}
+        self._c_yz = np.array([at[c] for c in yz], dtype=np.intp)
+        self._c_speed = at.get(self.speed_col) if self.speed_col is not None else None
+        self._c_angle = at.get(self.angle_col) if self.angle_col is not None else None
+        self._orbit_names = [n for n, _, _ in self.orbit_cols]
+        self._orbit_name_bytes = [_ld(1, n.encode()) for n in self._orbit_names]
+        self._iy = np.array([iy for _, _, iy, _ in self.st], dtype=np.intp)
+        self._iz = np.array([iz for _, _, _, iz in self.st], dtype=np.intp)
         self.Scene, self.Entity = _classes(scene_file_descriptor_set(), "foxglove.SceneUpdate", "foxglove.SceneEntity")
         (self.Orbit,) = _classes(orbit_file_descriptor_set(), "rotormj.Orbit")
         xs = np.array([x for _, x, _, _ in self.st])
@@ -247,7 +312,66 @@ class SceneWriter:
         w = (xq - xs[0]) / (xs[1] - xs[0])
         return np.column_stack([1 - w, w])
 
+    def _constant_parts(self):
+        """The bytes of a frame that do not change: the axis line, colours, sizes."""
+        g = self.g
+        ident = _ld(2, _doubles((4,), (1.0,)))  # Pose.orientation: w = 1
+        axis_pts = b"".join(_ld(5, _doubles((1, 2, 3), (x, 0.0, 0.0))) for x in (0.0, g.shaft_length_m))
+        axis = (_varint_field(1, 0) + _ld(2, ident) + _doubles((3,), (0.2 * g.shaft_diameter_m,)) + axis_pts
+                + _ld(6, _color(0.6, 0.6, 0.6, 0.6)))
+        self._axis = _ld(11, axis)
+        self._line_head = _varint_field(1, 0) + _ld(2, ident) + _doubles((3,), (g.shaft_diameter_m,))
+        self._line_color = _ld(6, _color(0.2, 0.4, 0.9, 1.0))
+        pts = np.zeros(self.x_line.size, _POINT3)
+        pts["tag"], pts["len"], pts["tx"], pts["ty"], pts["tz"] = (5 << 3) | 2, 27, 0x09, 0x11, 0x19
+        pts["x"] = self.x_line
+        self._pts = pts
+        q = _ld(2, _doubles((1, 2, 3, 4), _ROT_X_TO_CYL))
+        self._cyl = [(x, q, _ld(2, _doubles((1, 2, 3), (dia, dia, th))) + _doubles((3, 4), (1.0, 1.0))
+                      + _ld(5, _color(0.85, 0.55, 0.1, 0.9))) for _, x, dia, th in g.disks]
+        self._cube = [(x, size, iy, iz, _ld(2, _doubles((1, 2, 3), (size, size, size)))
+                       + _ld(3, _color(0.4, 0.7, 0.3, 0.8))) for _, x, size, iy, iz in self.sup]
+        self._ident = ident
+        self._iyz = np.column_stack([self._iy, self._iz])
+        self._all_basis = self._basis if self._disk_basis is None else np.vstack([self._basis, self._disk_basis])
+        self._text_pose = _ld(1, _ld(1, _doubles((1, 2, 3), (0.5 * g.shaft_length_m, 0.0, 0.25 * g.shaft_length_m)))
+                              + ident)
+        self._text_mid = (_varint_field(2, 1) + _doubles((3,), (0.06 * g.shaft_length_m,))
+                          + _ld(5, _color(1.0, 1.0, 1.0, 1.0)))
+        self._head = _ld(2, FRAME_ID.encode()) + _ld(3, b"rotor")
+        self._meta = _ld(6, _ld(1, b"deflection_scale") + _ld(2, f"{g.scale:g}".encode()))
+
     def scene(self, t_s: float, row: np.ndarray) -> bytes:
+        """The ``foxglove.SceneUpdate`` of the frame at ``t_s`` (``row``: the sample's values).
+
+        Encoded straight into the protobuf wire format (fields in number order, zeros written
+        out, which every parser reads as the zeros they are): building it with google.protobuf
+        objects (`scene_pb`, the reference the tests compare with) cost ~4x more."""
+        g, s = self.g, self.g.scale
+        if not hasattr(self, "_axis"):
+            self._constant_parts()
+        # one product for the line and the disks: rows of [line basis; disk basis] times (y, z) of the stations
+        yz = self._all_basis @ (row[self._iyz] * s)
+        nl = self.x_line.size
+        pts = self._pts
+        pts["y"] = yz[:nl, 0]
+        pts["z"] = yz[:nl, 1]
+        line = _ld(11, self._line_head + pts.tobytes() + self._line_color)
+        sec, nsec = int(t_s), int(round((t_s - int(t_s)) * 1e9))
+        parts = [_ld(1, _varint_field(1, sec) + _varint_field(2, min(nsec, 999_999_999))), self._head, self._meta]
+        for x, size, iy, iz, rest in self._cube:
+            pose = _ld(1, _doubles((1, 2, 3), (x, row[iy] * s, row[iz] * s - 1.5 * size))) + self._ident
+            parts.append(_ld(8, _ld(1, pose) + rest))
+        for (x, q, rest), (y, z) in zip(self._cyl, yz[nl:].tolist()):
+            parts.append(_ld(10, _ld(1, _ld(1, _doubles((1, 2, 3), (x, y, z))) + q) + rest))
+        parts += [self._axis, line]
+        rpm = float(row[self.speed_col]) if self.speed_col is not None else float("nan")
+        text = f"t = {t_s:.3f} s, {rpm:.0f} rpm, deflection x {s:g}".encode()
+        parts.append(_ld(13, self._text_pose + self._text_mid + _ld(6, text)))
+        return _ld(2, b"".join(parts))
+
+    def scene_pb(self, t_s: float, row: np.ndarray) -> bytes:
+        """`scene` built with google.protobuf message objects (the reference encoding)."""
         g, s = self.g, self.g.scale
         ys = np.array([row[iy] for _, _, iy, _ in self.st])
         zs = np.array([row[iz] for _, _, _, iz in self.st])
@@ -292,29 +416,74 @@ class SceneWriter:
         e.metadata.add(key="deflection_scale", value=f"{s:g}")
         return upd.SerializeToString()
 
+    def _orbit_fit(self, sub):
+        """(amplitudes um, phases deg) of the 1x of every orbit column of ``sub`` (compact rows).
+
+        The 3x3 normal equations of y = c + a cos(theta) + b sin(theta) are inverted by their
+        adjugate in plain floats: np.linalg.solve's overhead was most of a frame's cost."""
+        if self._c_angle is None or sub.shape[0] < 8:
+            return None
+        th = sub[:, self._c_angle]
+        B = np.empty((3, th.size))
+        B[0] = 1.0
+        np.cos(th, out=B[1])
+        np.sin(th, out=B[2])
+        (g00, g01, g02), (_, g11, g12), (_, _, g22) = (B @ B.T).tolist()
+        c00, c01, c02 = g11 * g22 - g12 * g12, g02 * g12 - g01 * g22, g01 * g12 - g02 * g11
+        det = g00 * c00 + g01 * c01 + g02 * c02
+        if not det > 1e-9 * g00 * g11 * g22:  # not a revolution's worth of angles: no 1x
+            return None
+        c11, c12 = g00 * g22 - g02 * g02, g01 * g02 - g00 * g12
+        c22 = g00 * g11 - g01 * g01
+        R = B @ sub[:, self._c_yz]
+        a = (c01 * R[0] + c11 * R[1] + c12 * R[2]) * (1e6 / det)
+        b = (c02 * R[0] + c12 * R[1] + c22 * R[2]) * (1e6 / det)
+        ph = a - 1j * b
+        return np.abs(ph), np.degrees(np.angle(ph))
+
     def orbit(self, t_s: float, rows: np.ndarray) -> bytes:
+        """`orbit_pb` encoded straight into the protobuf wire format (packed arrays from numpy)."""
+        return self.orbit_compact(t_s, rows[:, self.orbit_need])
+
+    def orbit_compact(self, t_s: float, sub: np.ndarray) -> bytes:
+        """`orbit` of rows that hold only the columns ``orbit_need`` (what the recorder gathers)."""
+        speed = float(sub[-1, self._c_speed]) if self._c_speed is not None else 0.0
+        pick = sub if sub.shape[0] <= ORBIT_POINTS else sub[_picks(sub.shape[0])]
+        fit = self._orbit_fit(pick)
+        um = pick[:, self._c_yz] * 1e6
+        parts = [_doubles((1, 2), (float(t_s), speed))]
+        for k, name in enumerate(self._orbit_names):
+            body = [self._orbit_name_bytes[k], _ld(2, um[:, 2 * k].tobytes()), _ld(3, um[:, 2 * k + 1].tobytes())]
+            if fit is not None:
+                a, p = fit
+                body.append(_doubles((4, 5, 6, 7), (a[2 * k], p[2 * k], a[2 * k + 1], p[2 * k + 1])))
+            parts.append(_ld(3, b"".join(body)))
+        return b"".join(parts)
+
+    def orbit_pb(self, t_s: float, rows: np.ndarray) -> bytes:
         """The last revolution (``rows``: samples, oldest first) of every station, um, and its 1x.
 
         The revolution is drawn with at most ``ORBIT_POINTS`` of its samples (evenly picked, the
         last one included).
 
-        The 1x is the least-squares fit y = c + Re(Y e^{j theta}) over the revolution (theta the
-        spin angle), Y in um and degrees: the convention of the review (rotormj.review.orders).
+        The 1x is the least-squares fit y = c + Re(Y e^{j theta}) to those points of the
+        revolution (theta the spin angle), Y in um and degrees: the convention of the review
+        (rotormj.review.orders); a display value, the review fits every sample.
         """
         o = self.Orbit(t_s=float(t_s), speed_rpm=float(rows[-1, self.speed_col]) if self.speed_col is not None else 0.0)
+        # at most ORBIT_POINTS points per revolution, evenly picked: drawn, and the 1x fitted to them
+        pick = rows if rows.shape[0] <= ORBIT_POINTS else rows[np.linspace(0, rows.shape[0] - 1, ORBIT_POINTS).astype(int)]
         fit = None
-        if self.angle_col is not None and rows.shape[0] >= 8:
-            th = rows[:, self.angle_col]
+        if self.angle_col is not None and pick.shape[0] >= 8:
+            th = pick[:, self.angle_col]
             B = np.column_stack([np.ones_like(th), np.cos(th), np.sin(th)])
             cols = [c for _, iy, iz in self.orbit_cols for c in (iy, iz)]
             try:  # normal equations of the 3-term fit (well conditioned over a whole revolution)
-                coef = np.linalg.solve(B.T @ B, B.T @ rows[:, cols])
+                coef = np.linalg.solve(B.T @ B, B.T @ pick[:, cols])
             except np.linalg.LinAlgError:
-                coef = np.linalg.lstsq(B, rows[:, cols], rcond=None)[0]
+                coef = np.linalg.lstsq(B, pick[:, cols], rcond=None)[0]
             ph = (coef[1] - 1j * coef[2]) * 1e6
             fit = {c: ph[k] for k, c in enumerate(cols)}
-        # at most ORBIT_POINTS points drawn per revolution (the 1x above uses every sample)
-        pick = rows if rows.shape[0] <= ORBIT_POINTS else rows[np.linspace(0, rows.shape[0] - 1, ORBIT_POINTS).astype(int)]
         for name, iy, iz in self.orbit_cols:
             st = o.stations.add(name=name)
             st.y_um.extend((pick[:, iy] * 1e6).tolist())

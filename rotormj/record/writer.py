@@ -73,6 +73,8 @@ _MSG_HEAD_DTYPE = np.dtype(
     [("op", "u1"), ("len", "<u8"), ("ch", "<u2"), ("seq", "<u4"), ("lt", "<u8"), ("pt", "<u8")]
 )
 _MAX_NS = 2**63  # keep log times well inside u64
+_ZERO_OFFSET = np.zeros(1, np.uint64)
+_ZERO_OFFSET.flags.writeable = False
 
 
 # --------------------------------------------------------------------------------------------
@@ -185,6 +187,8 @@ def _time_order(lane) -> None:
     """Reorder a lane's message records by log time (stable), so that a reader streaming the
     file sees every channel's messages in time order.  Events, scene frames and log entries are
     appended after the samples they fall between; most chunks need no reordering."""
+    if lane.in_order:  # every append started at or after the previous one's end (kept by _append)
+        return
     if len(lane.index) < 2 and all(np.all(np.diff(np.concatenate([p[0] for p in pairs]).astype(np.int64)) >= 0)
                                    for pairs in lane.index.values()):
         return
@@ -237,6 +241,9 @@ class _Lane:
         self.index: dict[int, list[tuple[np.ndarray, np.ndarray]]] = defaultdict(list)
         self.t0: int | None = None
         self.t1 = 0
+        # True while the records are in log-time order as appended (each append's times are
+        # non-decreasing and start at or after the previous end): the chunk needs no sort
+        self.in_order = True
 
 
 class _McapFile:
@@ -338,9 +345,11 @@ class _McapFile:
         """Hand what is written so far to the OS (the open chunk stays in memory)."""
         self._f.flush()
 
-    def _append(self, channel_id: int, data: bytes, times: np.ndarray, rel_offsets: np.ndarray):
+    def _append(self, channel_id: int, data: bytes, times: np.ndarray, rel_offsets: np.ndarray, one=None):
         lane = self._lanes[self._lane_of.get(channel_id, 0)]
-        lo, hi = int(times.min()), int(times.max())
+        lo, hi = (one, one) if one is not None else (int(times.min()), int(times.max()))
+        if lane.in_order and (lo < lane.t1 or (one is None and len(times) > 1 and np.any(times[1:] < times[:-1]))):
+            lane.in_order = False
         with _critical():
             lane.index[channel_id].append((times, lane.length + rel_offsets))
             lane.parts.append(data)
@@ -357,12 +366,10 @@ class _McapFile:
         head = _MSG_HEAD.pack(
             Opcode.MESSAGE, 22 + len(data), channel_id, sequence & 0xFFFFFFFF, log_time, log_time
         )
-        self._append(
-            channel_id, head + data, np.array([log_time], np.uint64), np.zeros(1, np.uint64)
-        )
+        self._append(channel_id, head + data, np.array([log_time], np.uint64), _ZERO_OFFSET, one=int(log_time))
 
     def add_fixed_messages(
-        self, channel_id: int, log_times: np.ndarray, sequence0: int, payloads: np.ndarray
+        self, channel_id: int, log_times: np.ndarray, sequence0: int, payloads: np.ndarray, splits=()
     ):
         """Append ``n`` messages whose data all have the same size, in one go.
 
@@ -374,6 +381,10 @@ class _McapFile:
             Sequence number of the first message; the others follow.
         payloads : structured ndarray, shape (n,)
             ``payloads[i].tobytes()`` is the data of message ``i``.
+        splits : sequence of (j, callable), optional
+            Call each callable after the first ``j`` messages (``j`` non-decreasing): other
+            channels' messages go between these, in time order, without building the records
+            in pieces.
         """
         n = len(log_times)
         size = payloads.dtype.itemsize
@@ -386,7 +397,21 @@ class _McapFile:
         rec["h"]["pt"] = log_times
         rec["d"] = payloads
         offsets = np.arange(n, dtype=np.uint64) * np.uint64(rec.itemsize)
-        self._append(channel_id, rec.tobytes(), np.asarray(log_times, np.uint64), offsets)
+        if not splits:
+            self._append(channel_id, rec.tobytes(), np.asarray(log_times, np.uint64), offsets)
+            return
+        # the records are built once; each part is appended and then the caller's insert runs
+        raw, size = memoryview(rec.tobytes()), rec.itemsize
+        times = np.asarray(log_times, np.uint64)
+        done = 0
+        for j, insert in splits:
+            j = min(max(j, done), n)
+            if j > done:
+                self._append(channel_id, raw[done * size:j * size], times[done:j], offsets[: j - done])
+            done = j
+            insert()
+        if done < n:
+            self._append(channel_id, raw[done * size:], times[done:], offsets[: n - done])
 
     def close_chunk(self, sync: bool = False):
         """Compress and write the open chunks and their message indexes, then flush.
@@ -763,27 +788,33 @@ class Recorder:
             self._scene_next += self._scene_dt
         return sorted(set(out))
 
-    def _write_frame(self, tf: float, row):
-        """Scene and orbit messages at the sample of time ``tf`` (its row of values)."""
+    def _write_frame(self, tf: float, row, ns: int):
+        """Scene and orbit messages at the sample of time ``tf`` (its row of values, its log time ns)."""
         sw = self._scene
-        ns = int(_to_ns(np.array([tf]), "scene")[0])
         self._file.add_message(self._scene_ch, ns, sw.scene(tf, row), self._seq[self._scene_ch])
         self._seq[self._scene_ch] += 1
-        # the last revolution before tf: as few recent pieces as cover it
-        parts, span = [], 0.0
+        # the last revolution before tf, only the columns the orbit reads: from the newest piece
+        # back, the samples within 2 pi of the frame's angle (without an angle: ~2000 samples)
+        need = sw.orbit_need
+        parts, n_rows = [], 0
+        ac = sw.angle_col
         for pt, pv in reversed(self._recent):
             k = int(np.searchsorted(pt, tf, side="right"))
             if k == 0:
                 continue
-            parts.append(pv[:k])
-            if sw.angle_col is not None:
-                span = float(row[sw.angle_col] - pv[0, sw.angle_col])
-                if span >= 2 * np.pi:
+            if ac is not None:
+                a = pv[:k, ac]
+                keep = np.flatnonzero(a >= row[ac] - 2 * np.pi)
+                parts.append(pv[keep[:, None], need])
+                if keep.size < k or a[0] <= row[ac] - 2 * np.pi:
                     break
-            elif sum(len(p) for p in parts) > 2000:
-                break
-        rows = np.concatenate(parts[::-1]) if len(parts) > 1 else parts[0]
-        self._file.add_message(self._orbit_ch, ns, sw.orbit(tf, sw.last_revolution(rows)), self._seq[self._orbit_ch])
+            else:
+                parts.append(pv[:k][:, need])
+                n_rows += k
+                if n_rows > 2000:
+                    break
+        sub = np.concatenate(parts[::-1]) if len(parts) > 1 else parts[0]
+        self._file.add_message(self._orbit_ch, ns, sw.orbit_compact(tf, sub), self._seq[self._orbit_ch])
         self._seq[self._orbit_ch] += 1
 
     def write_block(self, t_s, values, events=()):
@@ -867,17 +898,19 @@ class Recorder:
             self._recent.append((t, v))
             while len(self._recent) > 1 and self._recent[1][0][0] < t[-1] - ORBIT_KEEP_S:
                 self._recent.popleft()
-        payloads = self.layout.encode_samples(t, v) if self._state_ch is not None else None
-        done = 0
-        for j, kind, item in (*inserts, (n, -1, None)):
-            if j > done and payloads is not None:
-                self._file.add_fixed_messages(self._state_ch, ns[done:j], self._seq[self._state_ch], payloads[done:j])
-                self._seq[self._state_ch] += j - done
-            done = max(done, j)
+        def run(kind, item, j):
             if kind == 0:
-                self.write_event(*item)
-            elif kind == 1:  # frame at sample j - 1
-                self._write_frame(float(t[j - 1]), v[j - 1])
+                return lambda: self.write_event(*item)
+            return lambda: self._write_frame(float(t[j - 1]), v[j - 1], int(ns[j - 1]))  # frame at sample j - 1
+
+        splits = [(j, run(kind, item, j)) for j, kind, item in inserts]
+        if self._state_ch is not None:
+            payloads = self.layout.encode_samples(t, v)
+            self._file.add_fixed_messages(self._state_ch, ns, self._seq[self._state_ch], payloads, splits)
+            self._seq[self._state_ch] += n
+        else:
+            for _, insert in splits:
+                insert()
         if self._batch_ch is not None:
             data = self.layout.encode_batch(t, np.ascontiguousarray(v.T))
             self._file.add_message(self._batch_ch, int(ns[0]), data, self._seq[self._batch_ch])

@@ -173,3 +173,72 @@ def test_an_event_written_late_into_the_open_chunk_is_put_in_order(tmp_path):
     log = read_log(path, source="per_sample")
     np.testing.assert_array_equal(log.t_s, t[:1000])
     np.testing.assert_allclose(log.keyphasor_t_s, [t[100], t[500]])
+
+
+def test_wire_encoded_frames_equal_the_protobuf_built_ones():
+    """The frames the recorder writes (encoded with numpy/struct) parse, with the Foxglove SDK's
+    schema, to the same messages as those built with google.protobuf objects (`scene_pb`,
+    `orbit_pb`), zeros included (a zero deflection, a missing 1x fit)."""
+    from rotormj.record.scene import SceneWriter, _classes, orbit_file_descriptor_set
+
+    Scene = _sdk_class("foxglove.SceneUpdate")
+    (Orbit,) = _classes(orbit_file_descriptor_set(), "rotormj.Orbit")
+    t, v = _signals()
+    sw = SceneWriter(GEOM, FIELDS)
+    v0 = v.copy()
+    v0[:, 2:] = 0.0  # every deflection zero: proto3 leaves such fields out, the wire encoder writes them
+    def same(cls, a, b):  # equal messages, numbers to 1e-12 (the wire path sums in another order)
+        from google.protobuf.json_format import MessageToDict
+
+        def walk(x, y):
+            if isinstance(x, dict):
+                assert set(x) == set(y)
+                for k in x:
+                    walk(x[k], y[k])
+            elif isinstance(x, list):
+                assert len(x) == len(y)
+                for p, q in zip(x, y):
+                    walk(p, q)
+            elif isinstance(x, float) or isinstance(y, float):
+                assert x == pytest.approx(y, rel=1e-12, abs=1e-9)  # m/um/deg: abs far below display
+            else:
+                assert x == y
+
+        walk(MessageToDict(cls.FromString(a), always_print_fields_with_no_presence=True),
+             MessageToDict(cls.FromString(b), always_print_fields_with_no_presence=True))
+
+    for tf, row, rows in ((0.0, v0[0], v0[:1]), (1.2345, v[2469], v[2389:2470]), (2.5, v0[5000], v0[4700:5001])):
+        same(Scene, sw.scene(tf, row), sw.scene_pb(tf, row))
+        same(Orbit, sw.orbit(tf, rows), sw.orbit_pb(tf, rows))
+    geom2 = SceneGeometry(1.2, 0.05, STATIONS[:2], (), (), scale=50.0)  # 2 stations, no disk, no support
+    sw2 = SceneWriter(geom2, FIELDS)
+    same(Scene, sw2.scene(0.75, v[1500]), sw2.scene_pb(0.75, v[1500]))
+    assert Scene.FromString(sw2.scene(0.75, v[1500])).entities[0].texts[0].text.endswith("deflection x 50")
+
+
+def test_a_pump_log_with_a_log_entry_passes_the_layout_check(tmp_path):
+    """The shipped layout against a recorder log of the reference pump's stations that also has
+    a log entry: every panel resolves, the Log panel's /rotor/log included (foxglove.Log JSON)."""
+    import json
+    from pathlib import Path
+
+    from rotormj.case.loader import loads_case, reference_case_text
+    from rotormj.record.scene import scene_geometry
+    from tests.record.foxglove_layout import check_layout
+
+    case = loads_case(reference_case_text())
+    stations = [*(d.name for d in case.disks), *(b.name for b in case.bearings),
+                *(f"{b.name}.housing" for b in case.bearings)]
+    t = np.arange(4000) / 2000.0
+    th = 2 * np.pi * (20 * t + 5 * t**2)
+    cols = [60 * (20 + 10 * t), th] + [c for k, _ in enumerate(stations)
+                                      for c in (1e-5 * np.cos(th + k), 1e-5 * np.sin(th + k))]
+    fields = ["speed_rpm", "spin_angle_rad"] + [f"{s}.{d}" for s in stations for d in ("y", "z")]
+    path = tmp_path / "pump.mcap"
+    with Recorder(path, fields, scene=scene_geometry(case)) as rec:
+        rec.write_block(t, np.column_stack(cols))
+        rec.write_error(float(t[-1]), "run finished", level="INFO")
+    layout = json.loads((Path(__file__).resolve().parents[2] / "docs/foxglove/rotormj.json").read_text())
+    problems, facts = check_layout(layout, path, scene_class=_sdk_class("foxglove.SceneUpdate"))
+    assert problems == [] and facts["log_messages"] == 1 and facts["empty"] == []
+    assert facts["scene_frames"]["/rotor/scene"] == 10  # 5 fps for 2 s

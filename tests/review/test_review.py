@@ -339,6 +339,14 @@ def test_sim_log_opens_in_the_shipped_foxglove_layout(sim_log):
     assert names <= {s.name for s in orbit[-1].stations} and orbit[-1].stations[0].y_1x_um > 0
     r0, _, rate = SIM_RAMP
     assert orbit[-1].speed_rpm == pytest.approx(r0 + rate * orbit[-1].t_s, rel=0.005)
+    # every panel's topics and message paths resolve against the log's schemas and messages
+    from tests.record.foxglove_layout import check_layout
+
+    problems, facts = check_layout(layout, sim_log, scene_class=Scene, absent_ok={"/rotor/log"})
+    assert problems == []
+    assert sorted(facts["panels"]) == ["Log", "Plot", "Plot", "Plot", "Plot", "ThreeDee"]
+    # orbit y + x, 6 amplitudes + speed axis, 6 phases + speed axis, speed; no log entry in this run
+    assert facts["paths"] == 2 + 7 + 7 + 1 and facts["empty"] == ["/rotor/log"]
     # the MuJoCo run-up's log streams in time order and passes the doctor-style check
     from tests.record.doctor import doctor
 
@@ -348,3 +356,30 @@ def test_sim_log_opens_in_the_shipped_foxglove_layout(sim_log):
     before = shipped
     runpy.run_path(str(root / "docs/foxglove/make_layout.py"))
     assert regenerated.read_text() == before
+
+
+@pytest.mark.parametrize("old, new, problem", [
+    ('.y_1x_um"', '.y_1x_amp"', r"rotormj.StationOrbit has no field 'y_1x_amp'"),
+    ('{name==\\"ib\\"}', '{name==\\"ib.y\\"}', r"gives no value in any of the \d+ messages"),
+    ('stations[:]{name==\\"ob\\"}.z_1x_phase_deg', 'stations.z_1x_phase_deg', r"'stations' is repeated"),
+    ('"/rotor/state.speed_rpm"', '"/rotor/state.speed"', r"RotorState has no field 'speed'"),
+    ('"followTf": "rotor"', '"followTf": "world"', r"followTf 'world' is not a frame of '/rotor/scene'"),
+    ('"/rotor/scene": {', '"/rotor/orbit": {', r"topic '/rotor/orbit' has schema 'rotormj.Orbit', not foxglove.SceneUpdate"),
+    ('"value": "/rotor/orbit.speed_rpm"', '"value": "/rotor/orbit.stations[:].y_um[:]"',
+     r"the x axis path must give one value a message"),
+    ('"topicToRender": "/rotor/log"', '"topicToRender": "/rotor/state"', r"schema 'rotormj.RotorState', not foxglove.Log"),
+])
+def test_the_layout_check_finds_what_foxglove_would_not_show(sim_log, old, new, problem):
+    """The offline layout check (tests/record/foxglove_layout.py) flags a misspelled field, a
+    filter that matches no station, a repeated field without [:], a wrong frame, a topic of
+    another schema, an x axis that is an array: each edit of the shipped layout is caught."""
+    import json
+    import re
+    from pathlib import Path
+
+    from tests.record.foxglove_layout import check_layout
+
+    text = (Path(__file__).resolve().parents[2] / "docs/foxglove/rotormj.json").read_text()
+    assert old in text
+    problems, _ = check_layout(json.loads(text.replace(old, new, 1)), sim_log, absent_ok={"/rotor/log"})
+    assert any(re.search(problem, p) for p in problems), problems
