@@ -142,7 +142,7 @@ ZIGZAG_ALPHA = 1.0
 ZIGZAG_ORDER = 1
 
 
-def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
+def hinge_stiffness(case: Case, xb, shear: bool = True, keep=()) -> np.ndarray:
     """Stiffness matrix (N m/rad) of one bending plane on the N - 1 hinge angles of the chain.
 
     Without shear it is diagonal, ``1 / integral(dx / EI)`` over each span between segment
@@ -157,6 +157,14 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
     decaying within a few segments, plus a rank-one spring on the one hinge pattern the
     condensation leaves free (see the code).  The one approximation is that the segment's rotary inertia
     turns with s instead of psi (second order in the shear angle); measured, see the README.
+
+    ``keep`` (segment indices, with shear only): these segments' shear angles g_i are not
+    condensed out; the matrix is then over ``[theta_1 .. theta_{N-1}, g_keep...]``.  A disk's
+    rotary and gyroscopic inertia acts on its section's rotation psi_i = s_i - g_i (as in the
+    Timoshenko element), not on the segment's slope s_i: carried on the segment it puts the
+    disk-tilt modes off by a shear angle that does not shrink with N (measured on the reference
+    pump at 3600 rpm, N = 40: -2.5 % on the 404 Hz mode, forward/backward split of the first
+    pair +3.2 %), so :func:`build_spec` gives each disk a tilt hinge on g_i.
     """
     xb = np.asarray(xb, float)
     xc = 0.5 * (xb[:-1] + xb[1:])
@@ -172,7 +180,13 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
         A[j - 1, j - 1], A[j - 1, j] = xb[j] - xc[j - 1], xc[j] - xb[j]
     Kb = np.diag(kb)
     Hgg = D.T @ Kb @ D + A.T @ (ks[:, None] * A)
-    K = Kb - Kb @ D @ np.linalg.solve(Hgg, D.T @ Kb)
+    keep = sorted({int(i) for i in keep})
+    elim = [i for i in range(n) if i not in keep]
+    # full Hessian of U(theta, g) = |theta - D g|^2_Kb / 2 + |A g|^2_Ks / 2, g split into kept
+    # and eliminated parts; the eliminated ones are condensed out (static: no inertia of their own)
+    H = np.block([[Kb, -(Kb @ D)[:, keep]], [-(D.T @ Kb)[keep], Hgg[np.ix_(keep, keep)]]])
+    C = np.vstack([-(Kb @ D)[:, elim], Hgg[np.ix_(keep, elim)]])
+    K = H - C @ np.linalg.solve(Hgg[np.ix_(elim, elim)], C.T)
     # The condensation leaves the zig-zag hinge patterns (segments turning alternately about
     # centres that stay almost on a line) nearly free: one of them, theta* = D g* with
     # A g* = 0, exactly.  The segments' rotary inertia turns with the slope, so these would
@@ -189,8 +203,52 @@ def hinge_stiffness(case: Case, xb, shear: bool = True) -> np.ndarray:
     L2 = np.zeros((max(n - w, 0), n - 1))
     for j in range(n - w):
         L2[j, j:j + w] = st
-    K = K + ZIGZAG_ALPHA * (y[:, None] * (L2.T @ L2) * y[None, :])
+    K[:n - 1, :n - 1] += ZIGZAG_ALPHA * (y[:, None] * (L2.T @ L2) * y[None, :])
     return 0.5 * (K + K.T)
+
+
+# Zig-zag inertia (issue 17): the stable RK4 step is set by the hinge chain's zig-zag modes
+# (neighbouring hinges turning against each other: 16 kHz at N = 20 on the reference pump, far
+# above any frequency of interest, growing as N^2).  A fixed tendon on the first difference of
+# neighbouring hinge angles, (theta_k - theta_{k+1}) / 2, with tendon armature a_k adds the
+# kinetic energy a_k (theta_k' - theta_{k+1}')^2 / 8: it weighs a zig-zag fully and a smooth
+# bending mode with hinge angles l kappa^2 phi only to order (kappa l)^6 (measured: the modes
+# below 1.5x the top speed move by < 3e-5 relative on the acceptance cases).  a_k = EI / l of
+# the span over omega_cap^2 puts the zig-zag near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band,
+# f_band = 1.5 x the case's top speed, whatever N.  The armature turns with the shaft, so it
+# also adds a little to the gyroscopic split of modes above the band (the impeller's tilt pair
+# at 404 Hz, 2.7 f_band: split +0.39 % of the FE model's at factor 20, +0.17 % at 40, +0.10 %
+# without); hence 40.  Measured in docs/simulation-speed.md.
+ZIGZAG_CAP_FACTOR = 40.0
+
+
+def band_top_hz(case: Case) -> float:
+    """The top of the frequency band the model must reproduce: 1.5 x the top speed (Hz), the
+    top speed being max([runup] stop_rpm, rated speed) as in :mod:`rotormj.sim.segments`."""
+    top_rpm = max(case.runup.stop_rpm, case.rated_speed_rpm)
+    if not top_rpm > 0:
+        from rotormj.case.defaults import top_speed_rpm
+
+        top_rpm = top_speed_rpm(case)
+    return 1.5 * top_rpm / 60.0
+
+
+def zigzag_armature(case: Case, xb) -> np.ndarray:
+    """Tendon armature (kg m^2) of the zig-zag tendons ``zz{k}.<ry|rz>`` over the hinges k, k + 1
+    (k = 1..N-2): the bending stiffness ``EI / l`` of the two spans (mean) over omega_cap^2."""
+    xb = np.asarray(xb, float)
+    xc = 0.5 * (xb[:-1] + xb[1:])
+    kb = np.array([1.0 / flexibility_integral(case, xc[j - 1], xc[j]) for j in range(1, xc.size)])
+    w_cap = 2 * np.pi * ZIGZAG_CAP_FACTOR * band_top_hz(case)
+    return 0.5 * (kb[:-1] + kb[1:]) / w_cap**2
+
+
+def _add_zigzag_tendons(spec: mujoco.MjSpec, armature: np.ndarray) -> None:
+    for ax in ("ry", "rz"):
+        for k, a in enumerate(armature, start=1):
+            t = spec.add_tendon(name=f"zz{k}.{ax}", armature=float(a))
+            t.wrap_joint(f"seg{k}_{ax}", 0.5)
+            t.wrap_joint(f"seg{k + 1}_{ax}", -0.5)
 
 
 def segment_boundaries(case: Case, n: int) -> np.ndarray:
@@ -297,33 +355,35 @@ def _arr(v):
 TENDON_COEF_TOL = 1e-5
 
 
-def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float) -> None:
+def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float, joints, names) -> None:
     """Fixed tendons that carry the coupled hinge stiffness ``k_hinge`` in each bending plane.
 
-    With the Cholesky factor ``K = R^T R`` the strain energy is ``sum_k (R theta)_k^2 / 2``:
-    tendon ``bend{k}.<ry|rz>`` has length ``theta_k + sum_{i>k} R_ki / R_kk theta_i`` over the
-    hinge joints ``seg{i}_<ry|rz>`` and stiffness ``R_kk^2`` (and damping ``beta R_kk^2``,
-    rotating like the joints' own).  The planes are identical, so bending stays isotropic in
-    the rotating frame.
+    ``joints[i]`` is the joint name (without ``_ry`` / ``_rz``) of variable i of ``k_hinge``
+    (the bending hinges ``seg{i}`` and the disks' tilt hinges, ordered along the shaft so the
+    factor stays banded), ``names[i]`` the tendon led by it.  With the Cholesky factor
+    ``K = R^T R`` the strain energy is ``sum_k (R theta)_k^2 / 2``: tendon ``names[k].<ry|rz>``
+    (``bend{k}`` for hinge k) has length ``theta_k + sum_{i>k} R_ki / R_kk theta_i`` and
+    stiffness ``R_kk^2`` (and damping ``beta R_kk^2``, rotating like the joints' own).  The
+    planes are identical, so bending stays isotropic in the rotating frame.
     """
     R = np.linalg.cholesky(k_hinge).T
     m = R.shape[0]
     for ax in ("ry", "rz"):
         for k in range(m):
             kk = float(R[k, k] ** 2)
-            t = spec.add_tendon(name=f"bend{k + 1}.{ax}", stiffness=_arr(kk), damping=_arr(beta_s * kk),
+            t = spec.add_tendon(name=f"{names[k]}.{ax}", stiffness=_arr(kk), damping=_arr(beta_s * kk),
                                 springlength=[0.0, 0.0])
             for i in range(k, m):
                 c = float(R[k, i] / R[k, k])
                 if i == k or abs(c) > TENDON_COEF_TOL:
-                    t.wrap_joint(f"seg{i + 1}_{ax}", c)
+                    t.wrap_joint(f"{joints[i]}_{ax}", c)
 
 
 # ----------------------------------------------------------------------------- builder
 def build_spec(case: Case, segments: int | None = None, gravity: bool | None = None, chains: Mapping | None = None,
                rotating_damping: float = 0.0, *, timestep_s: float | None = None, unbalance: bool = True,
                lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True,
-               shear: bool | None = None) -> mujoco.MjSpec:
+               shear: bool | None = None, zigzag_inertia: bool | None = None) -> mujoco.MjSpec:
     """Build the MuJoCo model of ``case``.
 
     Parameters
@@ -355,6 +415,10 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         Shear compliance of the sections in the hinge chain (default ``case.simulation.shear``,
         True): the hinge stiffness of :func:`hinge_stiffness`, carried by fixed tendons
         ``bend{k}.ry``, ``bend{k}.rz``.  False: today's chain without shear, hinges EI / l.
+    zigzag_inertia : bool, optional
+        Tendons ``zz{k}.<ry|rz>`` with armature on the zig-zag hinge patterns
+        (:func:`zigzag_armature`; default ``case.simulation.zigzag_inertia``, True): a longer
+        stable step with the modes in the band unchanged.  False: the chain before issue 17.
     """
     check_shaft_damping(case)
     n = int(segments or case.simulation.segments or DEFAULT_SEGMENTS)
@@ -376,7 +440,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     shear = case.simulation.shear if shear is None else bool(shear)
     xb = segment_boundaries(case, n)
     xc = 0.5 * (xb[:-1] + xb[1:])
-    k_hinge = hinge_stiffness(case, xb, shear)
+    def seg_of(x: float) -> int:
+        return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
+
+    # with shear each disk turns with its section (psi = slope - shear angle): a tilt hinge
+    # on the shear angle of its segment (hinge_stiffness keep=)
+    tilt_segs = sorted({seg_of(d.position_m) for d in case.disks}) if shear else []
+    k_hinge = hinge_stiffness(case, xb, shear, keep=tilt_segs)
     # without shear the hinges are independent springs; with shear the stiffness couples them
     # and lives in fixed tendons (below), the joints carry none themselves
     k_joint = np.zeros(n - 1) if shear else np.diag(k_hinge).copy()
@@ -425,11 +495,29 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         origins.append(origin)
         seg_mass.append(m)
 
+    tilt_joint = {}  # segment -> the tilt hinge base name (its first disk's)
+    for d in case.disks:
+        tilt_joint.setdefault(seg_of(d.position_m), f"{d.name}.disk")
     if shear:
-        _add_shear_tendons(spec, k_hinge, rotating_damping)
-
-    def seg_of(x: float) -> int:
-        return int(min(n - 1, max(0, np.searchsorted(xb, x, side="right") - 1)))
+        # variables of k_hinge: theta_1..theta_{n-1}, then the kept g's; the tilt hinge turns
+        # by phi = -g (disk rotation = s + phi = psi).  Order along the shaft: hinge i (at the
+        # start of segment i), then segment i's tilt hinge.
+        sign = np.r_[np.ones(n - 1), -np.ones(len(tilt_segs))]
+        k_hinge = sign[:, None] * k_hinge * sign[None, :]
+        order, joints, names = [], [], []
+        for i in range(n):
+            if i >= 1:
+                order.append(i - 1)
+                joints.append(f"seg{i}")
+                names.append(f"bend{i}")
+            if i in tilt_segs:
+                order.append(n - 1 + tilt_segs.index(i))
+                joints.append(tilt_joint[i])
+                names.append(f"{tilt_joint[i]}.shear")
+        _add_shear_tendons(spec, k_hinge[np.ix_(order, order)], rotating_damping, joints, names)
+    zigzag_inertia = case.simulation.zigzag_inertia if zigzag_inertia is None else bool(zigzag_inertia)
+    if zigzag_inertia and n > 2:
+        _add_zigzag_tendons(spec, zigzag_armature(case, xb))
 
     # disks and unbalances
     disk_at = {}
@@ -454,7 +542,13 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         dm, dip, did = removed.get(d.name, (0.0, 0.0, 0.0))
         if d.polar_inertia_kg_m2 - dip < 0 or d.diametral_inertia_kg_m2 - did < 0:
             raise CaseError("unbalance", f"disk {d.name!r}: inertia too small for its unbalance point mass")
-        body = bodies[i].add_body(name=f"{d.name}.disk", pos=[d.position_m - origins[i], 0, 0])
+        if shear and tilt_joint[i] != f"{d.name}.disk":  # a second disk at the same place
+            body = spec.body(tilt_joint[i]).add_body(name=f"{d.name}.disk", pos=[0, 0, 0])
+        else:
+            body = bodies[i].add_body(name=f"{d.name}.disk", pos=[d.position_m - origins[i], 0, 0])
+            if shear:
+                for jn, ax in ((f"{d.name}.disk_ry", [0, 1, 0]), (f"{d.name}.disk_rz", [0, 0, 1])):
+                    body.add_joint(name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, axis=ax, pos=[0, 0, 0])
         body.mass = d.mass_kg - dm
         body.ipos = [0, 0, 0]
         body.iquat = [1, 0, 0, 0]
