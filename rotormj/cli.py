@@ -726,6 +726,35 @@ def review(log, plot_dir, orbit_rpm, predict, extract_to, broken, fixed, probes,
         click.echo(f"plot {name}: {path}")
 
 # --------------------------------------------------------------------------- sweep
+def _sigterm_interrupts(flag: list):
+    """SIGTERM stops a sweep as Ctrl-C does (finished points kept, the table written, exit 143).
+
+    A sweep started in the background by a shell or under nohup inherits SIGINT ignored, and
+    keeps it so (POSIX: such a job is meant to be immune to the terminal's Ctrl-C); ``kill PID``
+    (SIGTERM) is then the way to stop it cleanly (docs/sweeps.md).
+    """
+    import signal
+    from contextlib import contextmanager
+
+    @contextmanager
+    def cm():
+        def handler(signum, frame):
+            if not flag:   # the first one interrupts; a second during the clean-up is ignored
+                flag.append(signum)
+                raise KeyboardInterrupt
+        try:
+            old = signal.signal(signal.SIGTERM, handler)
+        except ValueError:   # not the main thread (an embedding application): leave SIGTERM alone
+            yield
+            return
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGTERM, old)
+
+    return cm()
+
+
 @cli.command()
 @click.argument("study", type=click.Path(dir_okay=False, exists=True))
 @click.option("--workers", type=click.IntRange(1), help="Local worker processes (default: the usable cores).")
@@ -741,8 +770,9 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
     from rotormj.api.sweep import sweep as run
 
     _check_outputs(dirs=[("--out", out_dir or Path("logs") / Path(study).stem)], inputs=[study])
+    stopped_by = []
     try:
-        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
+        with _sigterm_interrupts(stopped_by), Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} points"),
                       TimeRemainingColumn(), console=_stderr_console(), transient=True, disable=quiet or as_json) as p:
             task = p.add_task(f"sweep {Path(study).stem}", total=None)
             res = run(study, workers=workers, scheduler=scheduler, out=out_dir, retry_failed=retry_failed,
@@ -750,9 +780,9 @@ def sweep(study, workers, scheduler, out_dir, retry_failed, quiet, as_json):
     except KeyboardInterrupt as e:
         r = e.args[0] if e.args else None
         if r is not None:
-            click.echo(f"interrupted: {r.computed + r.skipped} of {r.total} points kept in {r.table_path}; "
-                       "run the same command again to resume", err=True)
-        sys.exit(130)
+            click.echo(f"interrupted{' (SIGTERM)' if stopped_by else ''}: {r.computed + r.skipped} of {r.total} "
+                       f"points kept in {r.table_path}; run the same command again to resume", err=True)
+        sys.exit(143 if stopped_by else 130)
     if as_json:
         _emit(res.to_dict())
         return
