@@ -41,6 +41,12 @@ ZETA_MAX = 0.5
 SIGNIFICANCE = 4.0
 #: Relative RMS residual below which a fit is exact (noise-free data): no modes are added.
 EXACT_FIT = 1e-4
+#: Lines of a long record (> 1200 lines) the pole search runs on: "adaptive" (every k-th line,
+#: k <= 3 such that the sharpest start peak keeps at least 2 lines per half-power band) or an
+#: int k (2: the previous path).
+SEARCH_STEP = "adaptive"
+#: Relative fall of the sum of squares below which a Levenberg-Marquardt run stops.
+FIT_RTOL = 1e-6
 # weights floor, relative to an entry's peak magnitude
 _WEIGHT_FLOOR = 1e-4
 
@@ -111,24 +117,34 @@ class _Problem:
         self.wt = 1.0 / np.maximum(np.abs(he), _WEIGHT_FLOOR * peak)    # (ne, nf)
         self.hw = self.wt * he                          # (ne, nf) weighted data
         self.b = np.concatenate([self.hw.real, self.hw.imag], axis=1)   # (ne, 2nf)
+        self.wt2 = np.concatenate([self.wt, self.wt], axis=1)           # weights of b's rows
         self.n_obs = 2 * he.size
         self._cache = None
         self.nfit = self.njac = 0
+
+    def _scaled_columns(self, theta):
+        """Poles, their basis B (nf, n) and the weighted real columns ``A_e / sc_e``
+        (ne, 2nf, n + 1) with their norms ``sc`` (ne, 1, n + 1)."""
+        n = theta.size // 2
+        wn, zeta = np.exp(theta[:n]), theta[n:]
+        w = self.w[:, None]
+        B = 1.0 / (wn[None] ** 2 - w**2 + 2j * zeta[None] * wn[None] * w)   # (nf, n)
+        # + residual flexibility R (the modes above the band); real and imaginary rows, so
+        # the weighted columns are one real product per entry
+        nf = self.w.size
+        Br = np.empty((2 * nf, n + 1))
+        Br[:nf, :n], Br[nf:, :n] = B.real, B.imag
+        Br[:nf, n], Br[nf:, n] = 1.0, 0.0
+        Ar = self.wt2[:, :, None] * Br[None]                             # (ne, 2nf, n+1)
+        sc = np.sqrt(np.matmul(self.wt2**2, Br**2))[:, None, :]          # column norms
+        sc[sc == 0] = 1.0
+        return wn, zeta, B, Ar, sc
 
     def solve(self, theta):
         """Residues x (ne, n + 1) for poles theta = [ln wn, zeta]; the weighted residual."""
         if self._cache is not None and np.array_equal(self._cache[0], theta):
             return self._cache[1]
-        n = theta.size // 2
-        wn, zeta = np.exp(theta[:n]), theta[n:]
-        w = self.w[:, None]
-        B = 1.0 / (wn[None] ** 2 - w**2 + 2j * zeta[None] * wn[None] * w)   # (nf, n)
-        # + residual flexibility R (the modes above the band)
-        Bc = np.concatenate([B, np.ones((B.shape[0], 1))], axis=1)
-        A = self.wt[:, :, None] * Bc[None]                                # (ne, nf, n+1)
-        Ar = np.concatenate([A.real, A.imag], axis=1)                     # (ne, 2nf, n+1)
-        sc = np.linalg.norm(Ar, axis=1, keepdims=True)
-        sc[sc == 0] = 1.0
+        wn, zeta, B, Ar, sc = self._scaled_columns(theta)
         Q, Rq = np.linalg.qr(Ar / sc)
         qb = np.matmul(Q.transpose(0, 2, 1), self.b[..., None])
         xs = np.linalg.solve(Rq, qb)
@@ -154,8 +170,8 @@ class _Problem:
         D = np.concatenate([-(2 * wn[None] + 2j * zeta[None] * w) * B2 * wn[None],   # d/d ln wn
                             -(2j * wn[None] * w) * B2], axis=1)                      # d/d zeta
         xx = np.concatenate([x[:, :n], x[:, :n]], axis=1)                  # (ne, 2n)
-        Dc = self.wt[:, :, None] * D[None] * xx[:, None, :]                # (ne, nf, 2n)
-        Dr = np.concatenate([Dc.real, Dc.imag], axis=1)                   # (ne, 2nf, 2n)
+        Dre = np.concatenate([D.real, D.imag], axis=0)                    # (2nf, 2n), real rows
+        Dr = self.wt2[:, :, None] * Dre[None] * xx[:, None, :]            # (ne, 2nf, 2n)
         # J = (I - Q Q^T) D: J^T J = D^T D - (Q^T D)^T (Q^T D); J^T r = D^T r (r is orthogonal
         # to the range of Q)
         QtD = np.matmul(An.transpose(0, 2, 1), Dr)
@@ -197,7 +213,7 @@ class _Problem:
                     lam = max(lam / 5, 1e-9)
                     break
                 lam *= 8
-            if rel < 1e-6:
+            if rel < FIT_RTOL:
                 break
         return th, sse
 
@@ -244,6 +260,22 @@ def _start_poles(f, H, max_peaks):
             break
     o = np.argsort(picked)
     return 2 * np.pi * f[np.array(picked, int)[o]], np.array(zetas)[o] if zetas else np.zeros(0)
+
+
+def _search_step(f, wn, zeta) -> int:
+    """Every how many lines the pole search uses (:data:`SEARCH_STEP`).
+
+    "adaptive": the largest k <= 3 that leaves at least two lines in the half-power band
+    ``2 zeta f`` of the sharpest start pick (a resonance seen with fewer is stepped over);
+    2 when there is no pick.
+    """
+    if SEARCH_STEP != "adaptive":
+        return int(SEARCH_STEP)
+    if wn.size == 0:
+        return 2
+    df = float(np.median(np.diff(f)))
+    bw = float(np.min(2 * np.maximum(zeta, 1e-4) * wn / (2 * np.pi)))
+    return int(np.clip(np.floor(bw / (2 * df)), 1, 3))
 
 
 def _fit_top(f, H, wn) -> int:
@@ -325,9 +357,9 @@ def fit_multiport(freq_hz, h, ports: Sequence[str], n_modes: int | None = None, 
     wn, zeta = _start_poles(f, H, max_modes)
     he = np.array([(H[:, i, j] + H[:, j, i]) / 2 for i, j in entries])
     w = 2 * np.pi * f
-    # the pole search runs on every other line of a long record (the poles need a few lines per
+    # the pole search runs on every k-th line of a long record (the poles need a few lines per
     # half-power bandwidth, not all of them); the final polish and the residues use every line
-    step = 2 if f.size > 1200 else 1
+    step = _search_step(f, wn, zeta) if f.size > 1200 else 1
     full = _Problem(w, he)
     prob = _Problem(w[::step], he[:, ::step]) if step > 1 else full
     # poles above the top line model the modes beyond it (their residues are not data modes)
@@ -454,8 +486,15 @@ def realizable_columns(fit: MultiportFit, drop_unrealizable: bool = False, signi
         # floor: a noise-free fit still carries the model's own error (the constant R for the
         # modes above the band), ~1e-4 of the residues
         tol = max(tol, EXACT_FIT * float(np.max(np.abs(lam))))
+        # An in-band mode is unrealizable only beyond the fit's own misfit as well: at its
+        # resonance a relative misfit noise_level of |H| is that fraction of its residue, so a
+        # negative eigenvalue below noise_level x the largest is not resolved (it is left out,
+        # like the small positive ones). Without this a strong rank-one mode of a fit with 1e-3
+        # model error (the modes above a 1200 Hz band) showed a -1e-3 relative eigenvalue and
+        # was dropped as unrealizable.
+        tol_drop = max(tol, float(fit.noise_level) * float(np.max(np.abs(lam))))
         in_band = fr_r * (1 + 2 * z_r) < f_top
-        if lam[0] < -tol:
+        if lam[0] < -tol and not (in_band and lam[0] >= -tol_drop):
             if not in_band:
                 # a pole above the data (its peak not among the lines) is the fit's model of the
                 # modes above the band, not a mode of the data: it enters as residual flexibility
