@@ -53,7 +53,7 @@ def frf_fit(d: Path):
     from rotormj.frf.io import read_frf, write_csv
     from rotormj.case.loader import load_reference_case
     from rotormj.supports.fitting import fit_support_chains
-    from rotormj.supports.network import fit_support_network
+    from rotormj.supports.network import fit_support_network, network_fit_errors, network_receptance
     from rotormj.supports.sources import support_structure
     from rotormj.supports.structure import structure_receptance
 
@@ -65,10 +65,25 @@ def frf_fit(d: Path):
         data = read_frf(d / "pedestal_1200.csv")
         return fit_support_network(data, drop_unrealizable=True)
 
-    tn, nf = med_time(net, 1 if QUICK else 3)
-    modes = [m for m in nf.modes]
-    print(f"network from a 4-port FRF file (2000 lines, 0.6-1200 Hz, {len(modes)} poles fitted, "
-          f"{sum(m['in_band'] for m in modes)} in the band): {tn:.2f} s; target < 1 s")
+    import rotormj.supports.mimofit as MF
+
+    fe = np.linspace(0.6, 300, 750)
+    he = structure_receptance(s, fe).h
+    res = {}
+    net()                          # warm-up (imports, first file read), not timed
+    for path, step in (("new", "adaptive"), ("previous", 2)):
+        MF.SEARCH_STEP = step     # pole search on every k-th line: adaptive k <= 3, or every 2nd
+        c0 = time.process_time()
+        tn, nf = med_time(net, 3)
+        cpu = (time.process_time() - c0) / 3
+        res[path] = tn
+        modes = [m for m in nf.modes]
+        e = network_fit_errors(fe, he, network_receptance(nf.network, fe).h, s.ports)
+        print(f"[{path}] network from a 4-port FRF file (2000 lines, 0.6-1200 Hz, {len(modes)} poles fitted, "
+              f"{sum(m['in_band'] for m in modes)} in the band): {tn:.2f} s (CPU {cpu:.2f} s), worst entry 0-300 Hz "
+              f"{max(v['max'] for v in e.values()):.3f} dB; target < 1 s")
+    MF.SEARCH_STEP = "adaptive"
+    print(f"  speed-up (previous / new): {res['previous'] / res['new']:.1f}x")
     if not QUICK:
         data = read_frf(d / "pedestal_1200.csv")
         data = FRF(data.freq_hz, data.h, data.outputs, data.inputs)

@@ -68,20 +68,22 @@ def main(quick=False, earliest=False):
     print(f"30-mass chain: modes {fn[0]:.1f} .. {fn[-1]:.1f} Hz, lines {f[0]:g} .. {f[-1]:.1f} Hz")
 
     rows = {}
+    use("new")
+    fit_support_chains(frf, ["ib", "ob"], "coupled", None, True)   # warm-up (imports), not timed
     paths = ("new", "previous") + (("earliest",) if earliest else ())
     for path in paths:
         t = time.perf_counter()
         use(path)
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fit = fit_support_chains(frf, ["ib", "ob"], "coupled", None, True)
-        t4 = time.perf_counter() - t
+        t4, c4 = time.perf_counter() - t, time.process_time() - c
         modes = sum(len(r) for r in [fit.chains[k].mass_kg for k in fit.chains])
-        print(f"[{path}] 4-port 2000 lines: {t4:.2f} s, chains {', '.join(f'{k} {v.n_dof}' for k, v in fit.chains.items())} "
+        print(f"[{path}] 4-port 2000 lines: {t4:.2f} s (CPU {c4:.2f} s), chains {', '.join(f'{k} {v.n_dof}' for k, v in fit.chains.items())} "
               f"({modes} masses)", flush=True)
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         r30 = C.fit_chain((f, h0), drop_unrealizable=True)
-        t30 = time.perf_counter() - t
-        print(f"[{path}] 30-mass chain, exact data: {t30:.2f} s, {r30.chain.n_dof} masses, max rel. error in m, k "
+        t30, c30 = time.perf_counter() - t, time.process_time() - c
+        print(f"[{path}] 30-mass chain, exact data: {t30:.2f} s (CPU {c30:.2f} s), {r30.chain.n_dof} masses, max rel. error in m, k "
               f"{chain_err(r30.chain, ch30):.1e}", flush=True)
         t30n = float("nan")
         if not quick:

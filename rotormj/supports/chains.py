@@ -364,6 +364,9 @@ class FitResult:
         the discrete dampers. Discrete dampers ``c_i >= 0`` cannot give every mode its own
         damping ratio (Table 4 y with 2 % in all modes needs negative ``c_2, c_5``), so
         ``frf`` is only approximate at the peaks; ``frf_modal`` is the faithful one.
+    low_dof : bool
+        True when one DOF (the lowest mode) stands for the content below the first line of
+        band-limited data: the poles there and the residual inertance ``-R_m / w^2``.
     """
 
     chain: Chain
@@ -374,8 +377,12 @@ class FitResult:
     label: str = "ob.y"
     extra_dof: bool = False
     frf_modal: FRF | None = None
+    low_dof: bool = False
 
 
+#: Lump the content below the first line of band-limited data (poles there and the residual
+#: inertance) into one low chain DOF (fit_chain); False: the previous path (R_m ignored).
+LOW_BAND = True
 #: Jacobian of the damper fit: "analytic" (one tridiagonal solve per step) or "2-point"
 #: (finite differences, N + 1 dense solves per step; the earlier path, kept for the benchmark).
 DAMPER_JACOBIAN = "analytic"
@@ -571,9 +578,13 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
     # for the modes far above) are not the chain's own: with R_c they are the out-of-band
     # residual, lumped into one extra DOF below.
     above = pr.natural_freq_hz > f[-1]
-    keep = ~above
+    # Likewise below the first line (band-limited data starting above 0 Hz): poles there and
+    # the residual inertance -R_m / w^2 are the content of the modes below the band, lumped
+    # into one low DOF (automatic chain size only; LOW_BAND = False: the previous path).
+    below = (pr.natural_freq_hz < f[0]) if (LOW_BAND and n_dof is None and f[0] > 0) else np.zeros(pr.n_modes, bool)
+    keep = ~above & ~below
     sig = pr.significance
-    for j in np.flatnonzero(~above):
+    for j in np.flatnonzero(keep):
         fj, rj = float(pr.natural_freq_hz[j]), float(pr.residues_per_kg[j])
         reason = None
         if rj <= 0:
@@ -590,6 +601,33 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
     fk, zk, rk = pr.natural_freq_hz[keep], pr.damping_ratio[keep], pr.residues_per_kg[keep]
     n_in = int(np.sum(~above))
     extra = False
+    low = False
+    if LOW_BAND and n_dof is None and f[0] > 0:
+        # Content below the band: sum r_j / (w_j^2 - w^2) = -T1 / w^2 - T2 / w^4 - ... for w above
+        # the w_j, T1 = R_m + sum r_j, T2 = sum r_j w_j^2; one DOF r_l / (w_l^2 - w^2) with
+        # r_l = T1 and w_l^2 = T2 / T1 matches both (exact to O((w_j / w)^6)); with R_m alone
+        # (T2 = 0, a free mass to a grounded chain) w_l is 0.1 x the first line, where its own
+        # w_l^2 / w^2 adds at most 1 % at the first line.
+        rb, wb = pr.residues_per_kg[below], 2 * np.pi * pr.natural_freq_hz[below]
+        t1 = float(np.sum(rb)) + pr.residual_inertance_per_kg
+        t2 = float(np.sum(rb * wb**2))
+        w0 = 2 * np.pi * f[0]
+        # worth a DOF where it changes the first line by more than the noise (and the fit's
+        # own error on exact data)
+        visible = abs(t1) / w0**2 > max(3 * pr.noise_level, 1e-3) * abs(h[0])
+        if t1 > 0 and visible:
+            wl = float(np.clip(np.sqrt(t2 / t1) if t2 > 0 else 0.1 * w0, 0.1 * w0, 0.95 * w0))
+            fk, rk = np.append(fk, wl / (2 * np.pi)), np.append(rk, t1)
+            zl = pr.damping_ratio[below]
+            zk = np.append(zk, float(np.median(zl)) if zl.size else (float(np.median(zk)) if zk.size else 0.02))
+            low = True
+        elif visible or np.any(below):
+            reason = (f"content below the first line ({f[0]:.6g} Hz) with a negative residual inertance "
+                      f"({t1:.3g} 1/kg): not representable by a chain")
+            if t1 <= 0 and visible:
+                if not drop_unrealizable:
+                    raise FitError(f"below {f[0]:.6g} Hz: {reason}")
+                dropped.append({"frequency_hz": float("nan"), "residue_per_kg": t1, "reason": reason})
     if np.any(above):
         # Out-of-band content: the modes above the band and R_c, as one undamped-like DOF
         # whose static compliance S0 and w^2 slope S1 (the first two terms of the Taylor series
@@ -640,7 +678,7 @@ def fit_chain(frf_or_arrays, n_dof: int | None = None, drop_unrealizable: bool =
     h_modal = receptance_from_matrices(M, modal_damping_matrix(base, zk[np.argsort(fk)]), K, f)
     frf_modal = FRF(f, h_modal[:, None, None], (label,), (label,), "receptance",
                     {"source": "fit_chain, modal damping"})
-    return FitResult(chain, frf, err, dropped, pr, label, extra, frf_modal)
+    return FitResult(chain, frf, err, dropped, pr, label, extra, frf_modal, low)
 
 
 def _fit_extra_mode(f, h, pr, rc):

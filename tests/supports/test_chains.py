@@ -207,3 +207,35 @@ def test_more_dofs_than_modes_says_so():
     with pytest.raises(FitError, match=r"n_dof = 3 asks for 2 in-band modes .* data show 1 resonance \(63\.\d Hz\); "
                                        r"use n_dof <= 2"):
         fit_chain((f, h), n_dof=3)
+
+
+def test_band_limited_data_keep_the_content_below_the_first_line():
+    """Issue 13: data starting above 0 Hz (a mode below the first line). The modes below the
+    band act on it as -T1 / w^2 - T2 / w^4 (a residual inertance and its slope); one low chain
+    DOF carries them, as one high DOF carries the modes above. Reference: the chain's own FRF
+    (modal damping, direct solve), lines from 2.5 x its first mode."""
+    import rotormj.supports.chains as chains_mod
+    from rotormj.supports.chains import fit_chain, modal_damping_matrix, receptance_from_matrices
+
+    ch = Chain([20.0, 150.0, 900.0], [5e8, 2e8, 2e7])
+    fn, _ = chain_modes(ch)                              # 21.7, 187.9, 849.6 Hz
+    f = np.linspace(2.5 * fn[0], 1.2 * fn[-1], 1500)
+    M, _, K = chain_matrices(ch)
+    h = receptance_from_matrices(M, modal_damping_matrix(ch, 0.02), K, f)
+    res = fit_chain((f, h), drop_unrealizable=True)
+    assert res.low_dof and res.chain.n_dof == 3
+    # the band's FRF (measured 0.66 dB away from anti-resonances; the 21.7 Hz mode is seen only
+    # through its skirt, so the pole fit is not exact) and the masses the band determines
+    # (measured 0.01 %, 0.13 %)
+    assert res.fit_error_db["max"] < 1.0
+    np.testing.assert_allclose(res.chain.mass_kg[:2], ch.mass_kg[:2], rtol=1e-2)
+    # without the low DOF (the previous path) the chain misses the band's low end by > 10 dB
+    # (measured 23 dB)
+    old = chains_mod.LOW_BAND
+    try:
+        chains_mod.LOW_BAND = False
+        prev = fit_chain((f, h), drop_unrealizable=True)
+    finally:
+        chains_mod.LOW_BAND = old
+    e = 20 * np.log10(np.abs(chain_receptance(prev.chain, f) / h))
+    assert np.max(np.abs(e)) > 10.0
