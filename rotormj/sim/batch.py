@@ -16,9 +16,9 @@ Memory stays bounded: a block of samples is rolled out, its sensordata fed to th
 and the next block starts from the block's last state (``mjSTATE_FULLPHYSICS``), with the
 block length chosen so that the rollout's output arrays stay under :data:`BLOCK_BYTES`.
 
-What cannot batch (:func:`batch_refusal` says why): models with general bearings (cross-coupled
-or speed-dependent coefficients act through a process-global control callback bound to one
-``MjData``; the rollout's threads step other data), and a point alone in its structure group.
+General bearings (cross-coupled or speed-dependent coefficients) act through a C control
+callback that finds each point's table by its model (:mod:`rotormj.sim.batch_forces`,
+thread-safe); without a C compiler such points cannot batch (:func:`batch_refusal` says why).
 
 Divergence: the rollout stops a trajectory at MuJoCo's first warning (it checks them before
 every step) and repeats its last state; ``mj_step`` resets a diverged state (time back to 0).
@@ -66,8 +66,11 @@ def structure_key(plan: RunPlan) -> tuple:
 def batch_refusal(plan: RunPlan) -> str | None:
     """Why this point cannot be stepped in a batch, or None."""
     if general_bearings(plan.model):
-        return ("general bearings (cross-coupled or speed-dependent) act through a control callback bound to "
-                "one MjData; the rollout's threads step other data")
+        from rotormj.sim import batch_forces
+
+        if batch_forces.load() is None:
+            return ("general bearings (cross-coupled or speed-dependent) need the compiled batch callback "
+                    "(rotormj.sim.batch_forces: no C compiler or MuJoCo headers here)")
     return None
 
 
@@ -193,9 +196,12 @@ def run_batch(plans: Sequence[RunPlan], outs: Sequence | None = None, *, nthread
             return b0, b1, lead, act, start, ctrl, state, sens, fut
 
         bounds = _bounds(n_max, block)
+        from rotormj.sim.batch_forces import batch_forces
+
         wall0 = time.perf_counter()
         # The next block is rolled out (GIL released) while this one is fed to the recorders.
-        with rollout.Rollout(nthread=nthread if nthread > 1 else 0) as ro, ThreadPoolExecutor(1) as stepper:
+        with batch_forces([p.model for p in plans]), rollout.Rollout(nthread=nthread if nthread > 1 else 0) as ro, \
+                ThreadPoolExecutor(1) as stepper:
             pending = launch(*bounds[0], [q for q in pts if q.plan.n_samples > 0])
             try:
                 while pending is not None:

@@ -24,9 +24,9 @@ callback (while it is active, ``mj_forward`` of any other data in the process al
 it only writes the registered data's ``ctrl`` from that data's state); with several, or when
 a foreign control callback was installed before, a dispatcher looks the handler up by the
 data's address and passes other data on to the foreign callback.  Several runs in one process
-are therefore fine one after the other or interleaved in one thread; concurrent threads
-stepping MuJoCo while a run is active are not supported (use processes, as the sweep does:
-each worker has its own registry).  While any Python control callback is installed,
+are therefore fine one after the other or interleaved in one thread; a run in another thread
+waits for the active ones to end (:data:`session`; a batch of runs, :mod:`rotormj.sim.batch_forces`,
+holds it too).  While any Python control callback is installed,
 ``MjSpec.compile()`` fails ("engine error: Python exception raised": the bindings cannot hand
 the compiler's temporary data to Python), so compile models before entering
 :func:`bearing_forces`.
@@ -44,6 +44,9 @@ from rotormj.mjcf.bearings import GeneralBearing, general_bearings
 from rotormj.sim import native_forces
 
 _lock = threading.Lock()
+#: Held while general bearings' forces are installed (here, or for a batch by
+#: rotormj.sim.batch_forces): a run in another thread waits instead of replacing the callback.
+session = threading.RLock()
 _handlers: dict[int, list] = {}
 _previous = None       # the control callback that was installed before ours
 _installed = False
@@ -207,13 +210,14 @@ def bearing_forces(model: mujoco.MjModel, data: mujoco.MjData):
     if not bs:
         yield None
         return
-    f = StageForces(model, data, bs)
-    lib = native_forces.load()
-    if lib is not None:
-        f.native = native_forces.NativeForces(lib, model, data, bs)
-    _register(data, f)
-    try:
-        f()
-        yield f
-    finally:
-        _unregister(data, f)
+    with session:
+        f = StageForces(model, data, bs)
+        lib = native_forces.load()
+        if lib is not None:
+            f.native = native_forces.NativeForces(lib, model, data, bs)
+        _register(data, f)
+        try:
+            f()
+            yield f
+        finally:
+            _unregister(data, f)

@@ -13,9 +13,9 @@ tests/sweep/test_batched.py) and written.
 
 Run-ups that cannot batch go to the process pool instead, one task each, and the sweep says
 why (``SweepRun.notes``): a point whose model structure no other point shares (a different
-``segments`` or automatic step, a support of another topology), general bearings (their
-forces come from a control callback bound to one ``MjData``), or a model that could not be
-built (the pool then reports the point's error as the single run would).
+``segments`` or automatic step, a support of another topology), general bearings where the
+batch callback cannot be compiled (:mod:`rotormj.sim.batch_forces`), or a model that could
+not be built (the pool then reports the point's error as the single run would).
 
 Ctrl-C (and SIGTERM, see :func:`rotormj.sweep.run.run_study`): no new part starts, the
 running batch stops after its current block, its logs are closed with what they recorded

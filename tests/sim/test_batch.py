@@ -91,12 +91,29 @@ def test_stop_flag_ends_every_point_interrupted_with_its_log(tmp_path):
         assert any("interrupted" in e.message for e in log.errors)
 
 
+def test_general_bearings_batch_with_their_own_tables():
+    """Cross-coupled speed-dependent bearings (forces from the C callback in every RK4 stage):
+    two points whose bearing tables differ by 2x, batched, against their single runs (which
+    use the single-data callback of rotormj.sim.native_forces)."""
+    base = table4_cross_coupled_case(1e-4, direct_damping_n_s_per_m=3e5)
+    cases = [base, with_values(base, scale={f"bearing[*].k_{d}_n_per_m": 0.5 for d in ("yy", "yz", "zy", "zz")})]
+    prof = SpeedProfile.ramp(1000, 1300, 3000, 0.0)
+    plans = [plan_run(c, prof, SEG, record_rate_hz=RATE) for c in cases]
+    assert batch_refusal(plans[0]) is None  # the compiled batch callback is available here
+    res = run_batch(plans, nthread=2)
+    y = []
+    for c, b in zip(cases, res):
+        s = run_profile(c, prof, segments=SEG, record_rate_hz=RATE)
+        _same_run(s, b)
+        y.append(b["impeller.y"])
+    # each point ran on its own table (a callback reading one table for both would fail this)
+    assert np.max(np.abs(y[0] - y[1])) > 0.02 * np.max(np.abs(y[0]))
+
+
 def test_what_cannot_batch_is_refused():
     p6 = plan_run(load_case(), PROFILE, 6, record_rate_hz=RATE)
     p8 = plan_run(load_case(), PROFILE, 8, record_rate_hz=RATE)
     assert structure_key(p6) != structure_key(p8)
     with pytest.raises(ValueError, match="one model structure"):
         run_batch([p6, p8])
-    cc = plan_run(table4_cross_coupled_case(1e-4), SpeedProfile.ramp(1000, 1300, 3000, 0.0), 6, record_rate_hz=RATE)
-    assert "general bearings" in batch_refusal(cc)
     assert batch_refusal(p6) is None
