@@ -2,9 +2,11 @@
 chain dampers 3e-4 k, bearing dashpots 3e5 N s/m, dwell at the rated 1800 rpm, automatic RK4
 step, 10 kHz recording in memory), today's model against the one before issue 17 in the same run.
 
-- "old": ``[simulation] zigzag_inertia = false``, the hinge chain without the zig-zag inertia
-  tendons (the code path before issue 17; stable step set by the zig-zag modes);
-- "new": the default, with the zig-zag inertia (:func:`rotormj.mjcf.generator.zigzag_armature`).
+- "old": the model before issue 17: ``[simulation] zigzag_inertia = false`` (no zig-zag inertia
+  tendons: the stable step is set by the zig-zag modes) and the root joints and the spin on the
+  drive-end segment (``build_spec(root_segment=0)``: one serial chain);
+- "new": the default: the zig-zag inertia (:func:`rotormj.mjcf.generator.zigzag_armature`) and
+  the root on the middle segment (two branches: a cheaper mass-matrix factorisation).
 
 Side by side at 20 segments: the shaft with shear (the default) and without
 (``[simulation] shear = false``), both old and new, and the new model on cross-coupled,
@@ -23,14 +25,22 @@ import sys
 import time
 from dataclasses import replace
 
+from rotormj.mjcf.generator import build_spec
 from rotormj.sim.cases import table4_case, table4_cross_coupled_case
-from rotormj.sim.profile import SpeedProfile
+from rotormj.sim.linearize import stable_timestep
+from rotormj.sim.profile import RPM, SpeedProfile
 from rotormj.sim.runup import run_profile
 
 
-def _run(case, n, duration_s):
+def _run(case, n, duration_s, old):
+    # the model and its automatic step (stable_timestep, as run_profile would choose it) are
+    # made before the clock starts, so CPU time is the run's; the old layout is not a case
+    # setting (build_spec's root_segment)
+    model = build_spec(case, n, root_segment=0 if old else None).compile()
+    h = stable_timestep(model, 1800 * RPM)
     c0 = time.process_time()
-    r = run_profile(case, SpeedProfile.dwell(1800, duration_s), segments=n, record_rate_hz=10000)
+    r = run_profile(case, SpeedProfile.dwell(1800, duration_s), segments=n, record_rate_hz=10000, model=model,
+                    timestep_s=h)
     return r, r.duration_s / (time.process_time() - c0)
 
 
@@ -49,7 +59,7 @@ def main(duration_s: float = 0.5, repeats: int = 3):
     best = {}
     for _ in range(repeats):
         for key, case in runs.items():
-            r, rtf_cpu = _run(case, key[0], duration_s)
+            r, rtf_cpu = _run(case, key[0], duration_s, key[2] == "old")
             b = best.get(key)
             best[key] = (r if b is None or r.realtime_factor > b[0].realtime_factor else b[0],
                          max(rtf_cpu, b[1] if b else 0.0))

@@ -6,78 +6,78 @@
   </option>
 
   <worldbody>
-    <body name="seg0" pos="0.086 0 0">
-      <inertial pos="0.0032963988919667564 0 0" mass="7.131314792683915" diaginertia="0.0060450733185489925 0.021372389804302387 0.021372389804302387"/>
+    <body name="seg4" pos="0.698 0 0">
+      <inertial pos="0 0 0" mass="12.558152781104415" diaginertia="0.02157681782879067 0.033711223790837935 0.033711223790837935"/>
       <joint name="root_y" type="slide" axis="0 1 0"/>
       <joint name="root_z" type="slide"/>
       <joint name="root_ry" axis="0 1 0"/>
       <joint name="root_rz"/>
       <joint name="spin" axis="1 0 0"/>
-      <geom name="seg0.geom" size="0.04 0.086" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-      <body name="seg1" pos="0.086 0 0">
-        <inertial pos="0.0814920229738354 0 0" mass="8.706105654537852" diaginertia="0.009905191835974013 0.022518414989985407 0.022518414989985407"/>
-        <joint name="seg1_ry" axis="0 1 0"/>
-        <joint name="seg1_rz"/>
-        <geom name="seg1.geom" size="0.0475 0.07800000000000001" pos="0.07800000000000001 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-        <site name="ib" size="0.005 0 0" pos="0.07800000000000001 0 0"/>
-        <body name="seg2" pos="0.15600000000000003 0 0">
-          <inertial pos="0.07400000000000001 0 0" mass="9.136379755169836" diaginertia="0.011420474693962297 0.02238717586008448 0.02238717586008448"/>
-          <joint name="seg2_ry" axis="0 1 0"/>
-          <joint name="seg2_rz"/>
-          <geom name="seg2.geom" size="0.05 0.07399999999999998" pos="0.07399999999999998 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-          <body name="seg3" pos="0.14799999999999996 0 0">
-            <inertial pos="0.07983582991465188 0 0" mass="10.847266268137126" diaginertia="0.01649864626137648 0.02767977544582208 0.02767977544582208"/>
-            <joint name="seg3_ry" axis="0 1 0"/>
-            <joint name="seg3_rz"/>
-            <geom name="seg3.geom" size="0.05862 0.07400000000000001" pos="0.07400000000000001 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-            <body name="seg4" pos="0.14800000000000002 0 0">
-              <inertial pos="0.07399999999999995 0 0" mass="12.558152781104415" diaginertia="0.02157681782879067 0.033711223790837935 0.033711223790837935"/>
-              <joint name="seg4_ry" axis="0 1 0"/>
-              <joint name="seg4_rz"/>
-              <geom name="seg4.geom" size="0.05862 0.07400000000000001" pos="0.07400000000000001 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-              <body name="seg5" pos="0.14800000000000002 0 0">
-                <inertial pos="0.07799999999999996 0 0" mass="13.236971850353294" diaginertia="0.02274313230602258 0.03821614506552774 0.03821614506552774"/>
-                <joint name="seg5_ry" axis="0 1 0"/>
-                <joint name="seg5_rz"/>
-                <geom name="seg5.geom" size="0.05862 0.07799999999999996" pos="0.07799999999999996 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-                <site name="impeller" size="0.005 0 0" pos="0.07799999999999996 0 0"/>
-                <site name="impeller_unbalance" size="0.005 0 0" pos="0.07799999999999996 0 0"/>
-                <body name="seg6" pos="0.15599999999999992 0 0">
-                  <inertial pos="0.11099999999999999 0 0" mass="18.837229171656617" diaginertia="0.032365226743185996 0.0935471135795867 0.0935471135795867"/>
-                  <joint name="seg6_ry" axis="0 1 0"/>
-                  <joint name="seg6_rz"/>
-                  <geom name="seg6.geom" size="0.05862 0.11099999999999999" pos="0.11099999999999999 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-                  <body name="seg7" pos="0.22199999999999998 0 0">
-                    <inertial pos="0.11099999999999999 0 0" mass="13.704569632754755" diaginertia="0.017130712040943446 0.06485002350219549 0.06485002350219549"/>
-                    <joint name="seg7_ry" axis="0 1 0"/>
-                    <joint name="seg7_rz"/>
-                    <geom name="seg7.geom" size="0.05 0.11099999999999999" pos="0.11099999999999999 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-                    <body name="seg8" pos="0.22199999999999998 0 0">
-                      <inertial pos="0.07274325805744342 0 0" mass="8.446830012837095" diaginertia="0.009408516934840992 0.021336998960830078 0.021336998960830078"/>
-                      <joint name="seg8_ry" axis="0 1 0"/>
-                      <joint name="seg8_rz"/>
-                      <geom name="seg8.geom" size="0.0475 0.07800000000000007" pos="0.07800000000000007 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
-                      <site name="ob" size="0.005 0 0" pos="0.07800000000000007 0 0"/>
-                      <body name="seg9" pos="0.15600000000000014 0 0">
-                        <inertial pos="0.016000000000000014 0 0" mass="1.4272506752670735" diaginertia="0.001288985766100576 0.0007662849406730786 0.0007662849406730786"/>
-                        <joint name="seg9_ry" axis="0 1 0"/>
-                        <joint name="seg9_rz"/>
-                        <geom name="seg9.geom" size="0.0425 0.016000000000000014" pos="0.016000000000000014 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
-                      </body>
-                    </body>
-                  </body>
-                </body>
-                <body name="impeller.disk" pos="0.07799999999999996 0 0">
-                  <inertial pos="0 0 0" mass="53.8461" diaginertia="0.9679906474953618 0.7499953237476809 0.7499953237476809"/>
-                  <joint name="impeller.disk_ry" axis="0 1 0"/>
-                  <joint name="impeller.disk_rz"/>
-                  <geom name="impeller.geom" size="0.18952141659173713 0.02" quat="0.7071067811865476 0 0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.2 0.4 0.8 1"/>
-                </body>
-                <body name="impeller_unbalance.mass" pos="0.07799999999999996 0.013172541743970317 0">
-                  <inertial pos="0 0 0" mass="0.053899999999999997" diaginertia="5.39e-10 5.39e-10 5.39e-10"/>
-                  <site name="impeller_unbalance.mass"/>
-                </body>
+      <geom name="seg4.geom" size="0.05862 0.07400000000000001" pos="5.551115123125783e-17 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+      <body name="seg5" pos="0.07400000000000007 0 0">
+        <inertial pos="0.07799999999999996 0 0" mass="13.236971850353294" diaginertia="0.02274313230602258 0.03821614506552774 0.03821614506552774"/>
+        <joint name="seg5_ry" armature="0.002088517378568979" axis="0 1 0"/>
+        <joint name="seg5_rz" armature="0.002088517378568979"/>
+        <geom name="seg5.geom" size="0.05862 0.07799999999999996" pos="0.07799999999999996 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+        <site name="impeller" size="0.005 0 0" pos="0.07799999999999996 0 0"/>
+        <site name="impeller_unbalance" size="0.005 0 0" pos="0.07799999999999996 0 0"/>
+        <body name="seg6" pos="0.15599999999999992 0 0">
+          <inertial pos="0.11099999999999999 0 0" mass="18.837229171656617" diaginertia="0.032365226743185996 0.0935471135795867 0.0935471135795867"/>
+          <joint name="seg6_ry" axis="0 1 0"/>
+          <joint name="seg6_rz"/>
+          <geom name="seg6.geom" size="0.05862 0.11099999999999999" pos="0.11099999999999999 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+          <body name="seg7" pos="0.22199999999999998 0 0">
+            <inertial pos="0.11099999999999999 0 0" mass="13.704569632754755" diaginertia="0.017130712040943446 0.06485002350219549 0.06485002350219549"/>
+            <joint name="seg7_ry" axis="0 1 0"/>
+            <joint name="seg7_rz"/>
+            <geom name="seg7.geom" size="0.05 0.11099999999999999" pos="0.11099999999999999 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+            <body name="seg8" pos="0.22199999999999998 0 0">
+              <inertial pos="0.07274325805744342 0 0" mass="8.446830012837095" diaginertia="0.009408516934840992 0.021336998960830078 0.021336998960830078"/>
+              <joint name="seg8_ry" axis="0 1 0"/>
+              <joint name="seg8_rz"/>
+              <geom name="seg8.geom" size="0.0475 0.07800000000000007" pos="0.07800000000000007 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+              <site name="ob" size="0.005 0 0" pos="0.07800000000000007 0 0"/>
+              <body name="seg9" pos="0.15600000000000014 0 0">
+                <inertial pos="0.016000000000000014 0 0" mass="1.4272506752670735" diaginertia="0.001288985766100576 0.0007662849406730786 0.0007662849406730786"/>
+                <joint name="seg9_ry" axis="0 1 0"/>
+                <joint name="seg9_rz"/>
+                <geom name="seg9.geom" size="0.0425 0.016000000000000014" pos="0.016000000000000014 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
               </body>
+            </body>
+          </body>
+        </body>
+        <body name="impeller.disk" pos="0.07799999999999996 0 0">
+          <inertial pos="0 0 0" mass="53.8461" diaginertia="0.9679906474953618 0.7499953237476809 0.7499953237476809"/>
+          <joint name="impeller.disk_ry" axis="0 1 0"/>
+          <joint name="impeller.disk_rz"/>
+          <geom name="impeller.geom" size="0.18952141659173713 0.02" quat="0.7071067811865476 0 0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.2 0.4 0.8 1"/>
+        </body>
+        <body name="impeller_unbalance.mass" pos="0.07799999999999996 0.013172541743970317 0">
+          <inertial pos="0 0 0" mass="0.053899999999999997" diaginertia="5.39e-10 5.39e-10 5.39e-10"/>
+          <site name="impeller_unbalance.mass"/>
+        </body>
+      </body>
+      <body name="seg3" pos="-0.07399999999999995 0 0">
+        <inertial pos="-0.06816417008534814 0 0" mass="10.847266268137126" diaginertia="0.01649864626137648 0.02767977544582208 0.02767977544582208"/>
+        <joint name="seg4_ry" armature="0.002088517378568979" axis="0 1 0"/>
+        <joint name="seg4_rz" armature="0.002088517378568979"/>
+        <geom name="seg3.geom" size="0.05862 0.07400000000000001" pos="-0.07400000000000001 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+        <body name="seg2" pos="-0.14800000000000002 0 0">
+          <inertial pos="-0.07399999999999995 0 0" mass="9.136379755169836" diaginertia="0.011420474693962297 0.02238717586008448 0.02238717586008448"/>
+          <joint name="seg3_ry" axis="0 1 0"/>
+          <joint name="seg3_rz"/>
+          <geom name="seg2.geom" size="0.05 0.07399999999999998" pos="-0.07399999999999998 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+          <body name="seg1" pos="-0.14799999999999996 0 0">
+            <inertial pos="-0.07450797702616463 0 0" mass="8.706105654537852" diaginertia="0.009905191835974013 0.022518414989985407 0.022518414989985407"/>
+            <joint name="seg2_ry" axis="0 1 0"/>
+            <joint name="seg2_rz"/>
+            <geom name="seg1.geom" size="0.0475 0.07800000000000001" pos="-0.07800000000000001 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 1"/>
+            <site name="ib" size="0.005 0 0" pos="-0.07800000000000001 0 0"/>
+            <body name="seg0" pos="-0.15600000000000003 0 0">
+              <inertial pos="-0.08270360110803324 0 0" mass="7.131314792683915" diaginertia="0.0060450733185489925 0.021372389804302387 0.021372389804302387"/>
+              <joint name="seg1_ry" axis="0 1 0"/>
+              <joint name="seg1_rz"/>
+              <geom name="seg0.geom" size="0.04 0.086" pos="-0.086 0 0" quat="0.7071067811865476 0 -0.7071067811865475 0" type="cylinder" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
             </body>
           </body>
         </body>
@@ -199,27 +199,27 @@
       <joint joint="seg2_ry" coef="0.32407595241880766"/>
       <joint joint="seg3_ry" coef="-0.03125486223166484"/>
       <joint joint="seg4_ry" coef="0.06430052026268625"/>
-      <joint joint="seg5_ry" coef="-0.00987713366107808"/>
-      <joint joint="impeller.disk_ry" coef="0.012746595809775461"/>
+      <joint joint="seg5_ry" coef="0.00987713366107808"/>
+      <joint joint="impeller.disk_ry" coef="-0.012746595809775461"/>
     </fixed>
     <fixed name="bend2.ry" stiffness="5027414.808787837" springlength="0">
       <joint joint="seg2_ry" coef="1"/>
       <joint joint="seg3_ry" coef="-0.0063428078156598285"/>
       <joint joint="seg4_ry" coef="-0.01749782943369374"/>
-      <joint joint="seg5_ry" coef="0.018823026362183085"/>
-      <joint joint="impeller.disk_ry" coef="-0.024291410563872823"/>
+      <joint joint="seg5_ry" coef="-0.018823026362183085"/>
+      <joint joint="impeller.disk_ry" coef="0.024291410563872823"/>
     </fixed>
     <fixed name="bend3.ry" stiffness="6680243.040911082" springlength="0">
       <joint joint="seg3_ry" coef="1"/>
       <joint joint="seg4_ry" coef="-0.022193909992916594"/>
-      <joint joint="seg5_ry" coef="0.03397663873462087"/>
-      <joint joint="impeller.disk_ry" coef="0.06043744410464545"/>
+      <joint joint="seg5_ry" coef="-0.03397663873462087"/>
+      <joint joint="impeller.disk_ry" coef="-0.06043744410464545"/>
     </fixed>
     <fixed name="bend4.ry" stiffness="11049338.305806916" springlength="0">
       <joint joint="seg4_ry" coef="1"/>
-      <joint joint="seg5_ry" coef="-0.04911404296269375"/>
-      <joint joint="impeller.disk_ry" coef="-0.281866287346551"/>
-      <joint joint="seg6_ry" coef="0.060222163433781756"/>
+      <joint joint="seg5_ry" coef="0.04911404296269375"/>
+      <joint joint="impeller.disk_ry" coef="0.281866287346551"/>
+      <joint joint="seg6_ry" coef="-0.060222163433781756"/>
     </fixed>
     <fixed name="bend5.ry" stiffness="14166016.61274122" springlength="0">
       <joint joint="seg5_ry" coef="1"/>
@@ -257,27 +257,27 @@
       <joint joint="seg2_rz" coef="0.32407595241880766"/>
       <joint joint="seg3_rz" coef="-0.03125486223166484"/>
       <joint joint="seg4_rz" coef="0.06430052026268625"/>
-      <joint joint="seg5_rz" coef="-0.00987713366107808"/>
-      <joint joint="impeller.disk_rz" coef="0.012746595809775461"/>
+      <joint joint="seg5_rz" coef="0.00987713366107808"/>
+      <joint joint="impeller.disk_rz" coef="-0.012746595809775461"/>
     </fixed>
     <fixed name="bend2.rz" stiffness="5027414.808787837" springlength="0">
       <joint joint="seg2_rz" coef="1"/>
       <joint joint="seg3_rz" coef="-0.0063428078156598285"/>
       <joint joint="seg4_rz" coef="-0.01749782943369374"/>
-      <joint joint="seg5_rz" coef="0.018823026362183085"/>
-      <joint joint="impeller.disk_rz" coef="-0.024291410563872823"/>
+      <joint joint="seg5_rz" coef="-0.018823026362183085"/>
+      <joint joint="impeller.disk_rz" coef="0.024291410563872823"/>
     </fixed>
     <fixed name="bend3.rz" stiffness="6680243.040911082" springlength="0">
       <joint joint="seg3_rz" coef="1"/>
       <joint joint="seg4_rz" coef="-0.022193909992916594"/>
-      <joint joint="seg5_rz" coef="0.03397663873462087"/>
-      <joint joint="impeller.disk_rz" coef="0.06043744410464545"/>
+      <joint joint="seg5_rz" coef="-0.03397663873462087"/>
+      <joint joint="impeller.disk_rz" coef="-0.06043744410464545"/>
     </fixed>
     <fixed name="bend4.rz" stiffness="11049338.305806916" springlength="0">
       <joint joint="seg4_rz" coef="1"/>
-      <joint joint="seg5_rz" coef="-0.04911404296269375"/>
-      <joint joint="impeller.disk_rz" coef="-0.281866287346551"/>
-      <joint joint="seg6_rz" coef="0.060222163433781756"/>
+      <joint joint="seg5_rz" coef="0.04911404296269375"/>
+      <joint joint="impeller.disk_rz" coef="0.281866287346551"/>
+      <joint joint="seg6_rz" coef="-0.060222163433781756"/>
     </fixed>
     <fixed name="bend5.rz" stiffness="14166016.61274122" springlength="0">
       <joint joint="seg5_rz" coef="1"/>
@@ -311,20 +311,16 @@
       <joint joint="seg9_rz" coef="1"/>
     </fixed>
     <fixed name="zz1.ry" armature="0.0032285585889064283">
-      <joint joint="seg1_ry" coef="0.5"/>
-      <joint joint="seg2_ry" coef="-0.5"/>
+      <joint joint="seg1_ry" coef="-0.5"/>
+      <joint joint="seg2_ry" coef="0.5"/>
     </fixed>
     <fixed name="zz2.ry" armature="0.004327924280391299">
-      <joint joint="seg2_ry" coef="0.5"/>
-      <joint joint="seg3_ry" coef="-0.5"/>
+      <joint joint="seg2_ry" coef="-0.5"/>
+      <joint joint="seg3_ry" coef="0.5"/>
     </fixed>
     <fixed name="zz3.ry" armature="0.00647308529787355">
-      <joint joint="seg3_ry" coef="0.5"/>
-      <joint joint="seg4_ry" coef="-0.5"/>
-    </fixed>
-    <fixed name="zz4.ry" armature="0.008354069514275916">
+      <joint joint="seg3_ry" coef="-0.5"/>
       <joint joint="seg4_ry" coef="0.5"/>
-      <joint joint="seg5_ry" coef="-0.5"/>
     </fixed>
     <fixed name="zz5.ry" armature="0.007435858558138922">
       <joint joint="seg5_ry" coef="0.5"/>
@@ -343,20 +339,16 @@
       <joint joint="seg9_ry" coef="-0.5"/>
     </fixed>
     <fixed name="zz1.rz" armature="0.0032285585889064283">
-      <joint joint="seg1_rz" coef="0.5"/>
-      <joint joint="seg2_rz" coef="-0.5"/>
+      <joint joint="seg1_rz" coef="-0.5"/>
+      <joint joint="seg2_rz" coef="0.5"/>
     </fixed>
     <fixed name="zz2.rz" armature="0.004327924280391299">
-      <joint joint="seg2_rz" coef="0.5"/>
-      <joint joint="seg3_rz" coef="-0.5"/>
+      <joint joint="seg2_rz" coef="-0.5"/>
+      <joint joint="seg3_rz" coef="0.5"/>
     </fixed>
     <fixed name="zz3.rz" armature="0.00647308529787355">
-      <joint joint="seg3_rz" coef="0.5"/>
-      <joint joint="seg4_rz" coef="-0.5"/>
-    </fixed>
-    <fixed name="zz4.rz" armature="0.008354069514275916">
+      <joint joint="seg3_rz" coef="-0.5"/>
       <joint joint="seg4_rz" coef="0.5"/>
-      <joint joint="seg5_rz" coef="-0.5"/>
     </fixed>
     <fixed name="zz5.rz" armature="0.007435858558138922">
       <joint joint="seg5_rz" coef="0.5"/>

@@ -7,13 +7,17 @@ of each support chain (nested slider bodies) or to ground; a velocity servo driv
 
 Model layout (names are a contract for :mod:`rotormj.sim`)
 ----------------------------------------------------------
-- Bodies ``seg0 .. seg{N-1}`` from the drive end.  ``seg0`` (child of the world, origin at
-  its centre) carries the joints ``root_y``, ``root_z`` (slides), ``root_ry``, ``root_rz``
-  (tilt hinges) and, last, ``spin`` (hinge about x), so the whole chain spins and the
-  gyroscopic effects come out of the rigid-body dynamics.  ``seg{i}`` (i >= 1) is a child of
-  ``seg{i-1}`` with its origin at the joint point (the boundary between the two segments) and
-  two bending hinges ``seg{i}_ry``, ``seg{i}_rz`` about its own y and z axes; the bending is
-  isotropic in the rotating frame.
+- Bodies ``seg0 .. seg{N-1}`` from the drive end.  The root segment ``seg{r}``, r = (N - 1) // 2
+  (the middle one; ``build_spec(root_segment=0)``: the drive end, the layout before issue 17),
+  is a child of the world with its origin at its centre and carries the joints ``root_y``,
+  ``root_z`` (slides), ``root_ry``, ``root_rz`` (tilt hinges) and, last, ``spin`` (hinge about
+  x), so the whole chain spins and the gyroscopic effects come out of the rigid-body dynamics.
+  The other segments hang from it in two serial branches.  Hinge j (j = 1..N-1) sits at the
+  boundary between segments j-1 and j and is the joint pair ``seg{j}_ry``, ``seg{j}_rz`` (about
+  the child's own y and z axes) of the child body: ``seg{j}`` towards the far end (j > r),
+  ``seg{j-1}`` towards the drive end (j <= r), where the joint angle is minus the hinge angle
+  theta_j = psi_j - psi_{j-1}.  Child origins are at the joint points; the bending is isotropic
+  in the rotating frame.
 - Hinge stiffness between segments i-1 and i without shear (``[simulation] shear = false``):
   ``1 / integral(dx / EI(x))`` over the span from the centre of segment i-1 to the centre of
   segment i (``EI / l`` for a uniform shaft), so a step in diameter inside the span is treated
@@ -243,12 +247,27 @@ def zigzag_armature(case: Case, xb) -> np.ndarray:
     return 0.5 * (kb[:-1] + kb[1:]) / w_cap**2
 
 
-def _add_zigzag_tendons(spec: mujoco.MjSpec, armature: np.ndarray) -> None:
+def _add_zigzag_tendons(spec: mujoco.MjSpec, armature: np.ndarray, hinge_sign) -> None:
+    """Tendons ``zz{k}.<ry|rz>`` of length (theta_k - theta_{k+1}) / 2 with armature
+    ``armature[k - 1]``; ``hinge_sign[j - 1]`` is the sign of hinge j's joint angle against theta_j."""
+    joint_armature = {}
     for ax in ("ry", "rz"):
         for k, a in enumerate(armature, start=1):
+            if hinge_sign[k - 1] != hinge_sign[k]:
+                # hinges k and k + 1 are on the two branches from the root: the joint-space mass
+                # matrix of a tree has no entry between DOFs of different branches, and MuJoCo
+                # drops such a tendon's cross term without a word (measured: a 3 kHz mode 1.2 %
+                # off).  Its diagonal part instead, as joint armature a / 4 on both hinges: it
+                # weighs the root segment's zig-zag by half and smooth bending there like a
+                # little rotary inertia (measured: in-band modes moved < 1e-5)
+                for j in (k, k + 1):
+                    joint_armature[(f"seg{j}_{ax}")] = joint_armature.get(f"seg{j}_{ax}", 0.0) + 0.25 * float(a)
+                continue
             t = spec.add_tendon(name=f"zz{k}.{ax}", armature=float(a))
-            t.wrap_joint(f"seg{k}_{ax}", 0.5)
-            t.wrap_joint(f"seg{k + 1}_{ax}", -0.5)
+            t.wrap_joint(f"seg{k}_{ax}", 0.5 * float(hinge_sign[k - 1]))
+            t.wrap_joint(f"seg{k + 1}_{ax}", -0.5 * float(hinge_sign[k]))
+    for name, a in joint_armature.items():
+        spec.joint(name).armature = a
 
 
 def segment_boundaries(case: Case, n: int) -> np.ndarray:
@@ -383,7 +402,8 @@ def _add_shear_tendons(spec: mujoco.MjSpec, k_hinge: np.ndarray, beta_s: float, 
 def build_spec(case: Case, segments: int | None = None, gravity: bool | None = None, chains: Mapping | None = None,
                rotating_damping: float = 0.0, *, timestep_s: float | None = None, unbalance: bool = True,
                lever_m: float = LEVER_M, servo_kv: float | None = None, visual: bool = True,
-               shear: bool | None = None, zigzag_inertia: bool | None = None) -> mujoco.MjSpec:
+               shear: bool | None = None, zigzag_inertia: bool | None = None,
+               root_segment: int | None = None) -> mujoco.MjSpec:
     """Build the MuJoCo model of ``case``.
 
     Parameters
@@ -419,6 +439,10 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         Tendons ``zz{k}.<ry|rz>`` with armature on the zig-zag hinge patterns
         (:func:`zigzag_armature`; default ``case.simulation.zigzag_inertia``, True): a longer
         stable step with the modes in the band unchanged.  False: the chain before issue 17.
+    root_segment : int, optional
+        The segment that carries the root joints and the spin (default the middle one,
+        ``(N - 1) // 2``; 0: the drive end, the layout before issue 17).  The dynamics are the
+        same; the middle root makes the mass-matrix factorisation about 4x cheaper.
     """
     check_shaft_damping(case)
     n = int(segments or case.simulation.segments or DEFAULT_SEGMENTS)
@@ -461,24 +485,33 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
     spec.option.gravity = [0.0, 0.0, -9.81] if gravity else [0.0, 0.0, 0.0]
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
 
-    # segment bodies
-    bodies = []
-    origins = []
-    seg_mass = []
-    for i in range(n):
+    # segment bodies: the root (root_* joints and the spin) is the middle segment, the rest
+    # hang from it in two serial branches, so the joint-space mass matrix fills two blocks of
+    # about N DOFs instead of one of 2N (issue 17: its factorisation, ~N^3, was the step cost
+    # that grew fastest with N)
+    root = (n - 1) // 2 if root_segment is None else int(root_segment)
+    if not 0 <= root < n:
+        raise RotormjError(f"root_segment: must be in 0..{n - 1}, got {root}")
+    # the joint of hinge j (at xb[j], between segments j-1 and j) turns by theta_j =
+    # psi_j - psi_{j-1} on the branch towards the far end; on the drive-end branch it belongs
+    # to segment j-1 (child of segment j) and turns by -theta_j
+    hinge_sign = np.where(np.arange(1, n) <= root, -1.0, 1.0)
+    bodies, origins, seg_mass = [None] * n, [0.0] * n, [0.0] * n
+    for i in [root, *range(root + 1, n), *range(root - 1, -1, -1)]:
         m, xm, idia, ip = segment_inertia(case, xb[i], xb[i + 1])
-        if i == 0:
-            body = spec.worldbody.add_body(name="seg0", pos=[xc[0], 0, 0])
-            origin = xc[0]
+        if i == root:
+            body = spec.worldbody.add_body(name=f"seg{i}", pos=[xc[i], 0, 0])
+            origin = xc[i]
             for jn, jt, ax in (("root_y", mujoco.mjtJoint.mjJNT_SLIDE, [0, 1, 0]), ("root_z", mujoco.mjtJoint.mjJNT_SLIDE, [0, 0, 1]),
                                ("root_ry", mujoco.mjtJoint.mjJNT_HINGE, [0, 1, 0]), ("root_rz", mujoco.mjtJoint.mjJNT_HINGE, [0, 0, 1]),
                                ("spin", mujoco.mjtJoint.mjJNT_HINGE, [1, 0, 0])):
                 body.add_joint(name=jn, type=jt, axis=ax, pos=[0, 0, 0])
         else:
-            origin = xb[i]
-            body = bodies[-1].add_body(name=f"seg{i}", pos=[origin - origins[-1], 0, 0])
-            k = k_joint[i - 1]
-            for jn, ax in ((f"seg{i}_ry", [0, 1, 0]), (f"seg{i}_rz", [0, 0, 1])):
+            parent, j = (i - 1, i) if i > root else (i + 1, i + 1)
+            origin = xb[j]
+            body = bodies[parent].add_body(name=f"seg{i}", pos=[origin - origins[parent], 0, 0])
+            k = k_joint[j - 1]
+            for jn, ax in ((f"seg{j}_ry", [0, 1, 0]), (f"seg{j}_rz", [0, 0, 1])):
                 body.add_joint(name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, axis=ax, pos=[0, 0, 0],
                                stiffness=_arr(k), damping=_arr(rotating_damping * k))
         body.mass = m
@@ -491,9 +524,9 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
             body.add_geom(name=f"seg{i}.geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, 0, 0],
                           fromto=[xb[i] - origin, 0, 0, xb[i + 1] - origin, 0, 0], contype=0, conaffinity=0,
                           rgba=[0.6, 0.6, 0.65, 1] if i % 2 else [0.5, 0.5, 0.55, 1])
-        bodies.append(body)
-        origins.append(origin)
-        seg_mass.append(m)
+        bodies[i] = body
+        origins[i] = origin
+        seg_mass[i] = m
 
     tilt_joint = {}  # segment -> the tilt hinge base name (its first disk's)
     for d in case.disks:
@@ -502,7 +535,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         # variables of k_hinge: theta_1..theta_{n-1}, then the kept g's; the tilt hinge turns
         # by phi = -g (disk rotation = s + phi = psi).  Order along the shaft: hinge i (at the
         # start of segment i), then segment i's tilt hinge.
-        sign = np.r_[np.ones(n - 1), -np.ones(len(tilt_segs))]
+        sign = np.r_[hinge_sign, -np.ones(len(tilt_segs))]
         k_hinge = sign[:, None] * k_hinge * sign[None, :]
         order, joints, names = [], [], []
         for i in range(n):
@@ -517,7 +550,7 @@ def build_spec(case: Case, segments: int | None = None, gravity: bool | None = N
         _add_shear_tendons(spec, k_hinge[np.ix_(order, order)], rotating_damping, joints, names)
     zigzag_inertia = case.simulation.zigzag_inertia if zigzag_inertia is None else bool(zigzag_inertia)
     if zigzag_inertia and n > 2:
-        _add_zigzag_tendons(spec, zigzag_armature(case, xb))
+        _add_zigzag_tendons(spec, zigzag_armature(case, xb), hinge_sign)
 
     # disks and unbalances
     disk_at = {}

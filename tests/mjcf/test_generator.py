@@ -227,8 +227,10 @@ def test_generator_does_not_import_the_simulator():
 
 def test_zigzag_inertia_adds_the_designed_mass_matrix():
     """Issue 17: the zig-zag tendons add exactly sum_k a_k d_k d_k^T to the joint-space mass
-    matrix, d_k = (e_k - e_{k+1}) / 2 on the hinges k, k + 1 of each plane, with a_k from
-    zigzag_armature (direct assembly against MuJoCo's own mass matrix), and nothing else."""
+    matrix, d_k = (theta_k - theta_{k+1}) / 2 on the hinges k, k + 1 of each plane (joint
+    angle -theta_j on the drive-end branch from the middle root), with a_k from
+    zigzag_armature, except across the root, where it is the diagonal a_k / 4 on both hinges
+    (direct assembly against MuJoCo's own mass matrix), and nothing else."""
     g = importlib.import_module("rotormj.mjcf.generator")
     case = load_reference_case()
     n = 8
@@ -242,20 +244,27 @@ def test_zigzag_inertia_adds_the_designed_mass_matrix():
         mujoco.mj_fullM(m, d, full[zz])
     a = g.zigzag_armature(case, g.segment_boundaries(case, n))
     assert a.shape == (n - 2,) and np.all(a > 0)
+    root = (n - 1) // 2  # hinges 1..root are joints of the drive-end branch, angle -theta_j
+    sign = {j: -1.0 if j <= root else 1.0 for j in range(1, n)}
     expected = np.zeros_like(full[True])
     for ax in ("ry", "rz"):
         for k, ak in enumerate(a, start=1):
+            ik, ik1 = m.joint(f"seg{k}_{ax}").dofadr[0], m.joint(f"seg{k + 1}_{ax}").dofadr[0]
+            if k == root:  # across the root (two branches): the diagonal part only, see the generator
+                expected[ik, ik] += ak / 4
+                expected[ik1, ik1] += ak / 4
+                continue
             dk = np.zeros(m.nv)
-            dk[m.joint(f"seg{k}_{ax}").dofadr[0]], dk[m.joint(f"seg{k + 1}_{ax}").dofadr[0]] = 0.5, -0.5
+            dk[ik], dk[ik1] = 0.5 * sign[k], -0.5 * sign[k + 1]
             expected += ak * np.outer(dk, dk)
     np.testing.assert_allclose(full[True] - full[False], expected, atol=1e-12 * np.abs(full[False]).max())
 
 
 def test_zigzag_inertia_caps_the_fastest_mode_and_keeps_the_band():
     """Issue 17: on the reference pump (grounded bearings, 20 segments) the zig-zag inertia puts
-    the fastest eigenvalue near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band (from 1.0e5 to 3.5e4
+    the fastest eigenvalue near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band (from 1.0e5 to 3.8e4
     1/s; the RK4 step grows in proportion) while the modes below f_band (1.5x the top speed)
-    move by < 3e-5 relative, at rest and at the top speed (measured 1.8e-6 and 7.2e-6)."""
+    move by < 1e-4 relative, at rest and at the top speed (measured 7.6e-6 and 3.1e-5)."""
     from rotormj.sim.linearize import linearize
 
     g = importlib.import_module("rotormj.mjcf.generator")
@@ -271,4 +280,21 @@ def test_zigzag_inertia_caps_the_fastest_mode_and_keeps_the_band():
         f_on, f_off = lin_on.frequencies_hz(), lin_off.frequencies_hz()
         k = int(np.sum(f_off < f_band))
         assert k >= 2
-        np.testing.assert_allclose(f_on[:k], f_off[:k], rtol=3e-5)
+        np.testing.assert_allclose(f_on[:k], f_off[:k], rtol=1e-4)
+
+
+def test_middle_root_is_the_same_dynamics():
+    """Issue 17: the root (root_* joints and the spin) on the middle segment instead of the drive
+    end is a change of coordinates only: without the zig-zag inertia (whose one pattern across
+    the root differs) the linearised model has the same eigenvalues, at rest and spinning, with
+    and without shear (measured: 8e-11 relative)."""
+    from rotormj.sim.linearize import linearize
+
+    case = load_reference_case()
+    for shear in (False, True):
+        end, mid = (build_spec(case, 9, unbalance=False, visual=False, shear=shear, zigzag_inertia=False,
+                               root_segment=r).compile() for r in (0, None))
+        assert end.body("seg0").parentid == 0 and mid.body("seg4").parentid == 0 and mid.body("seg0").parentid != 0
+        for w in (0.0, 3600 * np.pi / 30):
+            np.testing.assert_allclose(linearize(mid, w).frequencies_hz()[:12], linearize(end, w).frequencies_hz()[:12],
+                                       rtol=1e-8)
