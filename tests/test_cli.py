@@ -101,8 +101,8 @@ def test_mjcf_and_run_up(tmp_path):
     doc = json.loads(r.stdout)
     # 2 bearings x (y, z) tendons, the shear chain's bending tendons: 5 hinges and the
     # impeller's tilt hinge x (ry, rz), and the zig-zag inertia tendons: 4 pairs of
-    # neighbouring segment hinges x (ry, rz)
-    assert doc["segments"] == 6 and doc["ntendon"] == 4 + 10 + 2 + 8 and doc["shear"] is True
+    # neighbouring segment hinges but the one across the root x (ry, rz)
+    assert doc["segments"] == 6 and doc["ntendon"] == 4 + 10 + 2 + 6 and doc["shear"] is True
     import mujoco
 
     mujoco.MjModel.from_xml_path(str(xml))

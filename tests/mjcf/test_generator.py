@@ -69,8 +69,8 @@ def test_total_mass_and_structure(make):
     assert m.neq == 0  # bearings are true springs (tendons), no soft equality constraints
     # bearings, the bending tendons of the shear chain (one per hinge and per disk tilt
     # hinge, and plane) and the zig-zag inertia tendons (one per pair of neighbouring segment
-    # hinges and plane)
-    assert m.ntendon == 2 * len(case.bearings) + 2 * 11 + 2 * len(case.disks) + 2 * 10
+    # hinges and plane, but the pair across the root)
+    assert m.ntendon == 2 * len(case.bearings) + 2 * 11 + 2 * len(case.disks) + 2 * 9
     for d in case.disks:  # with shear every disk turns on its own tilt hinges (section rotation)
         assert m.joint(f"{d.name}.disk_ry").type == mujoco.mjtJoint.mjJNT_HINGE
     names = [m.site(i).name for i in range(m.nsite)]
