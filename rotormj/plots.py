@@ -335,3 +335,129 @@ def network_fit_figure(fit, title: str = "") -> Figure:
              for i, a in enumerate(ports) for j, b in enumerate(ports)
              if j >= i and f"{a}/{b}" in fit.fit_error_db]
     return entry_grid_figure(items, "network", title)
+
+
+# ------------------------------------------------------------------------------------------ sweeps
+def _num(v) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def _is_log(x) -> bool:
+    v = np.asarray([t for t in x if np.isfinite(t)], float)
+    return bool(v.size > 1 and np.all(v > 0) and v.max() / v.min() >= 50)
+
+
+def crit_columns(rows: Sequence[dict]) -> list[str]:
+    """``crit1_rpm``, ``crit2_rpm``, ... that hold a number in at least one row."""
+    n = 0
+    while any(f"crit{n + 1}_rpm" in r for r in rows):
+        n += 1
+    cols = [f"crit{i + 1}_rpm" for i in range(n)]
+    return [c for c in cols if any(np.isfinite(_num(r.get(c))) for r in rows)]
+
+
+def group_rows(rows: Sequence[dict], others: Sequence[str], max_groups: int = 8) -> list[tuple[str, list[dict]]] | None:
+    """Rows grouped by the values of the ``others`` parameters: ``[(label, rows)]`` in first-seen
+    order (one group, label "", without others); None with more than ``max_groups`` groups
+    (random draws): the points are then shown unconnected."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        groups.setdefault(tuple(r.get(o) for o in others), []).append(r)
+    if len(groups) > max_groups:
+        return None
+    return [(", ".join(f"{o} = {_num(v):.4g}" if np.isfinite(_num(v)) else f"{o} = {v}" for o, v in zip(others, k)), g)
+            for k, g in groups.items()]
+
+
+_GROUP_STYLES = ("-", "--", ":", "-.", (0, (5, 1)), (0, (1, 3)), (0, (3, 1, 1, 1)), (0, (8, 3)))
+_GROUP_MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*")
+
+
+def _lines_by_group(ax, rows, xof, crit, others, loglog=False):
+    """One line per critical-speed column and per value of the other parameters (colour: the
+    critical, line style and marker: the other parameters' values), sorted along x."""
+    groups = group_rows(rows, others)
+    plot = ax.loglog if loglog else ax.plot
+    if groups is None:
+        for i, c in enumerate(crit):
+            plot([xof(r) for r in rows], [_num(r.get(c)) for r in rows], "o", ms=3, color=f"C{i % 10}",
+                 label=c.replace("_rpm", ""))
+        return 0
+    for i, c in enumerate(crit):
+        for g, (_, rs) in enumerate(groups):
+            x = np.array([xof(r) for r in rs])
+            y = np.array([_num(r.get(c)) for r in rs])
+            o = np.argsort(x, kind="stable")
+            plot(x[o], y[o], ls=_GROUP_STYLES[g % len(_GROUP_STYLES)], marker=_GROUP_MARKERS[g % len(_GROUP_MARKERS)],
+                 ms=4, lw=1.2, color=f"C{i % 10}", label=c.replace("_rpm", "") if g == 0 else None)
+    if len(groups) > 1:
+        for g, (lab, _) in enumerate(groups):
+            ax.plot([], [], ls=_GROUP_STYLES[g % len(_GROUP_STYLES)], marker=_GROUP_MARKERS[g % len(_GROUP_MARKERS)],
+                    color="0.4", ms=4, label=lab)
+    return len(groups)
+
+
+def envelope_figure(speed_rpm: np.ndarray, bands: dict[str, np.ndarray], rated_rpm: float | None, title: str = "") -> Figure:
+    """Unbalance response envelope of a sweep: ``bands[name]`` (n_points, n_speeds) semi-major
+    amplitudes (um) on ``speed_rpm``; the band (min..max over the points) and the median, on a
+    log axis from :func:`log_floor` (not down to the near-zero response at 0 rpm)."""
+    names = list(bands)[:4]
+    fig, axes = figure(len(names), 1, figsize=(8, 2.6 * len(names) + 0.6), sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], names):
+        a = np.asarray(bands[name], float)
+        ax.fill_between(speed_rpm, a.min(0), a.max(0), color="C0", alpha=0.3, label=f"band over {a.shape[0]} points")
+        ax.semilogy(speed_rpm, np.median(a, 0), "C0-", lw=1.2, label="median")
+        if rated_rpm:
+            ax.axvline(rated_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_rpm:.0f} rpm")
+        bottom = log_floor([(speed_rpm, a.min(0))], rated_rpm)
+        if bottom is not None:
+            ax.set_ylim(bottom, float(np.nanmax(a)) * 1.6)
+        ax.set_ylabel(f"{name}\nsemi-major (um)")
+        ax.grid(alpha=0.3, which="both")
+    axes[0, 0].legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("spin speed (rpm)")
+    axes[0, 0].set_title(title)
+    return fig
+
+
+def criticals_figure(rows: Sequence[dict], parameters: Sequence[dict], rated_rpm: float | None, title: str = "") -> Figure:
+    """Critical speeds against each varied parameter (``parameters``: dicts with ``name``,
+    ``mode``, ``relative``, ``random``): one panel per parameter, one line per critical and per
+    value of the other deterministic parameters (unconnected points for random draws)."""
+    crit = crit_columns(rows)
+    fig, axes = figure(len(parameters), 1, figsize=(8, 3.2 * len(parameters) + 0.8), squeeze=False)
+    for ax, p in zip(axes[:, 0], parameters):
+        others = [q["name"] for q in parameters if q["name"] != p["name"] and not q.get("random")]
+        xof = (lambda r, n=p["name"]: _num(r.get(n)))
+        _lines_by_group(ax, rows, xof, crit, [] if p.get("random") else others)
+        if rated_rpm:
+            ax.axhline(rated_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_rpm:.0f} rpm")
+        if _is_log([xof(r) for r in rows]):
+            ax.set_xscale("log")
+        ax.set_xlabel(p["name"] + (" (factor)" if p.get("mode") == "scale" or p.get("relative") else ""))
+        ax.set_ylabel("critical speed (rpm)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, ncol=2, loc="best")
+    axes[0, 0].set_title(title)
+    return fig
+
+
+def critical_speed_map_figure(rows: Sequence[dict], parameter: dict, x_key: str, x_label: str,
+                              others: Sequence[str], rated_rpm: float | None, title: str = "") -> Figure:
+    """The critical speed map: critical speeds against bearing stiffness (``row[x_key]``), log-log,
+    one line per critical and per value of the other varied parameters (``others``): points that
+    differ in another parameter are never joined into one line."""
+    crit = crit_columns(rows)
+    fig, ax = figure(figsize=(8, 5.5))
+    _lines_by_group(ax, rows, lambda r: _num(r.get(x_key)), crit, others, loglog=True)
+    if rated_rpm:
+        ax.axhline(rated_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_rpm:.0f} rpm")
+    ax.set_xlabel(x_label)
+    ax.set_ylabel("critical speed (rpm)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title(title)
+    return fig

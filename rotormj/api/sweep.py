@@ -64,6 +64,31 @@ class SweepResult(CommandResult):
             raise RotormjError("to_pandas needs pandas (pip install pandas); columns() gives numpy arrays") from None
         return pd.DataFrame(self.rows)
 
+    def plot(self, path: PathLike | None = None) -> dict:
+        """The sweep's figures (what ``rotormj sweep`` writes), redrawn from the table and the
+        points' stored curves: ``{"envelope.png": Figure, "criticals.png": Figure,
+        "critical_speed_map.png": Figure}`` (those the results allow; the map needs a varied
+        bearing stiffness: one line per critical and per value of the other parameters).
+        With ``path`` (a directory) each is also written there under that name."""
+        import json  # noqa: PLC0415
+
+        from rotormj.plots import save  # noqa: PLC0415
+        from rotormj.sweep.results import sweep_figures  # noqa: PLC0415
+
+        out = Path(self.run.out_dir)
+        info = json.loads((out / "study.json").read_text()) if (out / "study.json").is_file() else {}
+        curves = []
+        for r in self.run.rows:   # the table keeps the first 16 hex digits of a point's key
+            files = sorted((out / "points").glob(f"{r.get('key')}*.json")) if r.get("key") else []
+            if r.get("status") == "ok" and files:
+                curves.append(json.loads(files[0].read_text()).get("curves", {}))
+        figs = sweep_figures(self.study, [dict(r) for r in self.run.rows], info.get("plot_parameters", []),
+                             info.get("rated_speed_rpm"), curves)
+        if path is not None:
+            for name, fig in figs.items():
+                save(fig, Path(path) / name)
+        return figs
+
     def _doc(self) -> dict:
         r = self.run
         return {"study": self.study, "out_dir": str(r.out_dir), "table": str(r.table_path),

@@ -112,7 +112,8 @@ def write_results(study: Study, points: list[Point], done: dict[str, dict], out:
     summary = {"study": study.name, "points": len(points), "with_results": len(rows),
                "failed": [{"point": r["point"], "error": r["error"]} for r in rows if r["status"] != "ok"],
                "parameters": [{"name": p.name, "mode": p.mode, "paths": list(p.paths), "values": list(p.values)} for p in study.parameters],
-               "seed": study.seed, "combine": study.combine, "run": study.run.as_dict(), "base_case": study.base_path or "<built-in reference>"}
+               "seed": study.seed, "combine": study.combine, "run": study.run.as_dict(), "base_case": study.base_path or "<built-in reference>",
+               "plot_parameters": parameter_info(study), "rated_speed_rpm": _rated(study)}
     (out / "study.json").write_text(json.dumps(summary, indent=1, allow_nan=True))
     plot_paths = []
     if plots and rows:
@@ -149,70 +150,60 @@ def stiffness_parameter(study: Study):
     return None
 
 
-def make_plots(study: Study, points, done, rows, out: Path) -> list[Path]:
-    from rotormj.plots import _save, plt
+def parameter_info(study: Study) -> list[dict]:
+    """The varied parameters as the plots need them (also stored in study.json)."""
+    from rotormj.sweep.study import MODES_RANDOM
 
-    ok = [r for r in rows if r["status"] == "ok"]
-    paths = []
-    rated = _rated(study)
-    # -- unbalance envelope
-    curves = [done[pt.key]["curves"] for pt in points if pt.key in done and done[pt.key]["status"] == "ok"]
+    return [{"name": p.name, "mode": p.mode, "paths": list(p.paths), "relative": bool(p.relative),
+             "random": p.mode in MODES_RANDOM} for p in study.parameters]
+
+
+def sweep_figures(name: str, rows: list[dict], parameters: list[dict], rated_rpm: float | None,
+                  curves: list[dict]) -> dict:
+    """The sweep's figures: file name -> matplotlib Figure (``envelope.png``, ``criticals.png``,
+    ``critical_speed_map.png`` when their data exist).  ``curves``: the points' response curves
+    (``{"speed_rpm": [...], "<station>": [...um]}``)."""
+    from rotormj.plots import critical_speed_map_figure, crit_columns, criticals_figure, envelope_figure
+
+    ok = [r for r in rows if r.get("status") == "ok"]
+    figs = {}
     curves = [c for c in curves if "speed_rpm" in c and len(c) > 1]
     if curves:
-        sp = np.asarray(curves[0]["speed_rpm"])
+        sp = np.asarray(curves[0]["speed_rpm"], float)
         names = [k for k in curves[0] if k != "speed_rpm"]
-        shown = names[:4]
-        fig, axes = plt.subplots(len(shown), 1, figsize=(8, 2.6 * len(shown) + 0.6), sharex=True, squeeze=False)
-        for ax, name in zip(axes[:, 0], shown):
-            a = np.array([np.interp(sp, c["speed_rpm"], c[name]) for c in curves if name in c])
-            ax.fill_between(sp, a.min(0), a.max(0), color="C0", alpha=0.3, label=f"band over {a.shape[0]} points")
-            ax.semilogy(sp, np.median(a, 0), "C0-", lw=1.2, label="median")
-            ax.axvline(rated, color="grey", ls="-.", lw=0.8, label=f"rated {rated:.0f} rpm")
-            ax.set_ylabel(f"{name}\nsemi-major (um)")
-            ax.grid(alpha=0.3, which="both")
-        axes[0, 0].legend(fontsize=7)
-        axes[-1, 0].set_xlabel("spin speed (rpm)")
-        axes[0, 0].set_title(f"{study.name}: unbalance response envelope")
-        paths.append(_save(fig, out / "envelope.png"))
-    crit = _crit_cols(ok)
-    if crit and study.parameters:
-        # -- critical speeds against each varied parameter
-        ps = study.parameters
-        fig, axes = plt.subplots(len(ps), 1, figsize=(8, 3 * len(ps) + 0.6), squeeze=False)
-        for ax, p in zip(axes[:, 0], ps):
-            x = np.array([_f(r[p.name]) for r in ok])
-            for i, c in enumerate(crit):
-                y = np.array([_f(r.get(c)) for r in ok])
-                ax.plot(x, y, "o", ms=4, color=f"C{i % 10}", label=c.replace("_rpm", ""))
-            ax.axhline(rated, color="grey", ls="-.", lw=0.8, label="rated")
-            if _is_log(x):
-                ax.set_xscale("log")
-            ax.set_xlabel(p.name + (" (factor)" if p.mode == "scale" or p.relative else ""))
-            ax.set_ylabel("critical speed (rpm)")
-            ax.grid(alpha=0.3, which="both")
-        axes[0, 0].legend(fontsize=7, ncol=4)
-        axes[0, 0].set_title(f"{study.name}: critical speeds")
-        paths.append(_save(fig, out / "criticals.png"))
-        # -- critical speed map against bearing stiffness
-        p = stiffness_parameter(study)
+        bands = {n: np.array([np.interp(sp, c["speed_rpm"], c[n]) for c in curves if n in c]) for n in names}
+        figs["envelope.png"] = envelope_figure(sp, bands, rated_rpm, f"{name}: unbalance response envelope")
+    if crit_columns(ok) and parameters:
+        figs["criticals.png"] = criticals_figure(ok, parameters, rated_rpm, f"{name}: critical speeds")
+        p = next((q for q in parameters if any(path.startswith("bearing") and ".k_" in path for path in q["paths"])), None)
         if p is not None:
-            pts = {pt.index: pt for pt in points}
-            xs = []
-            for r in ok:
-                pt = pts[r["point"]]
-                v = [val for cp, val in pt.applied.items() if cp.startswith("bearing") and ".k_" in cp]
-                xs.append(_f(_scalar(v[0])) if v else np.nan)
-            xs = np.array(xs)
-            order = np.argsort(xs)
-            fig, ax = plt.subplots(figsize=(7, 5))
-            for i, c in enumerate(crit):
-                y = np.array([_f(r.get(c)) for r in ok])
-                ax.loglog(xs[order], y[order], "o-", ms=4, color=f"C{i % 10}", label=c.replace("_rpm", ""))
-            ax.axhline(rated, color="grey", ls="-.", lw=0.8, label=f"rated {rated:.0f} rpm")
-            ax.set_xlabel("bearing stiffness (N/m)")
-            ax.set_ylabel("critical speed (rpm)")
-            ax.grid(alpha=0.3, which="both")
-            ax.legend(fontsize=7)
-            ax.set_title(f"{study.name}: critical speed map")
-            paths.append(_save(fig, out / "critical_speed_map.png"))
+            # the stiffness each point set (value:<path> for factors); a speed table scaled: the factor
+            kpath = next(path for path in p["paths"] if path.startswith("bearing") and ".k_" in path)
+            vcols = [c for c in (ok[0] if ok else {}) if c.startswith("value:") and c[6:].startswith("bearing")
+                     and ".k_" in c]
+            x_key, x_label = p["name"], "bearing stiffness (N/m)"
+            if vcols and all(_is_number(r.get(vcols[0])) for r in ok):
+                x_key = vcols[0]
+                x_label = f"bearing stiffness (N/m; {vcols[0][6:]})"
+            elif p["mode"] == "scale" or p["relative"]:
+                x_label = f"{kpath} (factor on the case's values)"
+            others = [q["name"] for q in parameters if q["name"] != p["name"] and not q["random"]]
+            figs["critical_speed_map.png"] = critical_speed_map_figure(
+                ok, p, x_key, x_label, others, rated_rpm, f"{name}: critical speed map")
+    return figs
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def make_plots(study: Study, points, done, rows, out: Path) -> list[Path]:
+    from rotormj.plots import save
+
+    curves = [done[pt.key]["curves"] for pt in points if pt.key in done and done[pt.key]["status"] == "ok"]
+    figs = sweep_figures(study.name, rows, parameter_info(study), _rated(study), curves)
+    paths = []
+    for fname, fig in figs.items():
+        save(fig, out / fname)
+        paths.append(out / fname)
     return paths
