@@ -72,10 +72,33 @@ class DemoResult:
     checks: list = field(default_factory=list)
     plots: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
+    # what demo_figures redraws from: support FRF curves, compare_figures' inputs, the Campbell
+    # diagram, the review (not in the JSON document)
+    figure_data: dict = field(default_factory=dict, repr=False)
 
     def to_dict(self):
         return {"out_dir": str(self.out_dir), "stages": self.stages, "checks": [c.as_dict() for c in self.checks],
                 "plots": self.plots, "timings_s": self.timings_s}
+
+
+def demo_figures(res: DemoResult) -> dict:
+    """Every figure the demo wrote, redrawn by the same functions: ``{key: (file name relative
+    to the output directory, Figure)}`` (keys as ``DemoResult.plots``; the review's as
+    ``review_<key>``)."""
+    from rotormj.coupling.compare import compare_figures
+    from rotormj.plots import campbell_figure, frf_figure
+    from rotormj.review.plots import review_figures
+
+    fd, figs = res.figure_data, {}
+    if "support_frf" in fd:
+        figs["support_frf"] = ("figure2_support_frf.png", frf_figure(*fd["support_frf"]))
+    if fd.get("compare"):
+        figs.update(compare_figures(**fd["compare"]))
+    if "campbell" in fd:
+        figs["campbell"] = ("campbell.png", campbell_figure(*fd["campbell"]))
+    if "review" in fd:
+        figs.update({f"review_{k}": (f"review/{fname}", fig) for k, (fname, fig) in review_figures(fd["review"]).items()})
+    return figs
 
 
 def _slug(name: str) -> str:
@@ -135,8 +158,12 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     ib = [b.name for b in case.bearings][0]
     curves = [(f"{o}/{i}", freq, sup.values(o, i)) for o, i in ((f"{ob}.y", f"{ob}.y"), (f"{ob}.y", f"{ib}.y"),
                                                                 (f"{ob}.z", f"{ob}.z"), (f"{ob}.z", f"{ib}.z"))]
-    res.plots["support_frf"] = str(plot_frfs(curves, out_dir / "figure2_support_frf.png",
-                                             "Fig. 2: support receptance at the out-board bearing (driving and transfer)").name)
+    # per direction one colour: the driving point solid, the transfer dashed
+    curves = [(lab, f, h, {"color": "C0" if lab.endswith(".y") else "C1", "ls": "-" if k % 2 == 0 else "--"})
+              for k, (lab, f, h) in enumerate(curves)]
+    fig2_title = "Fig. 2: support receptance at the out-board bearing (driving and transfer)"
+    res.figure_data["support_frf"] = (curves, fig2_title)
+    res.plots["support_frf"] = str(plot_frfs(curves, out_dir / "figure2_support_frf.png", fig2_title).name)
     res.stages["support"] = {"source": case.support.source, "dofs": port_labels(case),
                              "static_compliance_m_per_n": {c[0]: float(abs(c[2][0])) for c in curves}}
     prog("1 support FRFs", 1, 1)
@@ -165,8 +192,10 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     from rotormj.coupling.compare import compare_paths
 
     prog("3 coupling / improved / full", 0, 5)
+    res.figure_data["compare"] = {}
     cmp_ = compare_paths(case, lines=st.lines, plot_dir=out_dir, chains=chains,
-                         progress=lambda d, t: prog("3 coupling / improved / full", d, t), **mesh)
+                         progress=lambda d, t: prog("3 coupling / improved / full", d, t),
+                         figure_data=res.figure_data["compare"], **mesh)
     res.stages["compare"] = cmp_
     res.plots.update({k: Path(v).name for k, v in cmp_["plots"].items()})
     # only comparisons of two different paths are checks (cmp_["paths"] says which exist)
@@ -205,7 +234,8 @@ def run_demo(case_path, out_dir: Path, quick: bool = False, console=None, mjcf_d
     top = 1.25 * top_speed_rpm(case)
     cb = campbell(system, np.linspace(0, top, st.campbell_speeds) * RPM, n_modes=8,
                   progress=lambda d, t: prog("4 Campbell", d, t))
-    res.plots["campbell"] = plot_campbell(cb, out_dir / "campbell.png", rated, f"{case.name}: Campbell diagram (improved model)").name
+    res.figure_data["campbell"] = (cb, rated, f"{case.name}: Campbell diagram (improved model)")
+    res.plots["campbell"] = plot_campbell(cb, out_dir / "campbell.png", *res.figure_data["campbell"][1:]).name
     crit = [{**c.as_dict(), "separation_margin_pct": separation_margin_pct(c.speed_rpm, rated)} for c in cb.critical_speeds]
     res.stages["campbell"] = {"critical_speeds": crit, "to_rpm": top, "api684_range_rpm": api684_top_rpm(case)}
     lap("campbell")
@@ -338,6 +368,7 @@ def _review_stage(res: DemoResult, log: Path, out_dir: Path, run_case, chains, c
     wanted = [run_case.rated_speed_rpm or 1800.0] + list(criticals_rpm[:1])
     orbit = tuple(dict.fromkeys(round(x) for x in wanted if lo <= x <= hi)) or (round(0.5 * (lo + hi)),)
     rv = review_log(log, plot_dir=out_dir / "review", orbit_rpm=orbit, predict=True)
+    res.figure_data["review"] = rv
     d = rv.to_dict()
     from rotormj.coupling.compare import compare_station
 

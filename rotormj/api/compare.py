@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Callable, Mapping
 
@@ -27,6 +27,7 @@ class CompareResult(CommandResult):
 
     case: str
     document: Mapping
+    figure_data: Mapping | None = field(default=None, repr=False, compare=False)   # compare_figures' inputs
 
     def __post_init__(self):
         object.__setattr__(self, "document", MappingProxyType(dict(self.document)))
@@ -50,6 +51,21 @@ class CompareResult(CommandResult):
     def plots(self) -> dict:
         """Figure name -> PNG path (with ``plot_dir``)."""
         return dict(self.document.get("plots", {}))
+
+    def plot(self, path: PathLike | None = None) -> dict:
+        """The paper's Figures 3, 5, 6, 7 for this case (what ``plot_dir`` / ``--plot-dir`` writes,
+        drawn by the same function): ``{"figure3_y": Figure, ..., "figure7": Figure}`` (FRFs:
+        magnitude and phase axes, a line per path; Figure 5 only with a full system).  With
+        ``path`` (a directory) each is also written there under the CLI's file name."""
+        from pathlib import Path  # noqa: PLC0415
+
+        from rotormj.coupling.compare import compare_figures  # noqa: PLC0415
+        from rotormj.plots import save  # noqa: PLC0415
+
+        if self.figure_data is None:
+            raise RotormjError("compare: this result holds no curves to plot (made without rotormj.compare)")
+        figs = compare_figures(**self.figure_data)
+        return {k: save(fig, None if path is None else Path(path) / fname) for k, (fname, fig) in figs.items()}
 
     def _doc(self) -> dict:
         return dict(self.document)
@@ -89,5 +105,7 @@ def compare(case: CaseLike = None, *, plot_dir: PathLike | None = None, to_hz: f
     c = as_case(case)
     if c.support is None:
         raise RotormjError("compare: the case has no [support]; nothing to compare")
-    res = compare_paths(c, to_hz=to_hz, to_rpm=to_rpm, lines=lines, plot_dir=plot_dir, progress=progress)
-    return CompareResult(c.name, res)
+    data: dict = {}
+    res = compare_paths(c, to_hz=to_hz, to_rpm=to_rpm, lines=lines, plot_dir=plot_dir, progress=progress,
+                        figure_data=data)
+    return CompareResult(c.name, res, MappingProxyType(data))

@@ -52,6 +52,18 @@ class DemoResult(CommandResult):
     def stages(self) -> dict:
         return self.result.stages
 
+    def plot(self, path: PathLike | None = None) -> dict:
+        """Every figure the demo wrote (Figures 2, 3, 5, 6, 7, the Campbell diagram, the review's
+        Bode, polar, orbit and spectrogram plots), redrawn by the same functions from the run's
+        results: ``{key: Figure}`` with the keys of ``plots`` (the review's all, as
+        ``review_<key>``).  With ``path`` (a directory) each is also written there under the
+        demo's file name."""
+        from rotormj.demo import demo_figures  # noqa: PLC0415
+        from rotormj.plots import save  # noqa: PLC0415
+
+        figs = demo_figures(self.result)
+        return {k: save(fig, None if path is None else Path(path) / fname) for k, (fname, fig) in figs.items()}
+
     def _doc(self) -> dict:
         return self.result.to_dict()
 

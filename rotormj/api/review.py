@@ -69,6 +69,19 @@ class ReviewResult(CommandResult):
         """Plot name -> PNG path (with ``plot_dir``)."""
         return dict(self.review.plots)
 
+    def plot(self, path: PathLike | None = None) -> dict:
+        """The review's figures (what ``plot_dir`` / ``--plot-dir`` writes, drawn by the same
+        function): ``{"bode.<station>": Figure, "polar.<station>": Figure, "orbits.<rpm>": Figure,
+        "spectrogram": Figure}`` (Bode: amplitude and phase axes; orbits: one axes per station).
+        With ``path`` (a directory) each is also written there under the CLI's file name."""
+        from pathlib import Path  # noqa: PLC0415
+
+        from rotormj.plots import save  # noqa: PLC0415
+        from rotormj.review.plots import review_figures  # noqa: PLC0415
+
+        figs = review_figures(self.review)
+        return {k: save(fig, None if path is None else Path(path) / fname) for k, (fname, fig) in figs.items()}
+
     def _doc(self) -> dict:
         doc = self.review.to_dict()
         if self.recovered is not None:

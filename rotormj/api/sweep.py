@@ -65,11 +65,11 @@ class SweepResult(CommandResult):
         return pd.DataFrame(self.rows)
 
     def plot(self, path: PathLike | None = None) -> dict:
-        """The sweep's figures (what ``rotormj sweep`` writes), redrawn from the table and the
-        points' stored curves: ``{"envelope.png": Figure, "criticals.png": Figure,
-        "critical_speed_map.png": Figure}`` (those the results allow; the map needs a varied
-        bearing stiffness: one line per critical and per value of the other parameters).
-        With ``path`` (a directory) each is also written there under that name."""
+        """The sweep's figures (what ``rotormj sweep`` writes), redrawn by the same function from
+        the table and the points' stored curves: ``{"envelope": Figure, "criticals": Figure,
+        "critical_speed_map": Figure}`` (those the results allow; the map needs a varied bearing
+        stiffness: one line per critical and per value of the other parameters).  With ``path``
+        (a directory) each is also written there as ``<key>.png``."""
         import json  # noqa: PLC0415
 
         from rotormj.plots import save  # noqa: PLC0415
@@ -84,10 +84,7 @@ class SweepResult(CommandResult):
                 curves.append(json.loads(files[0].read_text()).get("curves", {}))
         figs = sweep_figures(self.study, [dict(r) for r in self.run.rows], info.get("plot_parameters", []),
                              info.get("rated_speed_rpm"), curves)
-        if path is not None:
-            for name, fig in figs.items():
-                save(fig, Path(path) / name)
-        return figs
+        return {k: save(fig, None if path is None else Path(path) / fname) for k, (fname, fig) in figs.items()}
 
     def _doc(self) -> dict:
         r = self.run

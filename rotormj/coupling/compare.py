@@ -18,7 +18,8 @@ RPM = np.pi / 30
 
 
 def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = None, lines: int = 1200,
-                  plot_dir: str | Path | None = None, progress=None, chains=None, **mesh) -> dict:
+                  plot_dir: str | Path | None = None, progress=None, chains=None, figure_data: dict | None = None,
+                  **mesh) -> dict:
     """Run every path available for ``case`` and compare them at :func:`compare_station`.
 
     Paths: ``full`` (rotor + the support's structural model, where there is one),
@@ -159,6 +160,8 @@ def compare_paths(case: Case, *, to_hz: float = 300.0, to_rpm: float | None = No
 
     if plot_dir is not None:
         out["plots"] = _plots(Path(plot_dir), case, freq, comps, fig3, speeds, ui, uc, station)
+    if figure_data is not None:   # what compare_figures needs (CompareResult.plot)
+        figure_data.update(case=case, freq=freq, comps=comps, fig3=fig3, speeds=speeds, ui=ui, uc=uc, station=station)
     step(5)
     return out
 
@@ -189,36 +192,53 @@ def _paths_available(case: Case, has_full: bool, improved_is_full: bool, equival
 
 
 def _plots(d: Path, case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
-    from rotormj.plots import plot_frfs, plot_unbalance
+    from rotormj.plots import save
 
-    d.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for k, (fname, fig) in compare_figures(case, freq, comps, fig3, speeds, ui, uc, station).items():
+        save(fig, d / fname)
+        out[k] = str(d / fname)
+    return out
+
+
+def compare_figures(case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
+    """The paper's Figures 3, 5, 6, 7 for this case: ``{key: (file name, Figure)}``.
+
+    Figure 5 only with a full system (no coupling against itself); per direction the same
+    colour for a support FRF and its chain (solid, dashed)."""
+    from rotormj.plots import frf_figure, unbalance_figure
+
     p = {}
     for dr in ("y", "z"):
         curves = []
-        for lab, v in fig3.items():
-            if lab.endswith("." + dr):
-                curves += [(f"support {lab} (combined, eq. 12)", freq, v["_curves"][0]), (f"chain {lab}", freq, v["_curves"][1])]
-        p[f"figure3_{dr}"] = str(plot_frfs(curves, d / f"figure3_support_vs_chain_{dr}.png",
-                                           f"Fig. 3 ({dr}): support FRF vs equivalent chain"))
+        for k, (lab, v) in enumerate((lab, v) for lab, v in fig3.items() if lab.endswith("." + dr)):
+            c = f"C{k % 10}"
+            curves += [(f"support {lab} (combined, eq. 12)", freq, v["_curves"][0], {"color": c, "ls": "-", "lw": 1.6}),
+                       (f"chain {lab}", freq, v["_curves"][1], {"color": c, "ls": "--", "lw": 1.2})]
+        p[f"figure3_{dr}"] = (f"figure3_support_vs_chain_{dr}.png",
+                              frf_figure(curves, f"Fig. 3 ({dr}): support FRF vs equivalent chain"))
     ref = "full" if "full" in next(iter(comps.values())).curves else "coupled"
+    ref_style = {"color": "k", "ls": "-", "lw": 2.2, "alpha": 0.5}
+    rigid = {"color": "0.5", "ls": ":", "lw": 1.1}
     for dof, c in comps.items():
         dr = dof.rsplit(".", 1)[1]
         # only plots that compare two different paths (no coupling against itself)
         if ref == "full":
-            p[f"figure5_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), ("impedance coupling", freq, c.curves["coupled"]),
-                                                ("rigid supports", freq, c.curves["rigid supports"])],
-                                               d / f"figure5_coupled_vs_full_{dr}.png", f"Fig. 5 ({dof}): impedance coupling vs full system"))
-        eqs = [(f"improved model, {k}", freq, c.curves[k]) for k in ("network", "chains") if k in c.curves]
+            p[f"figure5_{dr}"] = (f"figure5_coupled_vs_full_{dr}.png", frf_figure(
+                [(ref, freq, c.curves[ref], ref_style), ("impedance coupling", freq, c.curves["coupled"], {"color": "C3", "ls": "--"}),
+                 ("rigid supports", freq, c.curves["rigid supports"], rigid)],
+                f"Fig. 5 ({dof}): impedance coupling vs full system"))
+        eqs = [(f"improved model, {k}", freq, c.curves[k], {"color": f"C{i}", "ls": ("--", "-.")[i % 2]})
+               for i, k in enumerate(k for k in ("network", "chains") if k in c.curves)]
         if eqs:
-            p[f"figure6_{dr}"] = str(plot_frfs([(ref, freq, c.curves[ref]), *eqs,
-                                                ("rigid supports", freq, c.curves["rigid supports"])],
-                                               d / f"figure6_improved_vs_{ref}_{dr}.png",
-                                               f"Fig. 6 ({dof}): improved model vs {'full system' if ref == 'full' else 'impedance coupling'}"))
+            p[f"figure6_{dr}"] = (f"figure6_improved_vs_{ref}_{dr}.png", frf_figure(
+                [(ref, freq, c.curves[ref], ref_style), *eqs, ("rigid supports", freq, c.curves["rigid supports"], rigid)],
+                f"Fig. 6 ({dof}): improved model vs {'full system' if ref == 'full' else 'impedance coupling'}"))
     rpm = speeds * 30 / np.pi
     y_i, z_i = ui.at(station)
     y_c, z_c = uc.at(station)
-    p["figure7"] = str(plot_unbalance([(f"{station}.y improved", rpm, y_i), (f"{station}.y coupled", rpm, y_c),
-                                       (f"{station}.z improved", rpm, z_i), (f"{station}.z coupled", rpm, z_c)],
-                                      d / "figure7_unbalance_improved_vs_coupled.png",
-                                      f"Fig. 7: unbalance response at {station}", rated_speed_rpm=case.rated_speed_rpm))
+    p["figure7"] = ("figure7_unbalance_improved_vs_coupled.png", unbalance_figure(
+        [(f"{station}.y improved", rpm, y_i), (f"{station}.y coupled", rpm, y_c),
+         (f"{station}.z improved", rpm, z_i), (f"{station}.z coupled", rpm, z_c)],
+        f"Fig. 7: unbalance response at {station}", rated_speed_rpm=case.rated_speed_rpm))
     return p

@@ -198,3 +198,41 @@ def spectrogram_figure(spec, orders=(1, 2), title: str = ""):
     res = f"bins {df:.2g} Hz, segment {spec.nperseg} samples"
     ax.set_title(f"{title} ({res})" if title else f"{spec.field}: spectrogram ({res})")
     return fig
+
+
+def _safe(s: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in s)
+
+
+def review_figures(review) -> dict:
+    """Every figure of a review (what ``rotormj review --plot-dir`` writes):
+    ``{key: (file name, Figure)}`` with keys ``bode.<station>``, ``polar.<station>`` (and
+    ``.uncompensated`` with slow-roll compensation), ``orbits.<rpm>``, ``spectrogram``."""
+    from pathlib import Path as _P
+
+    rv = review
+    track, rated = rv.track, rv.rated_speed_rpm
+    title = (rv.summary.get("case") or {}).get("name") or _P(rv.path).stem
+    sr = rv.slow_roll
+    comp = f", slow-roll compensated ({sr.from_rpm:.0f}-{sr.to_rpm:.0f} rpm)" if sr is not None else ""
+    figs = {}
+    for s in track.stations:
+        cs = [c for c in rv.criticals if c.station == s]
+        figs[f"bode.{s}"] = (f"bode_{_safe(s)}.png", bode_figure(track, s, cs, rv.prediction, rated,
+                                                                  f"{title}: {s} order-tracked response{comp}"))
+        figs[f"polar.{s}"] = (f"polar_{_safe(s)}.png", polar_figure(track, s, cs, f"{title}: {s} 1x polar plot (labels: rpm){comp}"))
+        if rv.uncompensated_track is not None:
+            raw = rv.uncompensated_track
+            figs[f"bode.{s}.uncompensated"] = (f"bode_{_safe(s)}_uncompensated.png", bode_figure(
+                raw, s, (), None, rated, f"{title}: {s} order-tracked response, without slow-roll compensation"))
+            figs[f"polar.{s}.uncompensated"] = (f"polar_{_safe(s)}_uncompensated.png", polar_figure(
+                raw, s, (), f"{title}: {s} 1x polar plot, without slow-roll compensation"))
+    for rpm in dict.fromkeys(o.requested_rpm for o in rv.orbits):
+        group = [o for o in rv.orbits if o.requested_rpm == rpm]
+        figs[f"orbits.{float(rpm):g}"] = (f"orbits_{float(rpm):g}rpm.png", orbits_figure(
+            group, f"{title}: orbits near {float(rpm):g} rpm", rv.critical_speeds))
+    if rv.spectrogram is not None:
+        spec = rv.spectrogram
+        figs["spectrogram"] = (f"spectrogram_{_safe(spec.field)}.png",
+                               spectrogram_figure(spec, track.orders, f"{title}: {spec.field} spectrogram"))
+    return figs

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import replace, dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 from typing import Callable, Mapping, Sequence
@@ -233,35 +233,20 @@ def review_log(path, plot_dir=None, orbit_rpm: Sequence[float] = (), predict: bo
             raise ReviewError(f"--predict needs the case the log came from: {problem}")
         pred = predict_synchronous(case, track)
         step()
-    plots: dict[str, str] = {}
+    rv = Review(str(path), summary, track, tuple(crits), rated, tuple(orbits), spec, pred, {},
+                tuple(merged), tuple(rejected), raw_track, sr)
     if plot_dir is not None:
-        from rotormj.review import plots as P
+        # the same figures as ReviewResult.plot() (rotormj.review.plots.review_figures)
+        from rotormj.plots import save
+        from rotormj.review.plots import review_figures
 
-        out = Path(plot_dir)
-        title = summary["case"]["name"] or path.stem
-        comp = (f", slow-roll compensated ({sr.from_rpm:.0f}-{sr.to_rpm:.0f} rpm)" if sr is not None else "")
-        for s in track.stations:
-            cs = [c for c in crits if c.station == s]
-            plots[f"bode.{s}"] = str(P.plot_bode(track, s, out / f"bode_{_safe(s)}.png", cs, pred, rated,
-                                                 f"{title}: {s} order-tracked response{comp}"))
-            plots[f"polar.{s}"] = str(P.plot_polar(track, s, out / f"polar_{_safe(s)}.png", cs,
-                                                   f"{title}: {s} 1x polar plot (labels: rpm){comp}"))
-            if raw_track is not None:
-                plots[f"bode.{s}.uncompensated"] = str(P.plot_bode(
-                    raw_track, s, out / f"bode_{_safe(s)}_uncompensated.png", (), None, rated,
-                    f"{title}: {s} order-tracked response, without slow-roll compensation"))
-                plots[f"polar.{s}.uncompensated"] = str(P.plot_polar(
-                    raw_track, s, out / f"polar_{_safe(s)}_uncompensated.png", (),
-                    f"{title}: {s} 1x polar plot, without slow-roll compensation"))
-        for rpm in orbit_rpm:
-            group = [o for o in orbits if o.requested_rpm == float(rpm)]
-            plots[f"orbits.{float(rpm):g}"] = str(P.plot_orbits(group, out / f"orbits_{float(rpm):g}rpm.png",
-                                                                f"{title}: orbits near {float(rpm):g} rpm", merged))
-        plots["spectrogram"] = str(P.plot_spectrogram(spec, out / f"spectrogram_{_safe(spec.field)}.png",
-                                                      track.orders, f"{title}: {spec.field} spectrogram"))
+        plots: dict[str, str] = {}
+        for key, (fname, fig) in review_figures(rv).items():
+            save(fig, Path(plot_dir) / fname)
+            plots[key] = str(Path(plot_dir) / fname)
+        rv = replace(rv, plots=plots)
         step()
-    return Review(str(path), summary, track, tuple(crits), rated, tuple(orbits), spec, pred, plots,
-                  tuple(merged), tuple(rejected), raw_track, sr)
+    return rv
 
 
 def extract_case(path, out_toml, out_mjcf=None) -> dict:

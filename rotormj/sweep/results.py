@@ -160,8 +160,8 @@ def parameter_info(study: Study) -> list[dict]:
 
 def sweep_figures(name: str, rows: list[dict], parameters: list[dict], rated_rpm: float | None,
                   curves: list[dict]) -> dict:
-    """The sweep's figures: file name -> matplotlib Figure (``envelope.png``, ``criticals.png``,
-    ``critical_speed_map.png`` when their data exist).  ``curves``: the points' response curves
+    """The sweep's figures: ``{key: (file name, Figure)}`` for ``envelope``, ``criticals`` and
+    ``critical_speed_map`` (``<key>.png``) when their data exist.  ``curves``: the points' response curves
     (``{"speed_rpm": [...], "<station>": [...um]}``)."""
     from rotormj.plots import critical_speed_map_figure, crit_columns, criticals_figure, envelope_figure
 
@@ -172,9 +172,9 @@ def sweep_figures(name: str, rows: list[dict], parameters: list[dict], rated_rpm
         sp = np.asarray(curves[0]["speed_rpm"], float)
         names = [k for k in curves[0] if k != "speed_rpm"]
         bands = {n: np.array([np.interp(sp, c["speed_rpm"], c[n]) for c in curves if n in c]) for n in names}
-        figs["envelope.png"] = envelope_figure(sp, bands, rated_rpm, f"{name}: unbalance response envelope")
+        figs["envelope"] = ("envelope.png", envelope_figure(sp, bands, rated_rpm, f"{name}: unbalance response envelope"))
     if crit_columns(ok) and parameters:
-        figs["criticals.png"] = criticals_figure(ok, parameters, rated_rpm, f"{name}: critical speeds")
+        figs["criticals"] = ("criticals.png", criticals_figure(ok, parameters, rated_rpm, f"{name}: critical speeds"))
         p = next((q for q in parameters if any(path.startswith("bearing") and ".k_" in path for path in q["paths"])), None)
         if p is not None:
             # the stiffness each point set (value:<path> for factors); a speed table scaled: the factor
@@ -188,8 +188,8 @@ def sweep_figures(name: str, rows: list[dict], parameters: list[dict], rated_rpm
             elif p["mode"] == "scale" or p["relative"]:
                 x_label = f"{kpath} (factor on the case's values)"
             others = [q["name"] for q in parameters if q["name"] != p["name"] and not q["random"]]
-            figs["critical_speed_map.png"] = critical_speed_map_figure(
-                ok, p, x_key, x_label, others, rated_rpm, f"{name}: critical speed map")
+            figs["critical_speed_map"] = ("critical_speed_map.png", critical_speed_map_figure(
+                ok, p, x_key, x_label, others, rated_rpm, f"{name}: critical speed map"))
     return figs
 
 
@@ -203,7 +203,7 @@ def make_plots(study: Study, points, done, rows, out: Path) -> list[Path]:
     curves = [done[pt.key]["curves"] for pt in points if pt.key in done and done[pt.key]["status"] == "ok"]
     figs = sweep_figures(study.name, rows, parameter_info(study), _rated(study), curves)
     paths = []
-    for fname, fig in figs.items():
+    for fname, fig in figs.values():
         save(fig, out / fname)
         paths.append(out / fname)
     return paths
