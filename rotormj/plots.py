@@ -295,8 +295,11 @@ def entry_grid_figure(items: Sequence[tuple[str, np.ndarray, np.ndarray, np.ndar
         ax.set_title(f"{name}: {_db_text(e)}", fontsize=8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
-    for ax in list(axes.flat)[len(items):]:
-        ax.set_visible(False)
+    for k in range(len(items), nrow * ncol):
+        axes.flat[k].set_visible(False)
+        above = axes.flat[k - ncol]   # the lowest panel of that column carries its frequency axis
+        above.xaxis.set_tick_params(labelbottom=True)
+        above.set_xlabel("frequency (Hz)")
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     for ax in axes[:, 0]:
