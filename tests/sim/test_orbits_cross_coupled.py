@@ -91,18 +91,38 @@ def test_dwell_orbit_matches_coupled_frf(case, model, rpm):
 
 
 # Slow run-up across the horizontal critical (5353 rpm, 5.3 %) to below the vertical one:
-# 4300 -> 5750 rpm at 8 Hz/s.  Sweep error off the doubled half-power band: alpha / (zeta w)^2
-# = 0.06 for the horizontal mode (~1 %); the vertical flank at 5750 rpm is 4.3 % below 6007.
+# 4300 -> 5750 rpm at 8 Hz/s, slowed to 2 Hz/s from 5200 to 5450 rpm for the peak.  Sweep error
+# off the doubled half-power band: alpha / (zeta w)^2 = 0.06 for the horizontal mode (~1 %);
+# the vertical flank at 5750 rpm is 4.3 % below 6007.  Peak lag: the envelope trails the steady
+# curve by ~1.5-2 tau in time (tau = 1 / (zeta w) = 34 ms), 2 Hz/s x 68 ms = 8 rpm (0.15 %);
+# at 8 Hz/s it would be 0.6 %.  The vertical critical (1.6 %, tau = 0.1 s) would need 1.2 Hz/s
+# for 0.3 % and is left to the dwells above.
 START_RPM, END_RPM, RATE_HZ_S = 4300.0, 5750.0, 8.0
+SLOW_RPM, SLOW_RATE_HZ_S = (5200.0, 5450.0), 2.0
 SKIP_S = 0.4  # start transient, 4 tau of the least-damped mode
+COUPLED_Y_CRITICAL_RPM = 5353.0  # see the module docstring (rechecked in the test)
 
 
-def test_slow_runup_follows_coupled_frf_off_resonance(case):
-    res = run_profile(case, SpeedProfile.ramp(START_RPM, END_RPM, RATE_HZ_S * 60), segments=N_RUNUP,
-                      record_rate_hz=END_RPM / 60 * 20, model=build_spec(case, N_RUNUP).compile())
+def _runup_profile() -> SpeedProfile:
+    rpm = [START_RPM, SLOW_RPM[0], SLOW_RPM[1], END_RPM]
+    rates = [RATE_HZ_S, SLOW_RATE_HZ_S, RATE_HZ_S]
+    t = [0.0]
+    for a, b, r in zip(rpm[:-1], rpm[1:], rates):
+        t.append(t[-1] + (b - a) / (60.0 * r))
+    return SpeedProfile.table(t, rpm)
+
+
+@pytest.fixture(scope="module")
+def runup(case):
+    res = run_profile(case, _runup_profile(), segments=N_RUNUP, record_rate_hz=END_RPM / 60 * 20,
+                      model=build_spec(case, N_RUNUP).compile())
     assert res.status == "completed"
-    t, sp, ph = track_orders(res["spin_angle_rad"], np.column_stack([res["impeller.y"], res["impeller.z"]]),
-                             res.t_s, res["speed_rpm"], orders=(1,), revs_per_window=4)
+    return track_orders(res["spin_angle_rad"], np.column_stack([res["impeller.y"], res["impeller.z"]]),
+                        res.t_s, res["speed_rpm"], orders=(1,), revs_per_window=4)
+
+
+def test_slow_runup_follows_coupled_frf_off_resonance(case, runup):
+    t, sp, ph = runup
     ref = _coupled(case, sp)
     Y, Z = ref.at("impeller")
     # the horizontal peak's half-power band, doubled about the peak, from the reference itself
@@ -119,3 +139,28 @@ def test_slow_runup_follows_coupled_frf_off_resonance(case):
         worst[d] = (float(np.max(np.abs(err))), float(sp[off][np.argmax(np.abs(err))]))
         assert np.max(np.abs(err)) < 0.02, (d, worst[d])
     print("cross-coupled run-up, off-resonance max |error| (fraction, at rpm):", worst, "band", (lo, hi))
+
+
+def test_slow_runup_peak_speed_with_cross_coupled_bearings(case, runup):
+    """Issue 11: the run-up's peak within 0.3 % of the coupled critical speed, with the
+    cross-coupled, speed-dependent bearings.  Both peaks are parabolic vertices
+    (rotormj.review.critical.find_criticals): the simulated one of the order-tracked 1x, the
+    coupled one on a 1 rpm grid.  Budget: sweep lag ~0.15 % (above), discretisation (the
+    20-segment model's linearised peak speeds within 0.05 %), the parabola on 4-revolution
+    windows (< 0.1 %)."""
+    from rotormj.review.critical import find_criticals
+
+    t, sp, ph = runup
+    fine = np.arange(5000.0, 5700.0, 1.0)
+    c = min(find_criticals(fine, _coupled(case, fine).at("impeller")[0], "impeller", "y"),
+            key=lambda q: abs(q.speed_rpm - COUPLED_Y_CRITICAL_RPM))
+    assert abs(c.speed_rpm / COUPLED_Y_CRITICAL_RPM - 1) < 2e-3
+    keep = t > t[0] + SKIP_S
+    sim = [s for s in find_criticals(sp[keep], ph[keep, 0, 0], "impeller", "y") if abs(s.speed_rpm / c.speed_rpm - 1) < 0.05]
+    assert sim, "no simulated horizontal peak within 5 % of the coupled critical"
+    s = min(sim, key=lambda q: abs(q.speed_rpm - c.speed_rpm))
+    err = s.speed_rpm / c.speed_rpm - 1
+    print(f"cross-coupled run-up: y peak {s.speed_rpm:.0f} rpm vs coupled {c.speed_rpm:.0f} rpm ({100 * err:+.2f} %), "
+          f"amplitude {100 * (s.amplitude_m / c.amplitude_m - 1):+.2f} %")
+    assert abs(err) < 0.003, (s.speed_rpm, c.speed_rpm)
+    assert err > -0.002  # the sweep delays the peak: one found early would mean something else is wrong

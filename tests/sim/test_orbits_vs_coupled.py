@@ -9,11 +9,13 @@ impeller: y 5314 rpm (mode damping 4.9 %), z 5932 rpm (1.6 %, the least damped).
 critical), 8000 rpm.  Bounds (issue 11): 1x amplitude within 1 %, phase within 1 degree, at the
 impeller and at the in-board bearing journal, y and z.
 
-Segments: 24.  Near the lightly damped z critical the 1x amplitude moves by ~26 % per 1 % of
-natural frequency (detuning 3 %, damping 1.6 %), so 1 % asks for 0.04 % on that mode.  The
-linearised MJCF against the coupled FRFs at 6105 rpm (z, impeller): N = 16: +8.1 %, 20: +1.0 %,
-24: -0.59 % / -0.16 degree; elsewhere <= 0.2 % at N = 24.  The default N (10 here, chosen for
-0.2 % on the natural frequencies) is not enough for this resonant sensitivity.
+Segments: the DEFAULT count (`rotormj.sim.segments.default_segments`, 24 here).  Near the
+lightly damped z critical the 1x amplitude moves by ~26 % per 1 % of natural frequency
+(detuning 3 %, damping 1.6 %), so 1 % asks for 0.04 % on that mode.  The automatic choice
+asks for that (its orbit tolerance, 0.020 % on this mode); the 0.2 % frequency bar alone chose
+13 segments (before disks turned with their sections: 10), not enough for this resonant
+sensitivity (linearised MJCF against the coupled FRFs at 6105 rpm, z, impeller, before the
+disk fix: N = 16: +8.1 %, 20: +1.0 %, 24: -0.59 %).
 Dwell 0.6 s (6 time constants of the z mode; 0.5 s at the two lowest speeds); the 1x is
 fitted over the last 10 revolutions.
 """
@@ -27,8 +29,8 @@ from rotormj.sim.cases import table4_case
 from rotormj.sim.orders import fit_1x
 from rotormj.sim.profile import SpeedProfile
 from rotormj.sim.runup import run_profile
+from rotormj.sim.segments import default_segments
 
-N = 24
 FIT_REVS = 10
 SPEEDS_RPM = {3000.0: 0.5, 4500.0: 0.5, 5160.0: 0.6, 6105.0: 0.6, 8000.0: 0.6}  # speed -> dwell (s)
 COUPLED_CRITICALS_RPM = (5314.0, 5932.0)  # parabolic peaks of the coupled 1x on a 2 rpm grid (y, z)
@@ -41,8 +43,13 @@ def case():
 
 
 @pytest.fixture(scope="module")
-def model(case):
-    return build_spec(case, N).compile()
+def n_segments(case):
+    return default_segments(case)
+
+
+@pytest.fixture(scope="module")
+def model(case, n_segments):
+    return build_spec(case, n_segments).compile()
 
 
 @pytest.fixture(scope="module")
@@ -67,8 +74,9 @@ def test_speeds_cover_the_first_two_criticals(case):
 
 
 @pytest.mark.parametrize("rpm", sorted(SPEEDS_RPM))
-def test_dwell_orbit_matches_coupled_frf(case, model, coupled, rpm):
-    res = run_profile(case, SpeedProfile.dwell(rpm, SPEEDS_RPM[rpm]), segments=N, record_rate_hz=rpm / 60 * 40, model=model)
+def test_dwell_orbit_matches_coupled_frf(case, n_segments, model, coupled, rpm):
+    res = run_profile(case, SpeedProfile.dwell(rpm, SPEEDS_RPM[rpm]), segments=n_segments, record_rate_hz=rpm / 60 * 40,
+                      model=model)
     a = res["spin_angle_rad"]
     for st in STATIONS:
         for k, d in enumerate(("y", "z")):
@@ -76,6 +84,6 @@ def test_dwell_orbit_matches_coupled_frf(case, model, coupled, rpm):
             ref = coupled[rpm][st][k]
             amp = abs(got) / abs(ref) - 1
             ph = np.degrees(np.angle(got / ref))
-            print(f"{rpm:.0f} rpm {st}.{d}: amplitude {100 * amp:+.3f} %, phase {ph:+.3f} deg")
+            print(f"{rpm:.0f} rpm, {n_segments} segments, {st}.{d}: amplitude {100 * amp:+.3f} %, phase {ph:+.3f} deg")
             assert abs(amp) < 0.01, (rpm, st, d, amp)
             assert abs(ph) < 1.0, (rpm, st, d, ph)
