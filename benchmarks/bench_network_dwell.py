@@ -9,9 +9,29 @@ the MuJoCo model's own linearisation (what the time run converges to) and the FE
 model on the network (the network's own error), to separate the time-domain transient, the
 hinge-chain discretisation and the network.
 
-Run: python benchmarks/bench_network_dwell.py [SEGMENTS] [DWELL_S]
+Run: python benchmarks/bench_network_dwell.py [SEGMENTS|auto] [DWELL_S]
+
+Where the error comes from (issue 12 acceptance 3, measured with this script and the
+linearisation; the test that asserts the acceptance is tests/sim/test_orbits_network.py, on
+the pump's pedestal network):
+- (a) the shaft: until the disks got their own tilt hinges (shear on), the impeller turned
+  with the segment's slope, not its section, a speed-dependent error that does not shrink with
+  N (modes at 4250 rpm 0.1 % low at N = 40) and partly cancelled the chain's own +0.1 %
+  (N = 20) at some speeds.  Now the chain converges to the FE improved model: 70.75 Hz mode
+  +0.095 % at N = 20, +0.034 % at N = 40 (zig-zag spring included).
+- (b) the network: the FE improved model on the network against coupling with the FRF file
+  within 0.16 % / 0.13 degrees at these speeds; the MJCF carries the same network (its modes
+  converge to the FE network's with N, the static 1x at 2000 rpm -0.36 % at N = 20 -> -0.13 %
+  at 40): no residual-flexibility mass is missing.
+- (c) the dwell: the least-damped modes are 0.8 % (70.75 Hz, tau = 0.29 s) and 1.3 %
+  (62.9 Hz, 0.20 s): 1.2 s leaves ~1.6 % of the start transient.
+- (d) the speeds: 3780 and 4250 rpm sit 0.6 % from the coupled criticals (3757 and 4222 rpm,
+  peak of a 0.8 %-damped mode), where 1 % / 1 degree needs the natural frequency within
+  ~0.01 %: more than 40 segments of this chain.  At 3 % from the criticals (the orbit
+  tests' distance) 1 % needs ~0.02 %, N ~ 40 here (the automatic choice says so, best effort).
 """
 
+import dataclasses
 import sys
 import tempfile
 import time
@@ -27,15 +47,22 @@ from rotormj.sim.linearize import unbalance_phasors
 from rotormj.sim.orders import fit_1x
 from rotormj.sim.profile import SpeedProfile
 from rotormj.sim.runup import run_profile
+from rotormj.sim.segments import segment_choice
 from rotormj.supports.frame import write_overhung_frame_case
 
-N = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+N_ARG = sys.argv[1] if len(sys.argv) > 1 else "20"
 DWELL_S = float(sys.argv[2]) if len(sys.argv) > 2 else 1.2
 # first 1x criticals of this case near 3780 and 4250 rpm (coupled FRF peaks 62.8 / 70.8 Hz)
 SPEEDS_RPM = [2000.0, 3000.0, 3780.0, 4250.0, 6000.0]
 
 with tempfile.TemporaryDirectory() as d:
     case = load_case(write_overhung_frame_case(d, bearing_c_n_s_per_m=3e4))
+    case = case.replace(runup=dataclasses.replace(case.runup, stop_rpm=max(SPEEDS_RPM)))  # the choice covers them
+    if N_ARG == "auto":
+        N, why = segment_choice(case)
+        print(why)
+    else:
+        N = int(N_ARG)
     m = build_spec(case, N).compile()
     w = np.array(SPEEDS_RPM) * np.pi / 30
     uc = coupled_unbalance_response(case, w, ["impeller"])
