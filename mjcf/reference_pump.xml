@@ -772,69 +772,221 @@
     <fixed name="bend28.rz" stiffness="2165000.758109609" springlength="0">
       <joint joint="seg28_rz" coef="1"/>
     </fixed>
-    <fixed name="zz1.ry" armature="0.0032285585889064283">
+    <fixed name="zz1.ry" armature="0.004869928068064837">
       <joint joint="seg1_ry" coef="0.5"/>
       <joint joint="seg2_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz2.ry" armature="0.004327924280391299">
+    <fixed name="zz2.ry" armature="0.006311865957267909">
       <joint joint="seg2_ry" coef="0.5"/>
       <joint joint="seg3_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz3.ry" armature="0.00647308529787355">
+    <fixed name="zz3.ry" armature="0.008321125026934838">
       <joint joint="seg3_ry" coef="0.5"/>
       <joint joint="seg4_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz4.ry" armature="0.008354069514275916">
+    <fixed name="zz4.ry" armature="0.00987636737945131">
       <joint joint="seg4_ry" coef="0.5"/>
       <joint joint="seg5_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz5.ry" armature="0.007435858558138922">
+    <fixed name="zz5.ry" armature="0.0115026058572768">
       <joint joint="seg5_ry" coef="0.5"/>
       <joint joint="seg6_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz6.ry" armature="0.005267799847728901">
+    <fixed name="zz6.ry" armature="0.012140923163049678">
       <joint joint="seg6_ry" coef="0.5"/>
       <joint joint="seg7_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz7.ry" armature="0.0036464303471986457">
+    <fixed name="zz7.ry" armature="0.012140923163049678">
       <joint joint="seg7_ry" coef="0.5"/>
       <joint joint="seg8_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz8.ry" armature="0.0037728085515945833">
+    <fixed name="zz8.ry" armature="0.012140923163049672">
       <joint joint="seg8_ry" coef="0.5"/>
       <joint joint="seg9_ry" coef="-0.5"/>
     </fixed>
-    <fixed name="zz1.rz" armature="0.0032285585889064283">
+    <fixed name="zz9.ry" armature="0.014009370120212793">
+      <joint joint="seg9_ry" coef="0.5"/>
+      <joint joint="seg10_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz10.ry" armature="0.019407892726401293">
+      <joint joint="seg10_ry" coef="0.5"/>
+      <joint joint="seg11_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz11.ry" armature="0.022937968375426672">
+      <joint joint="seg11_ry" coef="0.5"/>
+      <joint joint="seg12_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz12.ry" armature="0.022937968375426672">
+      <joint joint="seg12_ry" coef="0.5"/>
+      <joint joint="seg13_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz13.ry" armature="0.022937968375426672">
+      <joint joint="seg13_ry" coef="0.5"/>
+      <joint joint="seg14_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz14.ry" armature="0.02302551787304282">
+      <joint joint="seg14_ry" coef="0.5"/>
+      <joint joint="seg15_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz15.ry" armature="0.02311306737065895">
+      <joint joint="seg15_ry" coef="0.5"/>
+      <joint joint="seg16_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz16.ry" armature="0.0230255178730428">
+      <joint joint="seg16_ry" coef="0.5"/>
+      <joint joint="seg17_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz17.ry" armature="0.022937968375426696">
+      <joint joint="seg17_ry" coef="0.5"/>
+      <joint joint="seg18_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz18.ry" armature="0.022937968375426696">
+      <joint joint="seg18_ry" coef="0.5"/>
+      <joint joint="seg19_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz19.ry" armature="0.022937968375426672">
+      <joint joint="seg19_ry" coef="0.5"/>
+      <joint joint="seg20_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz20.ry" armature="0.019407892726401293">
+      <joint joint="seg20_ry" coef="0.5"/>
+      <joint joint="seg21_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz21.ry" armature="0.014009370120212798">
+      <joint joint="seg21_ry" coef="0.5"/>
+      <joint joint="seg22_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz22.ry" armature="0.012140923163049678">
+      <joint joint="seg22_ry" coef="0.5"/>
+      <joint joint="seg23_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz23.ry" armature="0.012140923163049678">
+      <joint joint="seg23_ry" coef="0.5"/>
+      <joint joint="seg24_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz24.ry" armature="0.012140923163049678">
+      <joint joint="seg24_ry" coef="0.5"/>
+      <joint joint="seg25_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz25.ry" armature="0.011502605857276796">
+      <joint joint="seg25_ry" coef="0.5"/>
+      <joint joint="seg26_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz26.ry" armature="0.010122867569989277">
+      <joint joint="seg26_ry" coef="0.5"/>
+      <joint joint="seg27_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz27.ry" armature="0.008856208037250022">
+      <joint joint="seg27_ry" coef="0.5"/>
+      <joint joint="seg28_ry" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz1.rz" armature="0.004869928068064837">
       <joint joint="seg1_rz" coef="0.5"/>
       <joint joint="seg2_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz2.rz" armature="0.004327924280391299">
+    <fixed name="zz2.rz" armature="0.006311865957267909">
       <joint joint="seg2_rz" coef="0.5"/>
       <joint joint="seg3_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz3.rz" armature="0.00647308529787355">
+    <fixed name="zz3.rz" armature="0.008321125026934838">
       <joint joint="seg3_rz" coef="0.5"/>
       <joint joint="seg4_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz4.rz" armature="0.008354069514275916">
+    <fixed name="zz4.rz" armature="0.00987636737945131">
       <joint joint="seg4_rz" coef="0.5"/>
       <joint joint="seg5_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz5.rz" armature="0.007435858558138922">
+    <fixed name="zz5.rz" armature="0.0115026058572768">
       <joint joint="seg5_rz" coef="0.5"/>
       <joint joint="seg6_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz6.rz" armature="0.005267799847728901">
+    <fixed name="zz6.rz" armature="0.012140923163049678">
       <joint joint="seg6_rz" coef="0.5"/>
       <joint joint="seg7_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz7.rz" armature="0.0036464303471986457">
+    <fixed name="zz7.rz" armature="0.012140923163049678">
       <joint joint="seg7_rz" coef="0.5"/>
       <joint joint="seg8_rz" coef="-0.5"/>
     </fixed>
-    <fixed name="zz8.rz" armature="0.0037728085515945833">
+    <fixed name="zz8.rz" armature="0.012140923163049672">
       <joint joint="seg8_rz" coef="0.5"/>
       <joint joint="seg9_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz9.rz" armature="0.014009370120212793">
+      <joint joint="seg9_rz" coef="0.5"/>
+      <joint joint="seg10_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz10.rz" armature="0.019407892726401293">
+      <joint joint="seg10_rz" coef="0.5"/>
+      <joint joint="seg11_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz11.rz" armature="0.022937968375426672">
+      <joint joint="seg11_rz" coef="0.5"/>
+      <joint joint="seg12_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz12.rz" armature="0.022937968375426672">
+      <joint joint="seg12_rz" coef="0.5"/>
+      <joint joint="seg13_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz13.rz" armature="0.022937968375426672">
+      <joint joint="seg13_rz" coef="0.5"/>
+      <joint joint="seg14_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz14.rz" armature="0.02302551787304282">
+      <joint joint="seg14_rz" coef="0.5"/>
+      <joint joint="seg15_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz15.rz" armature="0.02311306737065895">
+      <joint joint="seg15_rz" coef="0.5"/>
+      <joint joint="seg16_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz16.rz" armature="0.0230255178730428">
+      <joint joint="seg16_rz" coef="0.5"/>
+      <joint joint="seg17_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz17.rz" armature="0.022937968375426696">
+      <joint joint="seg17_rz" coef="0.5"/>
+      <joint joint="seg18_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz18.rz" armature="0.022937968375426696">
+      <joint joint="seg18_rz" coef="0.5"/>
+      <joint joint="seg19_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz19.rz" armature="0.022937968375426672">
+      <joint joint="seg19_rz" coef="0.5"/>
+      <joint joint="seg20_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz20.rz" armature="0.019407892726401293">
+      <joint joint="seg20_rz" coef="0.5"/>
+      <joint joint="seg21_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz21.rz" armature="0.014009370120212798">
+      <joint joint="seg21_rz" coef="0.5"/>
+      <joint joint="seg22_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz22.rz" armature="0.012140923163049678">
+      <joint joint="seg22_rz" coef="0.5"/>
+      <joint joint="seg23_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz23.rz" armature="0.012140923163049678">
+      <joint joint="seg23_rz" coef="0.5"/>
+      <joint joint="seg24_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz24.rz" armature="0.012140923163049678">
+      <joint joint="seg24_rz" coef="0.5"/>
+      <joint joint="seg25_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz25.rz" armature="0.011502605857276796">
+      <joint joint="seg25_rz" coef="0.5"/>
+      <joint joint="seg26_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz26.rz" armature="0.010122867569989277">
+      <joint joint="seg26_rz" coef="0.5"/>
+      <joint joint="seg27_rz" coef="-0.5"/>
+    </fixed>
+    <fixed name="zz27.rz" armature="0.008856208037250022">
+      <joint joint="seg27_rz" coef="0.5"/>
+      <joint joint="seg28_rz" coef="-0.5"/>
     </fixed>
     <fixed name="support.e1" stiffness="16908971.245263144" damping="1058.4977305065536" springlength="0">
       <joint joint="ib.housing.y" coef="0.4209110338024647"/>
