@@ -178,29 +178,31 @@ def plot_frfs(curves: Sequence[tuple], path, title: str = "", style=None) -> Pat
 
 
 # --------------------------------------------------------------------------------------- unbalance
-def unbalance_figure(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str = "",
+def unbalance_figure(curves: Sequence[tuple], title: str = "",
                      criticals_rpm: Sequence[float] = (), rated_speed_rpm: float | None = None) -> Figure:
-    """Bode plot of unbalance responses: ``curves`` = [(label, speed_rpm, complex amplitude m)].
+    """Bode plot of unbalance responses: ``curves`` = [(label, speed_rpm, complex amplitude m)]
+    or [(label, speed_rpm, x, {matplotlib line kwargs})] (default: solid and dashed in turn).
 
     Amplitude on a log axis from :func:`log_floor` (not down to the near-zero response at
     0 rpm); the legend gives each curve's largest amplitude and its speed."""
     fig, (a1, a2) = figure(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-    for i, (label, rpm, x) in enumerate(curves):
-        ls = "-" if i % 2 == 0 else "--"
+    for i, cv in enumerate(curves):
+        label, rpm, x = cv[:3]
+        kw = {"ls": "-" if i % 2 == 0 else "--", "lw": 1.2, **(cv[3] if len(cv) > 3 and cv[3] else {})}
         a = np.abs(x) * UM
         k = int(np.nanargmax(a)) if a.size else 0
         peak = f" (max {a[k]:.3g} um at {rpm[k]:.0f} rpm)" if a.size else ""
-        (line,) = a1.semilogy(rpm, a, ls, label=label + peak, lw=1.2)
-        a2.plot(rpm, phase_deg(x), ls, lw=1.0, color=line.get_color())
+        (line,) = a1.semilogy(rpm, a, label=label + peak, **kw)
+        a2.plot(rpm, phase_deg(x), **{**kw, "lw": 1.0, "color": line.get_color()})
     for c in criticals_rpm:
         for ax in (a1, a2):
             ax.axvline(c, color="k", ls=":", lw=0.8)
     if rated_speed_rpm:
         a1.axvline(rated_speed_rpm, color="grey", ls="-.", lw=0.8, label=f"rated {rated_speed_rpm:.0f} rpm")
         a2.axvline(rated_speed_rpm, color="grey", ls="-.", lw=0.8)
-    bottom = log_floor([(rpm, np.abs(x) * UM) for _, rpm, x in curves], rated_speed_rpm)
+    bottom = log_floor([(cv[1], np.abs(cv[2]) * UM) for cv in curves], rated_speed_rpm)
     if bottom is not None:
-        top = max(float(np.nanmax(np.abs(x))) for _, _, x in curves) * UM
+        top = max(float(np.nanmax(np.abs(cv[2]))) for cv in curves) * UM
         a1.set_ylim(bottom, top * 1.6)
     a1.set_ylabel("amplitude (um, 0-peak)")
     a2.set_ylabel("phase (deg)")

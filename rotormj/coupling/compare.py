@@ -238,7 +238,10 @@ def compare_figures(case, freq, comps, fig3, speeds, ui, uc, station) -> dict:
     y_i, z_i = ui.at(station)
     y_c, z_c = uc.at(station)
     p["figure7"] = ("figure7_unbalance_improved_vs_coupled.png", unbalance_figure(
-        [(f"{station}.y improved", rpm, y_i), (f"{station}.y coupled", rpm, y_c),
-         (f"{station}.z improved", rpm, z_i), (f"{station}.z coupled", rpm, z_c)],
+        # one colour per direction: the improved model solid, coupling (exact) dashed over it
+        [(f"{station}.y improved", rpm, y_i, {"color": "C0", "ls": "-", "lw": 2.0, "alpha": 0.6}),
+         (f"{station}.y coupled", rpm, y_c, {"color": "C0", "ls": "--"}),
+         (f"{station}.z improved", rpm, z_i, {"color": "C1", "ls": "-", "lw": 2.0, "alpha": 0.6}),
+         (f"{station}.z coupled", rpm, z_c, {"color": "C1", "ls": "--"})],
         f"Fig. 7: unbalance response at {station}", rated_speed_rpm=case.rated_speed_rpm))
     return p

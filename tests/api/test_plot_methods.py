@@ -43,6 +43,14 @@ def test_compare_plot_is_the_plot_dir_set(tmp_path):
     assert set(figs) == set(res.plots)
     assert sorted(p.name for p in (tmp_path / "api").iterdir()) == sorted(p.name for p in (tmp_path / "cli").iterdir())
     assert all(isinstance(f, Figure) and len(f.axes) == 2 for f in figs.values())
+    # the demo redraws its compare figures (and the others) through the same function
+    from rotormj.api.demo import DemoResult
+    from rotormj.demo import DemoResult as DemoRun
+
+    run = DemoRun(tmp_path / "demo", figure_data={"compare": dict(res.figure_data)})
+    demo_figs = DemoResult(run).plot(tmp_path / "demo")
+    assert set(demo_figs) == set(figs)
+    assert sorted(p.name for p in (tmp_path / "demo").iterdir()) == sorted(p.name for p in (tmp_path / "cli").iterdir())
 
 
 def test_review_plot_is_the_plot_dir_set(tmp_path):
