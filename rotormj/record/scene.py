@@ -450,15 +450,36 @@ class SceneWriter:
         speed = float(sub[-1, self._c_speed]) if self._c_speed is not None else 0.0
         pick = sub if sub.shape[0] <= ORBIT_POINTS else sub[_picks(sub.shape[0])]
         fit = self._orbit_fit(pick)
-        um = pick[:, self._c_yz] * 1e6
+        n = pick.shape[0]
+        raw = (pick[:, self._c_yz].T * 1e6).tobytes()  # station k: y at 2k, z at 2k + 1, n doubles each
+        pre, mid = self._station_heads(n, fit is not None)
         parts = [_doubles((1, 2), (float(t_s), speed))]
-        for k, name in enumerate(self._orbit_names):
-            body = [self._orbit_name_bytes[k], _ld(2, um[:, 2 * k].tobytes()), _ld(3, um[:, 2 * k + 1].tobytes())]
+        step = 8 * n
+        if fit is not None:
+            a, p = fit
+            fits = struct.pack("<" + "BdBdBdBd" * len(pre),
+                               *[x for k in range(len(pre)) for x in (0x21, a[2 * k], 0x29, p[2 * k],
+                                                                      0x31, a[2 * k + 1], 0x39, p[2 * k + 1])])
+        for k, head in enumerate(pre):
+            parts += [head, raw[2 * k * step:(2 * k + 1) * step], mid, raw[(2 * k + 1) * step:(2 * k + 2) * step]]
             if fit is not None:
-                a, p = fit
-                body.append(_doubles((4, 5, 6, 7), (a[2 * k], p[2 * k], a[2 * k + 1], p[2 * k + 1])))
-            parts.append(_ld(3, b"".join(body)))
+                parts.append(fits[36 * k:36 * (k + 1)])
         return b"".join(parts)
+
+    def _station_heads(self, n: int, with_fit: bool):
+        """The bytes before a station's y array (its field 3 key and length, the name, y's key and
+        length) and between its y and z arrays, for ``n`` points (kept per n)."""
+        cache = self.__dict__.setdefault("_heads", {})
+        if (n, with_fit) not in cache:
+            cache[(n, with_fit)] = self._make_heads(n, with_fit)
+        return cache[(n, with_fit)]
+
+    def _make_heads(self, n: int, with_fit: bool):
+        arr = _uvarint(8 * n)
+        body_len = lambda name: len(name) + 2 * (1 + len(arr) + 8 * n) + (36 if with_fit else 0)  # noqa: E731
+        pre = tuple(_uvarint(3 << 3 | 2) + _uvarint(body_len(nb)) + nb + bytes([0x12]) + arr
+                    for nb in self._orbit_name_bytes)
+        return pre, bytes([0x1a]) + arr
 
     def orbit_pb(self, t_s: float, rows: np.ndarray) -> bytes:
         """The last revolution (``rows``: samples, oldest first) of every station, um, and its 1x.
