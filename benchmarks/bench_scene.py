@@ -1,7 +1,8 @@
 """Cost of the Foxglove scene and orbit channels (/rotor/scene, /rotor/orbit at 5 frames per
 simulated second, the default, and 10): recording time and file size with and without them, same
 samples, same run.  The load average is printed: on a shared machine the CPU time is the steadier
-figure (best of 5, interleaved).
+figure; the median of the paired ratios of neighbouring runs is the steadiest, and the frame work
+timed inside the recorder a direct measure.
 
 Two measures: (1) the Recorder alone writing a synthetic 20 s run of the reference pump's
 recorded fields at 10 kHz (the strictest: no simulation time to hide in); (2) with --sim, a real
@@ -56,26 +57,54 @@ def record(path, fields, t, v, scene, block=500, fps=5.0):
     return time.perf_counter() - t0, time.process_time() - c0, os.path.getsize(path)
 
 
-def main(seconds=20.0, sim=False):
+def main(seconds=20.0, sim=False, reps=9):
+    import statistics
+
+    import rotormj.record.writer as W
+
     case = loads_case(reference_case_text())
     geom = scene_geometry(case)
     fields, t, v = fields_and_data(case, seconds)
-    res = {}
+    # the frame work done inside the recorder (scene + orbit messages, the orbit's samples), timed
+    # where it happens: a direct measure beside the with/without difference
+    frame_cpu = [0.0]
+    orig_frame = W.Recorder._write_frame
+
+    def timed_frame(self, *a):
+        c = time.process_time()
+        try:
+            return orig_frame(self, *a)
+        finally:
+            frame_cpu[0] += time.process_time() - c
+
+    W.Recorder._write_frame = timed_frame
     cases = (("without scene", None, 5.0), ("with scene, 5 fps (default)", geom, 5.0), ("with scene, 10 fps", geom, 10.0))
+    runs = {label: [] for label, _, _ in cases}
+    frames = {label: [] for label, _, _ in cases}
     with tempfile.TemporaryDirectory() as d:
-        for rep in range(5):  # interleaved, best of five: the machine is shared
-            for label, sc, fps in cases:
+        for rep in range(reps):  # interleaved, the order turned every repetition: the machine is shared
+            order = cases if rep % 2 == 0 else cases[::-1]
+            for label, sc, fps in order:
+                frame_cpu[0] = 0.0
                 w, c, size = record(Path(d) / f"{rep}.mcap", fields, t, v, sc, fps=fps)
-                b = res.get(label)
-                res[label] = (min(w, b[0]) if b else w, min(c, b[1]) if b else c, size)
-    w0, c0, s0 = res["without scene"]
+                runs[label].append((w, c, size))
+                frames[label].append(frame_cpu[0])
+    W.Recorder._write_frame = orig_frame
+    base = runs["without scene"]
+    w0, c0, s0 = min(r[0] for r in base), min(r[1] for r in base), base[0][2]
     print(f"load average {os.getloadavg()[0]:.1f} (2 cores)")
-    print(f"Recorder alone: {seconds:g} s at 10 kHz, {len(fields)} fields (best of 5, interleaved)")
+    print(f"Recorder alone: {seconds:g} s at 10 kHz, {len(fields)} fields ({reps} repetitions, interleaved; "
+          "best wall and CPU, and the median of the paired CPU ratios of neighbouring runs)")
     print(f"  {'without scene':28s}: {w0:.2f} s wall, {c0:.2f} s CPU, {s0 / 1e6:.2f} MB")
     for label, _, fps in cases[1:]:
-        w1, c1, s1 = res[label]
+        r = runs[label]
+        w1, c1, s1 = min(x[0] for x in r), min(x[1] for x in r), r[0][2]
+        paired = statistics.median(x[1] / y[1] for x, y in zip(r, base))
+        fr = statistics.median(frames[label])
         print(f"  {label:28s}: {w1:.2f} s wall, {c1:.2f} s CPU, {s1 / 1e6:.2f} MB; added {100 * (w1 / w0 - 1):+.1f} % wall, "
-              f"{100 * (c1 / c0 - 1):+.1f} % CPU, {100 * (s1 / s0 - 1):+.1f} % file size (target <= 10 %)")
+              f"{100 * (c1 / c0 - 1):+.1f} % CPU (best), {100 * (paired - 1):+.1f} % CPU (median paired), "
+              f"{100 * (s1 / s0 - 1):+.1f} % file size (target <= 10 %); frame work in the recorder "
+              f"{1e3 * fr:.0f} ms = {100 * fr / c0:.1f} % of the recording without scene")
     if sim:
         import rotormj.sim.runup as ru
         from rotormj.sim.cases import table4_case
