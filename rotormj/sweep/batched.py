@@ -6,8 +6,9 @@ point's model (:func:`rotormj.sim.runup.plan_run`), groups the points by model s
 sample) and steps each group, up to :data:`BATCH_POINTS` points at a time, with
 ``mujoco.rollout`` on ``workers`` threads (:func:`rotormj.sim.batch.run_batch`), writing every
 point's MCAP log as the single run does.  Its other analyses (modal, Campbell, unbalance,
-coupling) go to the process pool meanwhile, so both cores stay busy with the linear algebra
-and the stepping.  When both parts of a point are back its row is assembled exactly as
+coupling) run meanwhile in a thread of this process (the rollout and LAPACK release the GIL;
+a process pool's start-up costs more CPU than the analyses of a light point), so the cores
+stay busy with the linear algebra and the stepping.  When both parts of a point are back its row is assembled exactly as
 :func:`rotormj.sweep.run.evaluate_point` would (same columns, same order, same numbers:
 tests/sweep/test_batched.py) and written.
 
@@ -29,12 +30,12 @@ import queue
 import threading
 import time
 from collections import OrderedDict
-from concurrent.futures import FIRST_COMPLETED, wait
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from rotormj.sweep.run import (POINT_ERRORS, RESULT_VERSION, _stop_pool, linear_analyses, point_error, point_setup,
-                               run_task, runup_request, runup_results, verdict)
+from rotormj.sweep.run import (INTERRUPT_GRACE_S, POINT_ERRORS, RESULT_VERSION, _stop_pool, linear_analyses,
+                               point_error, point_setup, run_task, runup_request, runup_results, verdict)
 
 #: Points stepped together: at least the thread count keeps every thread busy; a Ctrl-C loses
 #: at most one batch's run-ups (they are computed again on resume).
@@ -232,20 +233,25 @@ def run_batched(todo: list[dict], finished, workers: int, messages=None) -> dict
     from rotormj.sweep.run import _mp_context, _worker_init
 
     parts: dict[str, _Part] = {}
-    pool_q: list[dict] = []
+    pool_q: list[dict] = []     # run-ups that cannot batch: process pool
+    lin_q: list[dict] = []      # the linear analyses: a thread of this process
     for t in todo:
         if t.get("error"):
             finished(run_task(t))  # a point that could not be built: recorded at once
             continue
         p = parts[t["key"]] = _Part(t, needs_analysis=has_linear_analyses(t["options"]))
         if p.needs_analysis:
-            pool_q.append(_part_task(t, "analyses"))
+            lin_q.append(_part_task(t, "analyses"))
     q: queue.Queue = queue.Queue()
     stop = _Flag()
     stepper = _Stepper([p.task for p in parts.values()], workers, q, stop)
     stepper.start()
     ex = None
+    # The analyses run beside the batch in one thread: LAPACK and the rollout release the GIL,
+    # and a process pool's start-up would cost more CPU than a light point's analyses.
+    lin = ThreadPoolExecutor(1, thread_name_prefix="rotormj-analyses")
     pending: set = set()
+    lin_pending: set = set()
     pooled: dict[str, str] = {}
     stepper_done = False
 
@@ -256,7 +262,7 @@ def run_batched(todo: list[dict], finished, workers: int, messages=None) -> dict
             finished(_merge(p))
 
     def take(rec):
-        """A record from the pool: an analyses part or a run-up part."""
+        """A part's record (run_task): the analyses, or a run-up computed on the pool."""
         p = parts.get(rec["key"])
         if p is None:
             return
@@ -295,11 +301,15 @@ def run_batched(todo: list[dict], finished, workers: int, messages=None) -> dict
             # as many parts in flight as workers: a queued call would still run after Ctrl-C
             while pool_q and len(pending) < workers:
                 pending.add(ex.submit(run_task, pool_q.pop(0)))
-            if stepper_done and not pending and not pool_q:
+            while lin_q and not lin_pending:
+                lin_pending.add(lin.submit(run_task, lin_q.pop(0)))
+            if stepper_done and not pending and not pool_q and not lin_pending and not lin_q:
                 break
-            if pending:
-                fin, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+            if pending or lin_pending:
+                fin, _ = wait(pending | lin_pending, timeout=0.2, return_when=FIRST_COMPLETED)
                 for f in fin:
+                    pending.discard(f)
+                    lin_pending.discard(f)
                     take(f.result())
             else:
                 try:
@@ -313,6 +323,11 @@ def run_batched(todo: list[dict], finished, workers: int, messages=None) -> dict
         if ex is not None:
             _stop_pool(ex, pending, take)
             ex = None
+        # the running analysis gets the pool's grace to finish (a thread cannot be ended)
+        fin, _ = wait(lin_pending, timeout=INTERRUPT_GRACE_S)
+        for f in fin:
+            if not f.cancelled() and f.exception() is None:
+                take(f.result())
         stepper.join()
         # points whose parts both finished before the stop are kept
         for msg in _drain(q):
@@ -322,6 +337,7 @@ def run_batched(todo: list[dict], finished, workers: int, messages=None) -> dict
     finally:
         if ex is not None:
             ex.shutdown(wait=True)
+        lin.shutdown(wait=False, cancel_futures=True)
     notes = []
     if stepper.batched:
         notes.append(f"{stepper.batched} run-ups batched in {stepper.batches} batches (mujoco.rollout, {workers} threads)")
