@@ -15,7 +15,8 @@ would reach if the engine's CPU work were spread over all cores without waiting
 (single-worker CPU / (engine CPU / cores)); the "cores used" column shows how much of the
 machine the engine got.
 
-Run: python benchmarks/bench_sweep.py [workers]
+Run: python benchmarks/bench_sweep.py [workers] [--runup-only]
+(``--runup-only``: the same study without the Campbell analyses, the stepping alone.)
 """
 
 import os
@@ -84,8 +85,8 @@ class TreeCPU:
         return False
 
 
-def bench(workers: int, batch: bool | None) -> dict:
-    study = loads_study(STUDY)
+def bench(workers: int, batch: bool | None, runup_only: bool = False) -> dict:
+    study = loads_study(STUDY.replace('["campbell", "runup"]', '["runup"]') if runup_only else STUDY)
     notes = []
     with tempfile.TemporaryDirectory() as d, TreeCPU() as cpu:
         t0 = time.perf_counter()
@@ -95,12 +96,14 @@ def bench(workers: int, batch: bool | None) -> dict:
     return {"wall_s": wall, "cpu_s": cpu.cpu_s, "ppm": 16 / wall * 60, "notes": notes, "batched": r.batched_runups}
 
 
-def main(workers: int | None = None):
+def main(workers: int | None = None, runup_only: bool = False):
     n = workers or default_workers()
+    if runup_only:
+        print("study: run-ups only (no Campbell analyses)")
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores (other work on the machine skews the wall figures)")
-    rows = [("1 worker (in process)", bench(1, False)),
-            (f"{n} workers, process pool (--no-batch)", bench(n, False)),
-            (f"{n} workers, batched (mujoco.rollout)", bench(n, True))]
+    rows = [("1 worker (in process)", bench(1, False, runup_only)),
+            (f"{n} workers, process pool (--no-batch)", bench(n, False, runup_only)),
+            (f"{n} workers, batched (mujoco.rollout)", bench(n, True, runup_only))]
     s1 = rows[0][1]
     print(f"{'engine':42s} {'wall s':>7s} {'CPU s':>7s} {'points/min':>10s} {'ratio':>6s} {'CPU bound':>9s} {'cores used':>10s}")
     for name, r in rows:
@@ -114,4 +117,5 @@ def main(workers: int | None = None):
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else None)
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(int(args[0]) if args else None, "--runup-only" in sys.argv)
