@@ -83,10 +83,11 @@ def bode_figure(track, station: str, criticals=(), prediction=None, rated_speed_
     return fig
 
 
-def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06) -> list[int]:
+def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06, avoid=(), extent: float | None = None) -> list[int]:
     """Indices of ``n`` points equally spaced along the length of the curve ``z`` (complex),
-    skipping any closer than ``min_gap`` x the curve's extent to one already chosen: speed
-    labels spread where the phasor moves, not piled up near the origin at low speed."""
+    skipping any closer than ``min_gap`` x the curve's extent (or ``extent``) to one already
+    chosen or to a point of ``avoid`` (another curve's labels): speed labels spread where the
+    phasor moves, not piled up near the origin at low speed."""
     z = np.asarray(z)
     ok = np.isfinite(z)
     if not np.any(ok):
@@ -95,11 +96,11 @@ def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06) -> list[int]:
     s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z[idx])))])
     if s[-1] <= 0:
         return [int(idx[0])]
-    ext = max(np.ptp(z[idx].real), np.ptp(z[idx].imag), 1e-300)
+    ext = extent if extent else max(np.ptp(z[idx].real), np.ptp(z[idx].imag), 1e-300)
     picked: list[int] = []
     for target in np.linspace(0, s[-1], n):
         k = int(idx[min(np.searchsorted(s, target), idx.size - 1)])
-        if all(abs(z[k] - z[j]) >= min_gap * ext for j in picked):
+        if all(abs(z[k] - z[j]) >= min_gap * ext for j in picked) and all(abs(z[k] - a) >= min_gap * ext for a in avoid):
             picked.append(k)
     return picked
 
@@ -113,10 +114,15 @@ def polar_figure(track, station: str, criticals=(), title: str = ""):
     """Polar (Nyquist) plot of the 1x phasors of one station: Re and Im in um, speeds labelled."""
     fig, ax = figure(figsize=(7, 7))
     rpm = track.speed_rpm
+    both = np.concatenate([track.get(station, d, 1) * UM for d in ("y", "z")])
+    ext = max(np.ptp(both.real), np.ptp(both.imag)) if np.any(np.isfinite(both)) else None
+    labelled: list = []
     for d, color in (("y", "C0"), ("z", "C1")):
         x1 = track.get(station, d, 1) * UM
         ax.plot(x1.real, x1.imag, "-", color=color, lw=1.1, label=f"{station}.{d} 1x")
-        for i in label_points(x1):
+        picks = label_points(x1, avoid=labelled, extent=ext)
+        labelled += [x1[i] for i in picks]
+        for i in picks:
             ax.plot(x1.real[i], x1.imag[i], "o", color=color, ms=3)
             ax.annotate(f"{rpm[i]:.0f}", (x1.real[i], x1.imag[i]), fontsize=7, textcoords="offset points",
                         xytext=(3, 3), color=color)
