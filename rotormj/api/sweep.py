@@ -64,12 +64,36 @@ class SweepResult(CommandResult):
             raise RotormjError("to_pandas needs pandas (pip install pandas); columns() gives numpy arrays") from None
         return pd.DataFrame(self.rows)
 
+    def plot(self, path: PathLike | None = None) -> dict:
+        """The sweep's figures (what ``rotormj sweep`` writes), redrawn by the same function from
+        the table and the points' stored curves: ``{"envelope": Figure, "criticals": Figure,
+        "critical_speed_map": Figure}`` (those the results allow; the map needs a varied bearing
+        stiffness: one line per critical and per value of the other parameters).  With ``path``
+        (a directory) each is also written there as ``<key>.png``."""
+        import json  # noqa: PLC0415
+
+        from rotormj.plots import save  # noqa: PLC0415
+        from rotormj.sweep.results import sweep_figures  # noqa: PLC0415
+
+        out = Path(self.run.out_dir)
+        info = json.loads((out / "study.json").read_text()) if (out / "study.json").is_file() else {}
+        curves = []
+        for r in self.run.rows:   # the table keeps the first 16 hex digits of a point's key
+            files = sorted((out / "points").glob(f"{r.get('key')}*.json")) if r.get("key") else []
+            if r.get("status") == "ok" and files:
+                curves.append(json.loads(files[0].read_text()).get("curves", {}))
+        figs = sweep_figures(self.study, [dict(r) for r in self.run.rows], info.get("plot_parameters", []),
+                             info.get("rated_speed_rpm"), curves)
+        return {k: save(fig, None if path is None else Path(path) / fname) for k, (fname, fig) in figs.items()}
+
     def _doc(self) -> dict:
         r = self.run
         return {"study": self.study, "out_dir": str(r.out_dir), "table": str(r.table_path),
                 "parquet": str(r.parquet_path) if r.parquet_path else None, "plots": [str(p) for p in r.plots],
                 "total": r.total, "computed": r.computed, "skipped": r.skipped, "failed": r.failed,
-                "interrupted": r.interrupted, "wall_s": r.wall_s, "rows": [_finite(row) for row in r.rows]}
+                "interrupted": r.interrupted, "wall_s": r.wall_s, "batched_runups": r.batched_runups,
+                "batches": r.batches, "pooled_runups": r.pooled_runups, "engine_notes": list(r.notes),
+                "rows": [_finite(row) for row in r.rows]}
 
 
 def _finite(row: dict) -> dict:
@@ -78,7 +102,9 @@ def _finite(row: dict) -> dict:
 
 
 def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str | None = None, out: PathLike | None = None,
-          retry_failed: bool = False, progress: Callable[[int, int, float | None], None] | None = None) -> SweepResult:
+          retry_failed: bool = False, batch: bool | None = None,
+          progress: Callable[[int, int, float | None], None] | None = None,
+          messages: Callable[[str], None] | None = None) -> SweepResult:
     """Run a parameter study (docs/sweeps.md): one row per point in ``OUT/results.csv``
     (``rotormj sweep``).
 
@@ -95,8 +121,15 @@ def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str
         Points already computed there are kept (a study resumes).
     retry_failed : bool, default False
         Compute the points that failed last time again.
+    batch : bool, optional
+        Step the run-ups of points that share a model structure together (``mujoco.rollout``
+        on ``workers`` threads, docs/sweeps.md "Batched run-ups"); default: when the study has
+        run-ups and more than one worker.  False: one process per point.
     progress : callable(done, total, eta_s), optional
         Called after every point (eta None until known).
+    messages : callable(str), optional
+        Called with what the engine wants shown: how many run-ups were batched, which went to
+        the process pool and why.
 
     Returns
     -------
@@ -124,6 +157,9 @@ def sweep(study: PathLike | Study, *, workers: int | None = None, scheduler: str
     if out is None:
         stem = Path(st.source_path).stem if st.source_path and not st.source_path.startswith("<") else slug(st.name)
         out = Path("logs") / stem
+    if batch and scheduler:
+        raise RotormjError("--batch runs on this machine; it cannot be combined with --scheduler")
     check_outputs(dirs=[("--out", out)], inputs=[study] if isinstance(study, (str, Path)) and "\n" not in str(study) else [])
-    r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress)
+    r = run_study(st, Path(out), workers=workers, scheduler=scheduler, retry_failed=retry_failed, progress=progress,
+                  batch=batch, messages=messages)
     return SweepResult(st.name, r)

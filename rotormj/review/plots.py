@@ -83,10 +83,11 @@ def bode_figure(track, station: str, criticals=(), prediction=None, rated_speed_
     return fig
 
 
-def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06) -> list[int]:
+def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06, avoid=(), extent: float | None = None) -> list[int]:
     """Indices of ``n`` points equally spaced along the length of the curve ``z`` (complex),
-    skipping any closer than ``min_gap`` x the curve's extent to one already chosen: speed
-    labels spread where the phasor moves, not piled up near the origin at low speed."""
+    skipping any closer than ``min_gap`` x the curve's extent (or ``extent``) to one already
+    chosen or to a point of ``avoid`` (another curve's labels): speed labels spread where the
+    phasor moves, not piled up near the origin at low speed."""
     z = np.asarray(z)
     ok = np.isfinite(z)
     if not np.any(ok):
@@ -95,11 +96,11 @@ def label_points(z: np.ndarray, n: int = 8, min_gap: float = 0.06) -> list[int]:
     s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z[idx])))])
     if s[-1] <= 0:
         return [int(idx[0])]
-    ext = max(np.ptp(z[idx].real), np.ptp(z[idx].imag), 1e-300)
+    ext = extent if extent else max(np.ptp(z[idx].real), np.ptp(z[idx].imag), 1e-300)
     picked: list[int] = []
     for target in np.linspace(0, s[-1], n):
         k = int(idx[min(np.searchsorted(s, target), idx.size - 1)])
-        if all(abs(z[k] - z[j]) >= min_gap * ext for j in picked):
+        if all(abs(z[k] - z[j]) >= min_gap * ext for j in picked) and all(abs(z[k] - a) >= min_gap * ext for a in avoid):
             picked.append(k)
     return picked
 
@@ -113,10 +114,15 @@ def polar_figure(track, station: str, criticals=(), title: str = ""):
     """Polar (Nyquist) plot of the 1x phasors of one station: Re and Im in um, speeds labelled."""
     fig, ax = figure(figsize=(7, 7))
     rpm = track.speed_rpm
+    both = np.concatenate([track.get(station, d, 1) * UM for d in ("y", "z")])
+    ext = max(np.ptp(both.real), np.ptp(both.imag)) if np.any(np.isfinite(both)) else None
+    labelled: list = []
     for d, color in (("y", "C0"), ("z", "C1")):
         x1 = track.get(station, d, 1) * UM
         ax.plot(x1.real, x1.imag, "-", color=color, lw=1.1, label=f"{station}.{d} 1x")
-        for i in label_points(x1):
+        picks = label_points(x1, avoid=labelled, extent=ext)
+        labelled += [x1[i] for i in picks]
+        for i in picks:
             ax.plot(x1.real[i], x1.imag[i], "o", color=color, ms=3)
             ax.annotate(f"{rpm[i]:.0f}", (x1.real[i], x1.imag[i]), fontsize=7, textcoords="offset points",
                         xytext=(3, 3), color=color)
@@ -198,3 +204,41 @@ def spectrogram_figure(spec, orders=(1, 2), title: str = ""):
     res = f"bins {df:.2g} Hz, segment {spec.nperseg} samples"
     ax.set_title(f"{title} ({res})" if title else f"{spec.field}: spectrogram ({res})")
     return fig
+
+
+def _safe(s: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in s)
+
+
+def review_figures(review) -> dict:
+    """Every figure of a review (what ``rotormj review --plot-dir`` writes):
+    ``{key: (file name, Figure)}`` with keys ``bode.<station>``, ``polar.<station>`` (and
+    ``.uncompensated`` with slow-roll compensation), ``orbits.<rpm>``, ``spectrogram``."""
+    from pathlib import Path as _P
+
+    rv = review
+    track, rated = rv.track, rv.rated_speed_rpm
+    title = (rv.summary.get("case") or {}).get("name") or _P(rv.path).stem
+    sr = rv.slow_roll
+    comp = f", slow-roll compensated ({sr.from_rpm:.0f}-{sr.to_rpm:.0f} rpm)" if sr is not None else ""
+    figs = {}
+    for s in track.stations:
+        cs = [c for c in rv.criticals if c.station == s]
+        figs[f"bode.{s}"] = (f"bode_{_safe(s)}.png", bode_figure(track, s, cs, rv.prediction, rated,
+                                                                  f"{title}: {s} order-tracked response{comp}"))
+        figs[f"polar.{s}"] = (f"polar_{_safe(s)}.png", polar_figure(track, s, cs, f"{title}: {s} 1x polar plot (labels: rpm){comp}"))
+        if rv.uncompensated_track is not None:
+            raw = rv.uncompensated_track
+            figs[f"bode.{s}.uncompensated"] = (f"bode_{_safe(s)}_uncompensated.png", bode_figure(
+                raw, s, (), None, rated, f"{title}: {s} order-tracked response, without slow-roll compensation"))
+            figs[f"polar.{s}.uncompensated"] = (f"polar_{_safe(s)}_uncompensated.png", polar_figure(
+                raw, s, (), f"{title}: {s} 1x polar plot, without slow-roll compensation"))
+    for rpm in dict.fromkeys(o.requested_rpm for o in rv.orbits):
+        group = [o for o in rv.orbits if o.requested_rpm == rpm]
+        figs[f"orbits.{float(rpm):g}"] = (f"orbits_{float(rpm):g}rpm.png", orbits_figure(
+            group, f"{title}: orbits near {float(rpm):g} rpm", rv.critical_speeds))
+    if rv.spectrogram is not None:
+        spec = rv.spectrogram
+        figs["spectrogram"] = (f"spectrogram_{_safe(spec.field)}.png",
+                               spectrogram_figure(spec, track.orders, f"{title}: {spec.field} spectrogram"))
+    return figs
