@@ -520,8 +520,12 @@ def _sigterm_as_interrupt():
         yield
         return
 
+    seen = []
+
     def handler(signum, frame):
-        raise KeyboardInterrupt("SIGTERM")
+        if not seen:  # the first one interrupts; a second during the clean-up is ignored
+            seen.append(signum)
+            raise KeyboardInterrupt("SIGTERM")
 
     signal.signal(signal.SIGTERM, handler)
     try:

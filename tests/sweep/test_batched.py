@@ -1,9 +1,14 @@
 """The batched engine of studies with run-ups: the same table and logs as one point at a time,
 structure groups and the process-pool fallback, Ctrl-C in the middle of a batch."""
 
+import os
+import signal
+import subprocess
+import sys
 import threading
 import time
 import _thread
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,6 +42,7 @@ segments = 6
 """
 
 _TIMING = ("wall_s", "runup_wall_s")
+REPO = Path(__file__).resolve().parents[2]
 
 
 def _table(path):
@@ -120,3 +126,49 @@ def test_ctrl_c_in_a_batch_keeps_the_logs_and_resumes(tmp_path):
     for r in read_table(again.table_path):
         log = read_log(tmp_path / r["log"])
         assert log.n_samples == 3000 and not log.errors
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+def test_sigterm_stops_a_batched_sweep_keeping_its_logs(tmp_path):
+    """SIGTERM to `rotormj sweep` while its batch steps: exit 143 with the interrupt message (no
+    traceback), every log readable with its samples and an "interrupted" warning, nothing left
+    running in its process group."""
+    study = tmp_path / "long.toml"
+    study.write_text(LONG)
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "sweep", str(study), "--workers", "2", "--out", str(out),
+                             "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, start_new_session=True)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 120:
+        ms = list((out / "points").glob("*.mcap")) if (out / "points").exists() else []
+        if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
+            break
+        if proc.poll() is not None:
+            pytest.fail(f"sweep ended early: {proc.stderr.read().decode()}")
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.kill(proc.pid, signal.SIGTERM)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        pytest.fail("SIGTERM: the sweep did not stop within 30 s")
+    assert proc.returncode == 143, err.decode()
+    assert b"Traceback" not in err and b"interrupted (SIGTERM):" in err, err.decode()
+    for m in (out / "points").glob("*.mcap"):
+        log = read_log(m)
+        assert 0 < log.n_samples < 3000
+        assert any("interrupted" in e.message for e in log.errors)
+    time.sleep(0.5)
+    left = [int(d) for d in os.listdir("/proc") if d.isdigit() and _pgid(int(d)) == proc.pid]
+    assert not left, left
+
+
+def _pgid(pid):
+    try:
+        head, tail = open(f"/proc/{pid}/stat").read().rsplit(")", 1)
+        st = tail.split()
+        return int(st[2]) if st[0] not in ("Z", "X") else None
+    except (OSError, ValueError, IndexError):
+        return None
