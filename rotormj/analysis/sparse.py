@@ -112,24 +112,66 @@ def _symmetric_modes(system, K, M, n_modes, min_frequency_hz):
     return 1j * np.sqrt(w2[ok][:n_modes]), phi[:, ok][:, :n_modes].astype(complex)
 
 
+def _pattern(system: LinearSystem):
+    """The union sparsity pattern of K, C, G, M and the speed terms' blocks.
+
+    Returns (rows, cols, values) with values a dict name -> real array on the pattern's slots
+    (``K``, ``C``, ``G``, ``M``) and ``terms``: for each speed term, the slots of its block.
+    """
+    n = system.n
+    mats = {k: scipy.sparse.coo_array(getattr(system, k)) for k in ("K", "C", "G", "M")}
+    keys = [m.row.astype(np.int64) * n + m.col for m in mats.values()]
+    for t in system.speed_terms:
+        i = np.asarray(t.idx, np.int64)
+        keys.append((i[:, None] * n + i[None, :]).ravel())
+    uniq, inv = np.unique(np.concatenate(keys), return_inverse=True)
+    values, at = {}, 0
+    for k, m in mats.items():
+        # float always: numpy gives an integer array for an empty matrix (C = 0), which would
+        # round the bearing tables' damping added to it
+        values[k] = np.bincount(inv[at:at + m.nnz], weights=m.data, minlength=uniq.size).astype(float)
+        at += m.nnz
+    terms = []
+    for t in system.speed_terms:
+        terms.append(inv[at:at + len(t.idx) ** 2])
+        at += len(t.idx) ** 2
+    return uniq // n, uniq % n, values, terms
+
+
 def sparse_receptance(system: LinearSystem, omega: np.ndarray, oi: np.ndarray, ii: np.ndarray, *,
                       speed_rad_s: float, synchronous: bool) -> np.ndarray:
     """``h[nf, n_out, n_in]``: one sparse LU of the dynamic stiffness per line.
 
     Fixed speed: ``K + j w (C + Omega G) - w^2 M``; synchronous (Omega = w at every line):
-    ``K + j w C - w^2 (M - j G)``, with speed-dependent bearings taken at w.
+    ``K + j w C - w^2 (M - j G)``, with speed-dependent bearings taken at w.  The matrices are
+    put on one sparsity pattern once (a line is then a few vector operations, bearing tables
+    included), then factorised by SuperLU (COLAMD ordering: a reverse Cuthill-McKee band
+    order without column pivoting freedom was 1.5 x faster but lost two digits, 4e-8 against
+    the dense solve instead of 1e-10).
     """
     n = system.n
+    pr, pc, val, term_slots = _pattern(system)
     F = np.zeros((n, ii.size), complex)
     F[ii, np.arange(ii.size)] = 1.0
+    out_rows = oi
     h = np.empty((omega.size, oi.size, ii.size), complex)
-    base = system if not (synchronous and system.speed_dependent) else None
     for k, w in enumerate(omega):
-        s_ = base or system.at_speed(float(w))
+        K, C = val["K"], val["C"]
+        if system.speed_terms:
+            K, C = K.copy(), C.copy()
+            sp = w if synchronous else speed_rad_s
+            for t, slots in zip(system.speed_terms, term_slots):
+                kt, ct = t.matrices_at([sp])
+                np.add.at(K, slots, kt[0].ravel())
+                np.add.at(C, slots, ct[0].ravel())
         if synchronous:
-            Z = s_.K + 1j * w * s_.C - w * w * (s_.M - 1j * s_.G)
+            z = K + 1j * w * C - w * w * (val["M"] - 1j * val["G"])
         else:
-            Z = s_.K + 1j * w * (s_.C + speed_rad_s * s_.G) - w * w * s_.M
-        lu = _lu(Z, f"receptance at {w / (2 * np.pi):g} Hz")
-        h[k] = lu.solve(F)[oi]
+            z = K + 1j * w * (C + speed_rad_s * val["G"]) - w * w * val["M"]
+        Z = scipy.sparse.csc_array((z, (pr, pc)), shape=(n, n))
+        try:
+            lu = spla.splu(Z)
+        except RuntimeError as e:  # "Factor is exactly singular"
+            raise RotormjError(f"receptance at {w / (2 * np.pi):g} Hz: the matrix is singular ({e})") from None
+        h[k] = lu.solve(F)[out_rows]
     return h
