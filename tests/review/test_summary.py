@@ -80,3 +80,21 @@ def test_bearing_outer_end_is_one_name():
     old = find_stations(["speed_rpm", "ib.y", "ib.z", "ib.support.y", "ib.support.z"])
     assert [s for s, _, _ in new] == [s for s, _, _ in old] == ["ib", "ib.housing"]
     assert old[1][1:] == ("ib.support.y", "ib.support.z")
+
+
+def test_run_up_log_reviewed_from_another_directory(tmp_path, monkeypatch):
+    """End to end, as the issue reports it: `rotormj run-up` in the case's directory, then
+    `rotormj review LOG --predict` from elsewhere."""
+    from rotormj.record import read_log
+
+    write_overhung_frame_case(tmp_path / "cases", lines=400, top_hz=400.0)
+    monkeypatch.chdir(tmp_path / "cases")
+    r = CliRunner().invoke(cli, ["run-up", "overhung_frame.toml", "--dwell-rpm", "2000", "--duration-s", "0.3",
+                                 "--segments", "12", "-o", "run.mcap", "--json"])
+    assert r.exit_code == 0, r.output
+    text = read_log(tmp_path / "cases" / "run.mcap").attachments["case.toml"].decode()
+    assert f'file = "{tmp_path / "cases" / "frame_frf.csv"}"' in text
+    (tmp_path / "elsewhere").mkdir()
+    r = _predict(tmp_path / "cases" / "run.mcap", tmp_path / "elsewhere", monkeypatch)
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout)["prediction"]["method"].startswith("coupled FRF")
