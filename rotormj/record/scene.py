@@ -416,11 +416,13 @@ class SceneWriter:
         e.metadata.add(key="deflection_scale", value=f"{s:g}")
         return upd.SerializeToString()
 
-    def _orbit_fit(self, sub):
-        """(amplitudes um, phases deg) of the 1x of every orbit column of ``sub`` (compact rows).
+    def _orbit_fit(self, sub, yz_um):
+        """(amplitudes um, phases deg) of the 1x of every orbit column; ``sub``: compact rows,
+        ``yz_um``: their orbit columns in um, transposed (2 n_stations, n).
 
         The 3x3 normal equations of y = c + a cos(theta) + b sin(theta) are inverted by their
-        adjugate in plain floats: np.linalg.solve's overhead was most of a frame's cost."""
+        adjugate in plain floats and applied as one product: np.linalg.solve's overhead (and a
+        dozen small numpy operations) were most of a frame's cost."""
         if self._c_angle is None or sub.shape[0] < 8:
             return None
         th = sub[:, self._c_angle]
@@ -435,11 +437,11 @@ class SceneWriter:
             return None
         c11, c12 = g00 * g22 - g02 * g02, g01 * g02 - g00 * g12
         c22 = g00 * g11 - g01 * g01
-        R = B @ sub[:, self._c_yz]
-        a = (c01 * R[0] + c11 * R[1] + c12 * R[2]) * (1e6 / det)
-        b = (c02 * R[0] + c12 * R[1] + c22 * R[2]) * (1e6 / det)
-        ph = a - 1j * b
-        return np.abs(ph), np.degrees(np.angle(ph))
+        # rows a and -b of G^-1 B: one product gives every column's cos and -sin coefficients
+        W = np.array([[c01, c11, c12], [-c02, -c12, -c22]]) @ B
+        ab = (W @ yz_um.T) * (1.0 / det)
+        ph = ab[0] + 1j * ab[1]
+        return np.abs(ph).tolist(), np.degrees(np.angle(ph)).tolist()
 
     def orbit(self, t_s: float, rows: np.ndarray) -> bytes:
         """`orbit_pb` encoded straight into the protobuf wire format (packed arrays from numpy)."""
@@ -449,9 +451,10 @@ class SceneWriter:
         """`orbit` of rows that hold only the columns ``orbit_need`` (what the recorder gathers)."""
         speed = float(sub[-1, self._c_speed]) if self._c_speed is not None else 0.0
         pick = sub if sub.shape[0] <= ORBIT_POINTS else sub[_picks(sub.shape[0])]
-        fit = self._orbit_fit(pick)
+        yz = pick[:, self._c_yz].T * 1e6  # station k: y at row 2k, z at 2k + 1, um
+        fit = self._orbit_fit(pick, yz)
         n = pick.shape[0]
-        raw = (pick[:, self._c_yz].T * 1e6).tobytes()  # station k: y at 2k, z at 2k + 1, n doubles each
+        raw = yz.tobytes()
         pre, mid = self._station_heads(n, fit is not None)
         parts = [_doubles((1, 2), (float(t_s), speed))]
         step = 8 * n
