@@ -24,9 +24,9 @@ def profile_with_dwell(rated_rpm, start_rpm, top_rpm, rate_rpm_per_s, dwell_s):
 
 
 def dwell_amplitude_m(log, station, direction, t_from_s, t_to_s, rpm):
-    """1x amplitude over [t_from_s, t_to_s] at constant speed: least squares on cos/sin of the spin angle."""
+    """1x amplitude over [t_from_s, t_to_s) at constant speed: least squares on cos/sin of the spin angle."""
     t = log.t_s
-    sel = (t >= t_from_s) & (t <= t_to_s)
+    sel = (t >= t_from_s) & (t < t_to_s)
     phi = rpm * np.pi / 30 * t[sel]
     a = np.column_stack([np.cos(phi), np.sin(phi), np.ones_like(phi)])
     c, *_ = np.linalg.lstsq(a, log[f"{station}.{direction}"][sel], rcond=None)
@@ -54,7 +54,9 @@ def main(argv=None):
     print(f"{run.status}: {run.log}, {run.duration_s:.2f} s simulated, {run.run.segments} segments, "
           f"speed tracking error {run.run.max_speed_error_rpm:.3g} rpm")
     log = run.read_log()
-    dwell = (log.t_s >= t_dwell + a.settle_s) & (log.t_s <= t_end_dwell)
+    # the sample at the dwell's last instant already feels the servo's feed-forward of the next ramp
+    # (its input is held over the sample interval around it), so the window ends one sample before
+    dwell = (log.t_s >= t_dwell + a.settle_s) & (log.t_s < t_end_dwell)
     print(f"dwell at {rated:g} rpm: {dwell.sum()} samples, speed {log['speed_rpm'][dwell].min():.2f}"
           f"-{log['speed_rpm'][dwell].max():.2f} rpm")
     # steady state of the FE model at the dwell speed (what the dwell settles to)
