@@ -71,8 +71,10 @@ def frf_fit(d: Path):
     he = structure_receptance(s, fe).h
     res = {}
     net()                          # warm-up (imports, first file read), not timed
-    for path, step in (("new", "adaptive"), ("previous", 2)):
-        MF.SEARCH_STEP = step     # pole search on every k-th line: adaptive k <= 3, or every 2nd
+    for path, step, trial in (("new", "adaptive", "normal"), ("previous", 2, "qr")):
+        # pole search on every k-th line (adaptive k <= 3, or every 2nd); line-search trials by
+        # the semi-normal equations or by the full QR solve
+        MF.SEARCH_STEP, MF.TRIAL_SSE = step, trial
         c0 = time.process_time()
         tn, nf = med_time(net, 3)
         cpu = (time.process_time() - c0) / 3
@@ -82,7 +84,7 @@ def frf_fit(d: Path):
         print(f"[{path}] network from a 4-port FRF file (2000 lines, 0.6-1200 Hz, {len(modes)} poles fitted, "
               f"{sum(m['in_band'] for m in modes)} in the band): {tn:.2f} s (CPU {cpu:.2f} s), worst entry 0-300 Hz "
               f"{max(v['max'] for v in e.values()):.3f} dB; target < 1 s")
-    MF.SEARCH_STEP = "adaptive"
+    MF.SEARCH_STEP, MF.TRIAL_SSE = "adaptive", "normal"
     print(f"  speed-up (previous / new): {res['previous'] / res['new']:.1f}x")
     if not QUICK:
         data = read_frf(d / "pedestal_1200.csv")

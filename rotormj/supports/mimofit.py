@@ -45,6 +45,9 @@ EXACT_FIT = 1e-4
 #: k <= 3 such that the sharpest start peak keeps at least 2 lines per half-power band) or an
 #: int k (2: the previous path).
 SEARCH_STEP = "adaptive"
+#: Sum of squares at a line-search trial: "normal" (semi-normal equations with refinement, no
+#: QR) or "qr" (the full solve, the previous path); see ``_Problem.trial_sse``.
+TRIAL_SSE = "normal"
 #: Relative fall of the sum of squares below which a Levenberg-Marquardt run stops.
 FIT_RTOL = 1e-6
 # weights floor, relative to an entry's peak magnitude
@@ -161,6 +164,33 @@ class _Problem:
         r = self.solve(theta)[3]
         return float(np.sum(r.real**2 + r.imag**2))
 
+    def trial_sse(self, theta):
+        """:meth:`sse` at a trial step of the line search, without the QR.
+
+        The semi-normal equations ``G y = A^T b`` (``G`` the Gram matrix of the scaled columns,
+        one batched matrix product) with one step of iterative refinement, and the residual
+        formed explicitly: the sum of squares exceeds the least-squares minimum by
+        ``|A dy|^2``, second order in the solution's error (about cond(A)^2 eps before the
+        refinement), far below what a step is judged by. A Gram matrix that is not positive
+        definite to working precision falls back to the QR (:meth:`sse`). The QR (and the
+        Jacobian) are formed only where a step is taken.
+        """
+        if TRIAL_SSE != "normal" or (self._cache is not None and np.array_equal(self._cache[0], theta)):
+            return self.sse(theta)
+        _, _, _, Ar, sc = self._scaled_columns(theta)
+        As = Ar / sc
+        AsT = As.transpose(0, 2, 1)
+        G = np.matmul(AsT, As)
+        try:
+            np.linalg.cholesky(G)
+        except np.linalg.LinAlgError:
+            return self.sse(theta)
+        y = np.linalg.solve(G, np.matmul(AsT, self.b[..., None]))
+        r = self.b[..., None] - np.matmul(As, y)
+        y = y + np.linalg.solve(G, np.matmul(AsT, r))
+        r = self.b[..., None] - np.matmul(As, y)
+        return float(np.sum(r**2))
+
     def normal(self, theta):
         """Gauss-Newton normal matrix J^T J and gradient J^T r (Kaufman's VARPRO Jacobian)."""
         x, An, Lc, res, B, wn, zeta, _ = self.solve(theta)
@@ -206,7 +236,7 @@ class _Problem:
                     lam *= 10
                     continue
                 t1 = np.clip(th + step, lo, hi)
-                s1 = self.sse(t1)
+                s1 = self.trial_sse(t1)
                 if s1 < sse:
                     rel = (sse - s1) / sse
                     th, sse = t1, s1
@@ -215,7 +245,7 @@ class _Problem:
                 lam *= 8
             if rel < FIT_RTOL:
                 break
-        return th, sse
+        return th, self.sse(th)
 
 
 def _chol_solve(L, b):
