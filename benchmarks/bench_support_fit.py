@@ -134,11 +134,26 @@ def main(quick=False, earliest=False):
         t = time.perf_counter()
         support_equivalent(load_case(Path(d) / "case.toml"))
         n_second = time.perf_counter() - t
+        # a second command is a new process: time the support in one (the model-building imports
+        # every command makes are done before the clock starts)
+        import subprocess
+
+        code = ("import time, rotormj.coupling.improved\n"
+                "from rotormj.case.loader import load_case\n"
+                "from rotormj.supports.equivalent import support_equivalent\n"
+                f"c = load_case({str(Path(d) / 'case.toml')!r})\n"
+                "t, p = time.perf_counter(), time.process_time()\n"
+                "support_equivalent(c)\n"
+                "print(time.perf_counter() - t, time.process_time() - p)\n")
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=dict(os.environ), check=True).stdout.split()
+        p_wall, p_cpu = float(out[-2]), float(out[-1])
     print(f"case with the 4-port CSV, chains: first command {t_first:.2f} s on the support (fit + store), second "
           f"command {t_second * 1e3:.1f} ms (stored fit read), later model builds in the same process "
           f"{t_again * 1e3:.2f} ms")
     print(f"same case, its default equivalent ({kind}): first command {n_first:.2f} s (fit + store), second command "
-          f"{n_second * 1e3:.1f} ms (stored network read; target < 0.2 s)")
+          f"{n_second * 1e3:.1f} ms (stored network read, same process); in a new process (a real second command) "
+          f"{p_wall * 1e3:.0f} ms wall, {p_cpu * 1e3:.0f} ms CPU (target < 0.2 s)")
     a = rows["new"]
     for old in paths[1:]:
         b = rows[old]

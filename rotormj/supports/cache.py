@@ -62,23 +62,29 @@ def _digest(path: str) -> str:
 
 
 _CODE: list = []
+# the modules whose source keys a stored fit
+_FIT_MODULES = ("rotormj.frf.assemble", "rotormj.frf.io", "rotormj.frf.decimate", "rotormj.supports.chains",
+                "rotormj.supports.fitting", "rotormj.supports.polefit", "rotormj.supports.mimofit",
+                "rotormj.supports.network", "rotormj.supports.equivalent", "rotormj.supports.sources",
+                "rotormj.supports.structure", "rotormj.supports.pedestal")
 
 
 def _code_fingerprint() -> str:
-    """SHA-256 of the fitting code's source (so an edited fit never reuses old results)."""
-    if not _CODE:
-        import importlib
+    """SHA-256 of the fitting code's source (so an edited fit never reuses old results).
 
+    The files are found beside this package, not imported: a second command that only reads
+    a stored fit should not pay for importing the fitting code (scipy.signal, scipy.stats:
+    about 0.5 s CPU).
+    """
+    if not _CODE:
+        root = Path(__file__).resolve().parents[1]          # the rotormj package
         hsh = hashlib.sha256()
-        for name in ("rotormj.frf.assemble", "rotormj.frf.io", "rotormj.frf.decimate", "rotormj.supports.chains",
-                     "rotormj.supports.fitting", "rotormj.supports.polefit", "rotormj.supports.mimofit",
-                     "rotormj.supports.network", "rotormj.supports.equivalent", "rotormj.supports.sources",
-                     "rotormj.supports.structure", "rotormj.supports.pedestal"):
-            m = importlib.import_module(name)  # rotormj.frf is also an API function: no attribute access
+        for name in _FIT_MODULES:
+            p = root.joinpath(*name.split(".")[1:]).with_suffix(".py")
             try:
-                hsh.update(Path(m.__file__).read_bytes())
+                hsh.update(p.read_bytes())
             except OSError:
-                hsh.update(m.__name__.encode())
+                hsh.update(name.encode())
         _CODE.append(hsh.hexdigest())
     return _CODE[0]
 
