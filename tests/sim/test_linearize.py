@@ -68,7 +68,8 @@ def test_forward_backward_split_with_shear():
     This holds because the disk turns with its section (psi, a tilt hinge on the segment's
     shear angle), as in the Timoshenko element; carried on the rigid segment (its slope) the
     split came out 12.6 % too large at N = 24 (18 % at N = 40: it did not converge).  Measured
-    at N = 24: frequencies within 0.07 %, second split +0.10 %.  The first pair's split is tiny
+    at N = 24: frequencies within 0.06 %, second split +0.19 % (+0.10 % before the zig-zag
+    armature of issue 17, which turns with the shaft and adds a little split).  The first pair's split is tiny
     (0.235 Hz, 0.24 % of its frequency) and comes from the shaft's own rotary inertia, which
     still turns with the segment's slope: measured +3.5 % of the split, 8e-5 of the
     frequency, inside the 0.3 % on the modes asserted here."""

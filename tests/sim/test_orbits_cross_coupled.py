@@ -121,13 +121,21 @@ def runup(case):
                         res.t_s, res["speed_rpm"], orders=(1,), revs_per_window=4)
 
 
-def test_slow_runup_follows_coupled_frf_off_resonance(case, runup):
+@pytest.fixture(scope="module")
+def coupled_fine(case):
+    """The coupled horizontal 1x at the impeller on a 2 rpm grid over the run (a parabolic
+    vertex on it is far finer than 2 rpm)."""
+    fine = np.arange(START_RPM, END_RPM, 2.0)
+    return fine, _coupled(case, fine).at("impeller")[0]
+
+
+def test_slow_runup_follows_coupled_frf_off_resonance(case, runup, coupled_fine):
     t, sp, ph = runup
     ref = _coupled(case, sp)
     Y, Z = ref.at("impeller")
     # the horizontal peak's half-power band, doubled about the peak, from the reference itself
-    fine = np.arange(START_RPM, END_RPM, 2.0)
-    amp = np.abs(_coupled(case, fine).at("impeller")[0])
+    fine, Yf = coupled_fine
+    amp = np.abs(Yf)
     kp = int(np.argmax(amp))
     band = fine[amp >= amp[kp] / np.sqrt(2)]
     lo, hi = fine[kp] - 2 * (fine[kp] - band[0]), fine[kp] + 2 * (band[-1] - fine[kp])
@@ -141,19 +149,18 @@ def test_slow_runup_follows_coupled_frf_off_resonance(case, runup):
     print("cross-coupled run-up, off-resonance max |error| (fraction, at rpm):", worst, "band", (lo, hi))
 
 
-def test_slow_runup_peak_speed_with_cross_coupled_bearings(case, runup):
+def test_slow_runup_peak_speed_with_cross_coupled_bearings(runup, coupled_fine):
     """Issue 11: the run-up's peak within 0.3 % of the coupled critical speed, with the
     cross-coupled, speed-dependent bearings.  Both peaks are parabolic vertices
     (rotormj.review.critical.find_criticals): the simulated one of the order-tracked 1x, the
-    coupled one on a 1 rpm grid.  Budget: sweep lag ~0.15 % (above), discretisation (the
+    coupled one on a 2 rpm grid.  Budget: sweep lag ~0.15 % (above), discretisation (the
     20-segment model's linearised peak speeds within 0.05 %), the parabola on 4-revolution
     windows (< 0.1 %)."""
     from rotormj.review.critical import find_criticals
 
     t, sp, ph = runup
-    fine = np.arange(5000.0, 5700.0, 1.0)
-    c = min(find_criticals(fine, _coupled(case, fine).at("impeller")[0], "impeller", "y"),
-            key=lambda q: abs(q.speed_rpm - COUPLED_Y_CRITICAL_RPM))
+    fine, Yf = coupled_fine
+    c = min(find_criticals(fine, Yf, "impeller", "y"), key=lambda q: abs(q.speed_rpm - COUPLED_Y_CRITICAL_RPM))
     assert abs(c.speed_rpm / COUPLED_Y_CRITICAL_RPM - 1) < 2e-3
     keep = t > t[0] + SKIP_S
     sim = [s for s in find_criticals(sp[keep], ph[keep, 0, 0], "impeller", "y") if abs(s.speed_rpm / c.speed_rpm - 1) < 0.05]
