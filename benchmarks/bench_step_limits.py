@@ -3,7 +3,8 @@ Table 4 chains at the rated speed, per segment count, with and without shear: de
 freedom, the fastest eigenvalue of the linearised model and the joints that carry its mode,
 the automatic RK4 step (0.8 x 2.78 / max |lambda|), the CPU cost per step and the realtime
 factor that follows (CPU time, so the figures hold on a shared machine); each without ("old",
-``[simulation] zigzag_inertia = false``) and with the zig-zag inertia tendons ("new", the default).
+``[simulation] zigzag_inertia = false``, root joints on the drive-end segment) and as built by
+default ("new": zig-zag inertia tendons, root on the middle segment).
 A real fastest eigenvalue (0 kHz) is an overdamped mode: a bearing dashpot c on the apparent mass
 of the shaft at the bearing, |lambda| ~ c / m.
 
@@ -41,7 +42,7 @@ def main():
     for shear, zz in ((False, False), (False, True), (True, False), (True, True)):
         c = replace(case, simulation=replace(case.simulation, shear=shear, zigzag_inertia=zz))
         for n in (10, 20, 30, 40):
-            m = build_spec(c, n, unbalance=False).compile()
+            m = build_spec(c, n, unbalance=False, root_segment=None if zz else 0).compile()
             lin = linearize(m, RATED_RAD_S)
             lam, vec = sl.eig(lin.A)
             k = int(np.argmax(np.abs(lam)))

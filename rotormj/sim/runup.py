@@ -328,7 +328,10 @@ def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: i
     """
     model, k, aid = plan.model, plan.substeps, plan.servo
     step = mujoco.mj_step
-    warn = d.warning
+    # numpy views of MjData's own arrays, bound once: the per-sample Python cost is part of
+    # the realtime factor (7-9 us per sample through the attribute lookups, issue 17)
+    wn, sens, ctrl_d = d.warning.number, d.sensordata, d.ctrl
+    i0, i1, i2 = (int(w) for w in _BAD)
     nb = 0
     if b0 == 0:
         # mj_step evaluates the sensors at the START of its last step (its mj_forward comes
@@ -336,16 +339,18 @@ def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: i
         # sample time.  One lead step at the start makes every sample exactly the state at its
         # time stamp (the lag was one step h: 1.8 degrees of 1x phase at 6000 rpm and h = 50 us
         # against the time axis; the schedule's servo inputs are shifted by h to match).
-        d.ctrl[aid] = ctrl[0] if len(ctrl) else d.ctrl[aid]
+        if len(ctrl):
+            ctrl_d[aid] = ctrl[0]
         step(model, d)
-        if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn0:
+        if wn[i0] + wn[i1] + wn[i2] != warn0:
             return 0, "diverged"
-    for i in range(b0, b1):
-        d.ctrl[aid] = ctrl[i]
+    ctrl_list = ctrl[b0:b1].tolist()
+    for c in ctrl_list:
+        ctrl_d[aid] = c
         step(model, d, nstep=k)
-        if warn[_BAD[0]].number + warn[_BAD[1]].number + warn[_BAD[2]].number != warn0:
+        if wn[i0] + wn[i1] + wn[i2] != warn0:
             return nb, "diverged"  # MuJoCo reset the state: not a sample
-        sd_out[nb] = d.sensordata
+        sd_out[nb] = sens
         nb += 1
         if stop_flag is not None and stop_flag:
             return nb, "interrupted"
