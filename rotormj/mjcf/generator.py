@@ -221,7 +221,7 @@ def hinge_stiffness(case: Case, xb, shear: bool = True, keep=()) -> np.ndarray:
 # the span over omega_cap^2 puts the zig-zag near omega_cap = 2 pi ZIGZAG_CAP_FACTOR f_band,
 # f_band = 1.5 x the case's top speed, whatever N.  The armature turns with the shaft, so it
 # also adds a little to the gyroscopic split of modes above the band (the impeller's tilt pair
-# at 404 Hz, 2.7 f_band: split +0.39 % of the FE model's at factor 20, +0.17 % at 40, +0.10 %
+# at 404 Hz, 2.7 f_band: split +0.48 % of the FE model's at factor 20, +0.19 % at 40, +0.10 %
 # without); hence 40.  Measured in docs/simulation-speed.md.
 ZIGZAG_CAP_FACTOR = 40.0
 
