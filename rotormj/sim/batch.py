@@ -40,7 +40,8 @@ import numpy as np
 
 from rotormj.errors import SimulationError
 from rotormj.mjcf.bearings import general_bearings
-from rotormj.sim.runup import BLOCK_SAMPLES, FIRST_BLOCK_SAMPLES, RunFeed, RunPlan, RunResult, initial_data
+from rotormj.sim.runup import (BLOCK_SAMPLES, FIRST_BLOCK_SAMPLES, RunFeed, RunPlan, RunResult, initial_data,
+                                step_controls)
 
 #: Upper bound of the rollout's output arrays (state and sensordata of every step of a block), bytes.
 BLOCK_BYTES = 32 * 2**20
@@ -183,10 +184,9 @@ def run_batch(plans: Sequence[RunPlan], outs: Sequence | None = None, *, nthread
             ctrl = np.zeros((len(act), nstep, m0.nu))
             for i, q in enumerate(act):
                 c = q.feed.schedule.ctrl
-                seg = c[b0:min(b1, c.size)]
+                # the single run's input per step (each sample's last step has the next input);
                 # a point with fewer samples holds its last input over the extra steps (discarded)
-                seg = np.r_[seg, np.full(b1 - b0 - seg.size, c[-1])] if seg.size < b1 - b0 else seg
-                ctrl[i, lead:, q.plan.servo] = np.repeat(seg, k)
+                ctrl[i, lead:, q.plan.servo] = step_controls(c, b0, b1, k)
                 ctrl[i, :lead, q.plan.servo] = c[0]
             state = np.empty((len(act), nstep, nstate))
             sens = np.empty((len(act), nstep, nsens))

@@ -283,8 +283,8 @@ def initial_data(plan: RunPlan, initial_qpos: dict | None = None) -> mujoco.MjDa
 class Schedule:
     """The spin servo's input per sample interval, precomputed from the profile.
 
-    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``, shifted by one step: see
-    :func:`step_block`): the profile's speed at the
+    ``ctrl[i]`` is held over interval i (ending at ``t_end_s[i]``; the RK4 steps of each
+    interval: :func:`step_controls`): the profile's speed at the
     interval's middle plus the feed-forward ``J alpha / kv`` of the ramp, so the servo tracks
     without lag.  ``target_rpm[i]`` is the profile's speed at the sample time.
     """
@@ -297,8 +297,7 @@ class Schedule:
 def control_schedule(plan: RunPlan) -> Schedule:
     p, dt = plan.profile, plan.sample_interval_s
     t_end = (np.arange(plan.n_samples) + 1) * dt
-    # ctrl[i] is held over the steps from t_end[i-1] + h to t_end[i] + h (step_block's lead step)
-    t_mid = t_end - 0.5 * dt + plan.timestep_s
+    t_mid = t_end - 0.5 * dt
     ctrl = p.speed_rad_s(t_mid) + plan.spin_inertia_kg_m2 * p.accel_rad_s2(t_mid) / plan.servo_kv_n_m_s
     return Schedule(_ro(t_end), _ro(p.speed_rpm(t_end)), _ro(ctrl))
 
@@ -316,6 +315,21 @@ def bad_warnings(d: mujoco.MjData) -> int:
     the counters are the reliable signal)."""
     w = d.warning
     return w[_BAD[0]].number + w[_BAD[1]].number + w[_BAD[2]].number
+
+
+def step_controls(ctrl: np.ndarray, b0: int, b1: int, k: int) -> np.ndarray:
+    """The servo input of every RK4 step of samples ``b0 .. b1`` (after the lead step of
+    :func:`step_block`), shape ((b1 - b0) k,).  Sample i's k steps run from t_end[i-1] + h to
+    t_end[i] + h: the first k - 1 lie in interval i (``ctrl[i]``), the last starts at the
+    sample time and lies in interval i + 1 (``ctrl[i + 1]``; the last sample holds its own), so
+    every step gets the input of the interval it is in and a profile's corners on the sample
+    grid stay sharp."""
+    n = len(ctrl)
+    i = np.arange(b0, b1)
+    out = np.empty((b1 - b0, k))
+    out[:, :k - 1] = np.asarray(ctrl)[np.minimum(i, n - 1), None]
+    out[:, k - 1] = np.asarray(ctrl)[np.minimum(i + 1, n - 1)]
+    return out.ravel()
 
 
 def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: int, sd_out: np.ndarray,
@@ -338,16 +352,21 @@ def step_block(plan: RunPlan, d: mujoco.MjData, ctrl: np.ndarray, b0: int, b1: i
         # before the RK4 update), so after k steps sensordata is the state one step before the
         # sample time.  One lead step at the start makes every sample exactly the state at its
         # time stamp (the lag was one step h: 1.8 degrees of 1x phase at 6000 rpm and h = 50 us
-        # against the time axis; the schedule's servo inputs are shifted by h to match).
+        # against the time axis).  Each sample's last step then starts at the sample time and
+        # belongs to the next interval: its servo input is the next one (step_controls).
         if len(ctrl):
             ctrl_d[aid] = ctrl[0]
         step(model, d)
         if wn[i0] + wn[i1] + wn[i2] != warn0:
             return 0, "diverged"
-    ctrl_list = ctrl[b0:b1].tolist()
-    for c in ctrl_list:
-        ctrl_d[aid] = c
-        step(model, d, nstep=k)
+    sc = step_controls(ctrl, b0, b1, k).reshape(b1 - b0, k)
+    cur, nxt = sc[:, 0].tolist(), sc[:, k - 1].tolist()
+    for j in range(b1 - b0):
+        if k > 1:
+            ctrl_d[aid] = cur[j]
+            step(model, d, nstep=k - 1)
+        ctrl_d[aid] = nxt[j]
+        step(model, d)
         if wn[i0] + wn[i1] + wn[i2] != warn0:
             return nb, "diverged"  # MuJoCo reset the state: not a sample
         sd_out[nb] = sens
