@@ -320,9 +320,9 @@ def entry_fits_figure(fit, title: str = "") -> Figure:
     if not items:
         from rotormj.errors import RotormjError
 
-        raise RotormjError("plot_entries: no FRF entry was fitted: the chains come from the support's structural "
-                           "model (its exact modes), not from a modal fit of measured FRFs; plot shows every entry "
-                           "against the chains")
+        raise RotormjError("plot_entries (--plot-entries): no FRF entry was fitted: the chains come from the "
+                           "support's structural model (its exact modes), not from a modal fit of measured FRFs; "
+                           "plot (--plot) shows every entry against the chains")
     return entry_grid_figure(items, "modal fit", title)
 
 

@@ -1,6 +1,7 @@
 """Every result whose CLI command draws a plot has plot(): it returns matplotlib Figures with the
 axes and lines of that plot (drawn by the function the CLI uses) and writes them when given a path."""
 import numpy as np
+import pytest
 from matplotlib.figure import Figure
 
 import rotormj
@@ -28,9 +29,12 @@ def test_campbell_frf_unbalance_plot(tmp_path):
 
 
 def test_fit_support_plots():
-    res = rotormj.fit_support("compressor", equivalent="chains")
+    res = rotormj.fit_support("compressor", equivalent="chains", plot_entries=None)
     fig = res.plot()
     assert len(fig.axes) == 4   # de.y, de.z, nde.y, nde.z
+    # a structural support's chains are exact (no entry fitted): a clear error, not an empty figure
+    with pytest.raises(rotormj.RotormjError, match="structural model"):
+        rotormj.fit_support(equivalent="chains").plot_entries()
     net = rotormj.fit_support("compressor", equivalent="network")
     fig = net.plot()
     shown = [ax for ax in fig.axes if ax.get_visible()]
