@@ -121,9 +121,11 @@ def campbell_figure(result, rated_speed_rpm: float | None = None, title: str = "
     ax.plot(rpm, rpm / 60, "k-", lw=1.2, label="1x")
     for k, c in enumerate(sorted(result.critical_speeds, key=lambda c: c.speed_rpm)):
         ax.plot(c.speed_rpm, c.frequency_hz, "ko", mfc="none", ms=8)
-        # right of and below the 1x line; every other one further down so neighbours do not collide
+        # alternately below-right and above-left of the point: both sides are clear of the rising
+        # 1x line, and two close criticals do not write over each other
         ax.annotate(f"{c.speed_rpm:.0f} rpm ({WHIRL_SHORT.get(c.whirl, c.whirl)})", (c.speed_rpm, c.frequency_hz),
-                    textcoords="offset points", xytext=(7, -13 - 11 * (k % 2)), ha="left", fontsize=8,
+                    textcoords="offset points", xytext=(7, -13) if k % 2 == 0 else (-7, 6),
+                    ha="left" if k % 2 == 0 else "right", fontsize=8,
                     bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8})
     if rated_speed_rpm:
         ax.axvline(rated_speed_rpm, color="grey", ls="-.", lw=1.0, label=f"rated {rated_speed_rpm:.0f} rpm")
