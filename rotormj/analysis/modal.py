@@ -53,8 +53,10 @@ class ModalResult:
     shapes: np.ndarray
 
     def as_dicts(self) -> list[dict]:
-        return [{"frequency_hz": float(f), "damping_ratio": float(z), "log_dec": float(d), "whirl": w}
-                for f, z, d, w in zip(self.frequency_hz, self.damping_ratio, self.log_dec, self.whirl)]
+        return [{"frequency_hz": float(f), "damping_ratio": float(z), "log_dec": float(d), "whirl": w,
+                 "whirl_ratio": float(r)}
+                for f, z, d, w, r in zip(self.frequency_hz, self.damping_ratio, self.log_dec, self.whirl,
+                                         self.whirl_ratio)]
 
 
 def state_matrix(system: LinearSystem, speed_rad_s: float) -> np.ndarray:

@@ -129,3 +129,16 @@ def test_campbell_rejects_unknown_method(pump):
 
     with pytest.raises(RotormjError, match="method"):
         campbell(pump, np.array([0.0, 10.0]), method="fast")
+
+
+def test_whirl_ratio_is_the_signed_axis_ratio_and_labels_follow_it():
+    """The whirl ratio of y = cos wt, z = e sin wt is e (minor / major axis, signed by the sense
+    of turning, as the modal JSON's whirl_ratio reports it); flatter than 1e-3 is planar."""
+    from rotormj.analysis.modal import whirl_label, whirl_ratio
+
+    for e, label in [(0.0, "planar"), (5e-4, "planar"), (-5e-4, "planar"), (0.01, "forward"),
+                     (-0.01, "backward"), (1.0, "forward"), (-1.0, "backward")]:
+        # y = Re(1 e^{jwt}), z = Re(-j e e^{jwt}) = e sin wt: turning from +y to +z for e > 0
+        r = float(whirl_ratio(1.0, -1j * e))
+        np.testing.assert_allclose(r, e, atol=1e-12)
+        assert whirl_label(r) == label, (e, r)
