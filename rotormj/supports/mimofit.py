@@ -201,13 +201,17 @@ class _Problem:
                             -(2j * wn[None] * w) * B2], axis=1)                      # d/d zeta
         xx = np.concatenate([x[:, :n], x[:, :n]], axis=1)                  # (ne, 2n)
         Dre = np.concatenate([D.real, D.imag], axis=0)                    # (2nf, 2n), real rows
-        Dr = self.wt2[:, :, None] * Dre[None] * xx[:, None, :]            # (ne, 2nf, 2n)
+        # entry e's derivative columns are Dw_e diag(xx_e): the residues scale the small
+        # (2n, 2n) products, not the (2nf, 2n) columns
+        Dw = self.wt2[:, :, None] * Dre[None]                             # (ne, 2nf, 2n)
+        DwT = Dw.transpose(0, 2, 1)
         # J = (I - Q Q^T) D: J^T J = D^T D - (Q^T D)^T (Q^T D); J^T r = D^T r (r is orthogonal
         # to the range of Q)
-        QtD = np.matmul(An.transpose(0, 2, 1), Dr)
-        JTJ = np.sum(np.matmul(Dr.transpose(0, 2, 1), Dr) - np.matmul(QtD.transpose(0, 2, 1), QtD), axis=0)
+        QtD = np.matmul(An.transpose(0, 2, 1), Dw)
+        Mw = np.matmul(DwT, Dw) - np.matmul(QtD.transpose(0, 2, 1), QtD)
+        JTJ = np.einsum("ei,eij,ej->ij", xx, Mw, xx)
         rr = np.concatenate([res.real, res.imag], axis=1)
-        g = np.sum(np.matmul(Dr.transpose(0, 2, 1), rr[..., None])[..., 0], axis=0)
+        g = np.sum(xx * np.matmul(DwT, rr[..., None])[..., 0], axis=0)
         return JTJ, g
 
     def fit(self, wn0, zeta0, wlo, whi, max_nfev=40):
