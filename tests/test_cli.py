@@ -29,7 +29,8 @@ def test_modal_json_contract():
     assert doc["speeds_rpm"] == [0.0, 1800.0, 3600.0]
     assert len(doc["modes"]) == 3 and all(len(m) == 4 for m in doc["modes"])
     m = doc["modes"][1][0]
-    assert set(m) == {"frequency_hz", "damping_ratio", "log_dec", "whirl"}
+    assert set(m) == {"frequency_hz", "damping_ratio", "log_dec", "whirl", "whirl_ratio"}
+    assert -1.0 <= m["whirl_ratio"] <= 1.0
     assert m["whirl"] in ("forward", "backward", "planar")
     for ms in doc["modes"]:
         f = [x["frequency_hz"] for x in ms]
