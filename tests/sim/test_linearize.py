@@ -79,6 +79,9 @@ def test_forward_backward_split_with_shear():
     f = linearize(build_spec(c, 24, unbalance=False, visual=False).compile(), w).frequencies_hz()[:4]
     np.testing.assert_allclose(f, fr, rtol=3e-3)
     split_fe, split_mj = fr[3] - fr[2], f[3] - f[2]
+    print(f"modes {np.round(100 * (f / fr - 1), 3)} %; split of the {fr[2]:.0f}/{fr[3]:.0f} Hz pair {split_mj:.3f} Hz "
+          f"against {split_fe:.3f} Hz ({100 * (split_mj / split_fe - 1):+.2f} %); first pair {f[1] - f[0]:.4f} against "
+          f"{fr[1] - fr[0]:.4f} Hz")
     assert split_fe > 0.04 * fr[2]  # the gyroscopic split is large here
     assert split_mj == pytest.approx(split_fe, rel=3e-3)
 
