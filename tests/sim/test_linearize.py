@@ -68,7 +68,8 @@ def test_forward_backward_split_with_shear():
     This holds because the disk turns with its section (psi, a tilt hinge on the segment's
     shear angle), as in the Timoshenko element; carried on the rigid segment (its slope) the
     split came out 12.6 % too large at N = 24 (18 % at N = 40: it did not converge).  Measured
-    at N = 24: frequencies within 0.07 %, second split +0.10 %.  The first pair's split is tiny
+    at N = 24: frequencies within 0.06 %, second split +0.19 % (+0.10 % before the zig-zag
+    armature of issue 17, which turns with the shaft and adds a little split).  The first pair's split is tiny
     (0.235 Hz, 0.24 % of its frequency) and comes from the shaft's own rotary inertia, which
     still turns with the segment's slope: measured +3.5 % of the split, 8e-5 of the
     frequency, inside the 0.3 % on the modes asserted here."""
@@ -78,6 +79,9 @@ def test_forward_backward_split_with_shear():
     f = linearize(build_spec(c, 24, unbalance=False, visual=False).compile(), w).frequencies_hz()[:4]
     np.testing.assert_allclose(f, fr, rtol=3e-3)
     split_fe, split_mj = fr[3] - fr[2], f[3] - f[2]
+    print(f"modes {np.round(100 * (f / fr - 1), 3)} %; split of the {fr[2]:.0f}/{fr[3]:.0f} Hz pair {split_mj:.3f} Hz "
+          f"against {split_fe:.3f} Hz ({100 * (split_mj / split_fe - 1):+.2f} %); first pair {f[1] - f[0]:.4f} against "
+          f"{fr[1] - fr[0]:.4f} Hz")
     assert split_fe > 0.04 * fr[2]  # the gyroscopic split is large here
     assert split_mj == pytest.approx(split_fe, rel=3e-3)
 
