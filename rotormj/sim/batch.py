@@ -81,7 +81,6 @@ class _Point:
     feed: RunFeed
     state: np.ndarray  # FULLPHYSICS state at the start of the next block
     done: bool = False
-    steps_before: int = 0
 
 
 def _block_samples(n_points: int, plan: RunPlan) -> int:

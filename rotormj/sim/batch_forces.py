@@ -182,17 +182,19 @@ class BatchForces:
 def batch_forces(models):
     """Install the batch callback for ``models`` while the block runs (restoring the previous
     control callback after).  Yields the :class:`BatchForces`, or None when no model has general
-    bearings.  Raises RuntimeError if the library is missing or another control callback is
-    installed (the single run's: runs in other threads of this process would lose it)."""
-    if not any(general_bearings(m) for m in models):
-        yield None
-        return
-    lib = load()
-    if lib is None:
-        raise RuntimeError("the batched bearing-force callback could not be compiled")
+    bearings.  Holds :data:`rotormj.sim.bearing_forces.session` throughout, also without general
+    bearings: a single run's callback installed meanwhile by another thread would be called by
+    the rollout's threads too.  Raises RuntimeError if the library is missing or a control
+    callback is installed anyway."""
     from rotormj.sim import bearing_forces as bf
 
-    with bf.session:  # a single run (or linearize) in another thread waits for the batch
+    with bf.session:
+        if not any(general_bearings(m) for m in models):
+            yield None
+            return
+        lib = load()
+        if lib is None:
+            raise RuntimeError("the batched bearing-force callback could not be compiled")
         with bf._lock:
             if mujoco.get_mjcb_control() is not None or bf._handlers:
                 raise RuntimeError("a control callback is installed: general bearings cannot be batched now")
