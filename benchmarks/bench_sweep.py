@@ -15,8 +15,10 @@ would reach if the engine's CPU work were spread over all cores without waiting
 (single-worker CPU / (engine CPU / cores)); the "cores used" column shows how much of the
 machine the engine got.
 
-Run: python benchmarks/bench_sweep.py [workers] [--runup-only]
-(``--runup-only``: the same study without the Campbell analyses, the stepping alone.)
+Run: python benchmarks/bench_sweep.py [workers] [--runup-only] [--repeat N]
+(``--runup-only``: the same study without the Campbell analyses, the stepping alone;
+``--repeat N``: every engine N times, interleaved, the fastest run of each shown: the load of
+a shared machine comes in bursts.)
 """
 
 import os
@@ -96,14 +98,22 @@ def bench(workers: int, batch: bool | None, runup_only: bool = False) -> dict:
     return {"wall_s": wall, "cpu_s": cpu.cpu_s, "ppm": 16 / wall * 60, "notes": notes, "batched": r.batched_runups}
 
 
-def main(workers: int | None = None, runup_only: bool = False):
+def main(workers: int | None = None, runup_only: bool = False, repeat: int = 1):
     n = workers or default_workers()
     if runup_only:
         print("study: run-ups only (no Campbell analyses)")
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores (other work on the machine skews the wall figures)")
-    rows = [("1 worker (in process)", bench(1, False, runup_only)),
-            (f"{n} workers, process pool (--no-batch)", bench(n, False, runup_only)),
-            (f"{n} workers, batched (mujoco.rollout)", bench(n, True, runup_only))]
+    engines = [("1 worker (in process)", 1, False), (f"{n} workers, process pool (--no-batch)", n, False),
+               (f"{n} workers, batched (mujoco.rollout)", n, True)]
+    best: dict = {}
+    for _ in range(repeat):
+        for name, w, batch in engines:
+            r = bench(w, batch, runup_only)
+            if name not in best or r["wall_s"] < best[name]["wall_s"]:
+                best[name] = r
+    rows = [(name, best[name]) for name, _, _ in engines]
+    if repeat > 1:
+        print(f"fastest of {repeat} runs per engine")
     s1 = rows[0][1]
     print(f"{'engine':42s} {'wall s':>7s} {'CPU s':>7s} {'points/min':>10s} {'ratio':>6s} {'CPU bound':>9s} {'cores used':>10s}")
     for name, r in rows:
@@ -117,5 +127,7 @@ def main(workers: int | None = None, runup_only: bool = False):
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(int(args[0]) if args else None, "--runup-only" in sys.argv)
+    argv = sys.argv[1:]
+    rep = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 1
+    args = [a for i, a in enumerate(argv) if not a.startswith("--") and (i == 0 or argv[i - 1] != "--repeat")]
+    main(int(args[0]) if args else None, "--runup-only" in argv, rep)

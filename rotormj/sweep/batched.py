@@ -6,9 +6,8 @@ point's model (:func:`rotormj.sim.runup.plan_run`), groups the points by model s
 sample) and steps each group, up to :data:`BATCH_POINTS` points at a time, with
 ``mujoco.rollout`` on ``workers`` threads (:func:`rotormj.sim.batch.run_batch`), writing every
 point's MCAP log as the single run does.  Its other analyses (modal, Campbell, unbalance,
-coupling) run meanwhile in a thread of this process (the rollout and LAPACK release the GIL;
-a process pool's start-up costs more CPU than the analyses of a light point), so the cores
-stay busy with the linear algebra and the stepping.  When both parts of a point are back its row is assembled exactly as
+coupling) run meanwhile on the process pool (:data:`ANALYSES_IN_THREAD`), so the cores stay
+busy with the linear algebra and the stepping.  When both parts of a point are back its row is assembled exactly as
 :func:`rotormj.sweep.run.evaluate_point` would (same columns, same order, same numbers:
 tests/sweep/test_batched.py) and written.
 
@@ -36,6 +35,12 @@ from pathlib import Path
 
 from rotormj.sweep.run import (INTERRUPT_GRACE_S, POINT_ERRORS, RESULT_VERSION, _stop_pool, linear_analyses,
                                point_error, point_setup, run_task, runup_request, runup_results, verdict)
+
+#: The linear analyses in a thread of this process (True) or on the process pool (False, the
+#: default: in a thread their Python work competes for the GIL with the recording of the batch
+#: and stalls the rollout; measured with benchmarks/bench_sweep.py, 16 points: 7.8-8.5 s on the
+#: pool against 7.8-10.8 s in a thread, load average 2).
+ANALYSES_IN_THREAD = False
 
 #: Points stepped together: at least the thread count keeps every thread busy; a Ctrl-C loses
 #: at most one batch's run-ups (they are computed again on resume).
@@ -241,14 +246,13 @@ def run_batched(todo: list[dict], finished, workers: int, messages=None) -> dict
             continue
         p = parts[t["key"]] = _Part(t, needs_analysis=has_linear_analyses(t["options"]))
         if p.needs_analysis:
-            lin_q.append(_part_task(t, "analyses"))
+            (lin_q if ANALYSES_IN_THREAD else pool_q).append(_part_task(t, "analyses"))
     q: queue.Queue = queue.Queue()
     stop = _Flag()
     stepper = _Stepper([p.task for p in parts.values()], workers, q, stop)
     stepper.start()
     ex = None
-    # The analyses run beside the batch in one thread: LAPACK and the rollout release the GIL,
-    # and a process pool's start-up would cost more CPU than a light point's analyses.
+    # with ANALYSES_IN_THREAD the analyses run beside the batch in one thread of this process
     lin = ThreadPoolExecutor(1, thread_name_prefix="rotormj-analyses")
     pending: set = set()
     lin_pending: set = set()
