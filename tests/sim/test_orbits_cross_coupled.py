@@ -95,8 +95,8 @@ def test_dwell_orbit_matches_coupled_frf(case, model, rpm):
 # off the doubled half-power band: alpha / (zeta w)^2 = 0.06 for the horizontal mode (~1 %);
 # the vertical flank at 5750 rpm is 4.3 % below 6007.  Peak lag: the envelope trails the steady
 # curve by ~1.5-2 tau in time (tau = 1 / (zeta w) = 34 ms), 2 Hz/s x 68 ms = 8 rpm (0.15 %);
-# at 8 Hz/s it would be 0.6 %.  The vertical critical (1.6 %, tau = 0.1 s) would need 1.2 Hz/s
-# for 0.3 % and is left to the dwells above.
+# at 8 Hz/s it would be 0.6 %.  The vertical critical (1.6 %, tau = 0.1 s) needs <= 1.2 Hz/s
+# for 0.3 %: it has a run of its own below (runup_z).
 START_RPM, END_RPM, RATE_HZ_S = 4300.0, 5750.0, 8.0
 SLOW_RPM, SLOW_RATE_HZ_S = (5200.0, 5450.0), 2.0
 SKIP_S = 0.4  # start transient, 4 tau of the least-damped mode
@@ -171,3 +171,46 @@ def test_slow_runup_peak_speed_with_cross_coupled_bearings(runup, coupled_fine):
           f"amplitude {100 * (s.amplitude_m / c.amplitude_m - 1):+.2f} %")
     assert abs(err) < 0.003, (s.speed_rpm, c.speed_rpm)
     assert err > -0.002  # the sweep delays the peak: one found early would mean something else is wrong
+
+
+# The vertical critical (6007 rpm, 1.6 %: tau = 1 / (zeta w) = 0.1 s) in a run of its own:
+# 5600 -> 5900 rpm at 8 Hz/s (0.6 s, past the start transient), 0.8 Hz/s to 6120 rpm, then on
+# to 6200 rpm.  Peak lag ~1.5-2 tau: 0.8 Hz/s x 0.2 s = 0.16 Hz = 10 rpm (0.16 %).
+Z_PROFILE_RPM = (5600.0, 5900.0, 6120.0, 6200.0)
+Z_RATES_HZ_S = (8.0, 0.8, 8.0)
+COUPLED_Z_CRITICAL_RPM = 6007.0  # see the module docstring (rechecked in the test)
+
+
+@pytest.fixture(scope="module")
+def runup_z(case):
+    t = [0.0]
+    for a, b, r in zip(Z_PROFILE_RPM[:-1], Z_PROFILE_RPM[1:], Z_RATES_HZ_S):
+        t.append(t[-1] + (b - a) / (60.0 * r))
+    res = run_profile(case, SpeedProfile.table(t, list(Z_PROFILE_RPM)), segments=N_RUNUP,
+                      record_rate_hz=Z_PROFILE_RPM[-1] / 60 * 20, model=build_spec(case, N_RUNUP).compile())
+    assert res.status == "completed"
+    return track_orders(res["spin_angle_rad"], np.column_stack([res["impeller.y"], res["impeller.z"]]),
+                        res.t_s, res["speed_rpm"], orders=(1,), revs_per_window=4)
+
+
+def test_slow_runup_vertical_peak_speed_with_cross_coupled_bearings(case, runup_z):
+    """Issue 11: the vertical (least damped) peak of a slow run-up within 0.3 % of the coupled
+    critical speed, with the cross-coupled, speed-dependent bearings.  Budget: sweep lag
+    ~0.16 % (above), discretisation (20 segments: peak speeds of the linearised model within
+    0.05 %), the parabola on 4-revolution windows (< 0.1 %)."""
+    from rotormj.review.critical import find_criticals
+
+    fine = np.arange(Z_PROFILE_RPM[0], Z_PROFILE_RPM[-1], 2.0)
+    Zf = _coupled(case, fine).at("impeller")[1]
+    c = min(find_criticals(fine, Zf, "impeller", "z"), key=lambda q: abs(q.speed_rpm - COUPLED_Z_CRITICAL_RPM))
+    assert abs(c.speed_rpm / COUPLED_Z_CRITICAL_RPM - 1) < 2e-3
+    t, sp, ph = runup_z
+    keep = t > t[0] + SKIP_S
+    sim = [s for s in find_criticals(sp[keep], ph[keep, 0, 1], "impeller", "z") if abs(s.speed_rpm / c.speed_rpm - 1) < 0.05]
+    assert sim, "no simulated vertical peak within 5 % of the coupled critical"
+    s = min(sim, key=lambda q: abs(q.speed_rpm - c.speed_rpm))
+    err = s.speed_rpm / c.speed_rpm - 1
+    print(f"cross-coupled run-up: z peak {s.speed_rpm:.0f} rpm vs coupled {c.speed_rpm:.0f} rpm ({100 * err:+.2f} %), "
+          f"amplitude {100 * (s.amplitude_m / c.amplitude_m - 1):+.2f} %")
+    assert abs(err) < 0.003, (s.speed_rpm, c.speed_rpm)
+    assert err > -0.002  # the sweep delays the peak
