@@ -81,23 +81,27 @@ def test_batched_study_gives_the_single_worker_table_and_logs(tmp_path):
     assert rows[0]["runup_peak_impeller_um"] != rows[1]["runup_peak_impeller_um"]
 
 
-LONG = """
+# 15 s simulated per point at 1 kHz: long enough that the interrupt lands while the batch steps
+# (at 1000 rpm/s, 3 s, an idle machine finished both points within the watcher's 0.3 s wait)
+LONG_RATE_RPM_PER_S, LONG_STOP_RPM, LONG_RECORD_HZ = 200, 3000, 1000
+LONG_SAMPLES = LONG_STOP_RPM // LONG_RATE_RPM_PER_S * LONG_RECORD_HZ
+LONG = f"""
 [study]
 name = "long"
 [vary]
-"unbalance[0].phase_deg" = {values = [0, 180]}
+"unbalance[0].phase_deg" = {{values = [0, 180]}}
 [run]
 analyses = ["runup"]
 [run.runup]
-stop_rpm = 3000
-rate_rpm_per_s = 1000
+stop_rpm = {LONG_STOP_RPM}
+rate_rpm_per_s = {LONG_RATE_RPM_PER_S}
 segments = 6
-record_rate_hz = 1000
+record_rate_hz = {LONG_RECORD_HZ}
 """
 
 
 def test_ctrl_c_in_a_batch_keeps_the_logs_and_resumes(tmp_path):
-    """Ctrl-C while the batch steps (3 s simulated per point): the logs hold what was recorded
+    """Ctrl-C while the batch steps (15 s simulated per point): the logs hold what was recorded
     and say the run was interrupted; the points are not in the table; running the study again
     computes them."""
     logs = [tmp_path / "points"]
@@ -119,13 +123,13 @@ def test_ctrl_c_in_a_batch_keeps_the_logs_and_resumes(tmp_path):
     assert run.interrupted and run.computed == 0
     for m in logs[0].glob("*.mcap"):
         log = read_log(m)
-        assert 0 < log.n_samples < 3000
+        assert 0 < log.n_samples < LONG_SAMPLES
         assert any("interrupted" in e.message for e in log.errors)
     again = run_study(loads_study(LONG), tmp_path, workers=2, batch=True, plots=False)
     assert again.computed == 2 and again.failed == 0
     for r in read_table(again.table_path):
         log = read_log(tmp_path / r["log"])
-        assert log.n_samples == 3000 and not log.errors
+        assert log.n_samples == LONG_SAMPLES and not log.errors
 
 
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
@@ -158,7 +162,7 @@ def test_sigterm_stops_a_batched_sweep_keeping_its_logs(tmp_path):
     assert b"Traceback" not in err and b"interrupted (SIGTERM):" in err, err.decode()
     for m in (out / "points").glob("*.mcap"):
         log = read_log(m)
-        assert 0 < log.n_samples < 3000
+        assert 0 < log.n_samples < LONG_SAMPLES
         assert any("interrupted" in e.message for e in log.errors)
     time.sleep(0.5)
     left = [int(d) for d in os.listdir("/proc") if d.isdigit() and _pgid(int(d)) == proc.pid]
