@@ -100,20 +100,29 @@ class SignalFlag:
 
 
 # Depth of the critical sections in which a KeyboardInterrupt would leave the file
-# inconsistent (half-built chunk index); signals arriving there are raised on leaving.
-_critical_depth = 0
+# inconsistent (half-built chunk index); signals arriving there are raised on leaving.  Per
+# thread: Python runs signal handlers, and so raises KeyboardInterrupt, in the main thread
+# only, so only the main thread's own sections defer it.  (A process-wide count deferred a
+# Ctrl-C whenever a recorder fed from a background thread, the batched sweep's stepper, was
+# inside a section, and then raised it in that thread, where the sweep never saw it.)
+_critical_local = threading.local()
 _pending_interrupt: int | None = None
+
+
+def _critical_depth() -> int:
+    return getattr(_critical_local, "depth", 0)
 
 
 @contextlib.contextmanager
 def _critical():
-    global _critical_depth, _pending_interrupt
-    _critical_depth += 1
+    global _pending_interrupt
+    _critical_local.depth = _critical_depth() + 1
     try:
         yield
     finally:
-        _critical_depth -= 1
-    if _critical_depth == 0 and _pending_interrupt is not None:
+        _critical_local.depth -= 1
+    if (_critical_local.depth == 0 and _pending_interrupt is not None
+            and threading.current_thread() is threading.main_thread()):
         signum, _pending_interrupt = _pending_interrupt, None
         raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
 
@@ -154,7 +163,7 @@ def graceful_signals(*, raise_interrupt: bool = True) -> Iterator[SignalFlag]:
         if flag.signum is None:
             flag.signum = signum
         if raise_interrupt and first:
-            if _critical_depth:
+            if _critical_depth():  # the handler runs in the main thread: its own depth
                 _pending_interrupt = signum
             else:
                 raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
