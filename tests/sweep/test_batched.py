@@ -5,9 +5,7 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
-import _thread
 from pathlib import Path
 
 import numpy as np
@@ -100,28 +98,44 @@ record_rate_hz = {LONG_RECORD_HZ}
 """
 
 
+def _default_sigint():
+    # the Ctrl-C under test is a terminal's: the sweep starts with the default SIGINT disposition
+    # (a child inherits an ignored SIGINT from a test process that has one, and Python keeps it)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
 def test_ctrl_c_in_a_batch_keeps_the_logs_and_resumes(tmp_path):
-    """Ctrl-C while the batch steps (15 s simulated per point): the logs hold what was recorded
-    and say the run was interrupted; the points are not in the table; running the study again
-    computes them."""
-    logs = [tmp_path / "points"]
-
-    def interrupt_when_logging():
-        t0 = time.monotonic()
-        while time.monotonic() - t0 < 60:
-            ms = list(logs[0].glob("*.mcap")) if logs[0].exists() else []
-            if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
-                time.sleep(0.3)
-                _thread.interrupt_main()
-                return
-            time.sleep(0.05)
-
-    threading.Thread(target=interrupt_when_logging, daemon=True).start()
-    with pytest.raises(KeyboardInterrupt) as ei:
-        run_study(loads_study(LONG), tmp_path, workers=2, batch=True, plots=False)
-    run = ei.value.args[0]
-    assert run.interrupted and run.computed == 0
-    for m in logs[0].glob("*.mcap"):
+    """Ctrl-C (SIGINT to `rotormj sweep`) while the batch steps (15 s simulated per point):
+    exit 130, the logs hold what was recorded and say the run was interrupted, the points are
+    not in the table; running the study again computes them.  (In a process of its own: an
+    in-process interrupt_main() in the full suite was not delivered reliably.)"""
+    study = tmp_path / "long.toml"
+    study.write_text(LONG)
+    env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "sweep", str(study), "--workers", "2", "--out",
+                             str(tmp_path), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+                            start_new_session=True, preexec_fn=_default_sigint)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 120:
+        ms = list((tmp_path / "points").glob("*.mcap")) if (tmp_path / "points").exists() else []
+        if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
+            break
+        if proc.poll() is not None:
+            pytest.fail(f"sweep ended early: {proc.stderr.read().decode()}")
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.kill(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        pytest.fail("SIGINT: the sweep did not stop within 30 s")
+    assert proc.returncode == 130, err.decode()
+    assert b"Traceback" not in err, err.decode()
+    logs = list((tmp_path / "points").glob("*.mcap"))
+    assert len(logs) == 2
+    for m in logs:
         log = read_log(m)
         assert 0 < log.n_samples < LONG_SAMPLES
         assert any("interrupted" in e.message for e in log.errors)
