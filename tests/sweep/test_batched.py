@@ -15,6 +15,7 @@ from rotormj.record import read_log
 from rotormj.case.loader import reference_case_text
 from rotormj.sweep import load_study, loads_study, run_study
 from rotormj.sweep.results import read_table
+from tests.test_hostile import _default_sigint
 
 # Four points (zipped): two sampled at 2 kHz (5 RK4 steps per sample: one batch), one at 1 kHz
 # (10 steps per sample: alone in its structure, the process pool), one whose case the loader
@@ -98,10 +99,29 @@ record_rate_hz = {LONG_RECORD_HZ}
 """
 
 
-def _default_sigint():
-    # the Ctrl-C under test is a terminal's: the sweep starts with the default SIGINT disposition
-    # (a child inherits an ignored SIGINT from a test process that has one, and Python keeps it)
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
+def _signal_sweep_while_logging(study, out, sig, preexec_fn=None):
+    """Start `rotormj sweep STUDY --out OUT`, send ``sig`` once both point logs hold data,
+    and return (pid, returncode, stderr)."""
+    env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "sweep", str(study), "--workers", "2", "--out",
+                             str(out), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+                            start_new_session=True, preexec_fn=preexec_fn)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 120:
+        ms = list((out / "points").glob("*.mcap")) if (out / "points").exists() else []
+        if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
+            break
+        if proc.poll() is not None:
+            pytest.fail(f"sweep ended early: {proc.stderr.read().decode()}")
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.kill(proc.pid, sig)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        pytest.fail(f"{signal.Signals(sig).name}: the sweep did not stop within 30 s")
+    return proc.pid, proc.returncode, err
 
 
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
@@ -112,26 +132,8 @@ def test_ctrl_c_in_a_batch_keeps_the_logs_and_resumes(tmp_path):
     in-process interrupt_main() in the full suite was not delivered reliably.)"""
     study = tmp_path / "long.toml"
     study.write_text(LONG)
-    env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
-    proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "sweep", str(study), "--workers", "2", "--out",
-                             str(tmp_path), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
-                            start_new_session=True, preexec_fn=_default_sigint)
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 120:
-        ms = list((tmp_path / "points").glob("*.mcap")) if (tmp_path / "points").exists() else []
-        if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
-            break
-        if proc.poll() is not None:
-            pytest.fail(f"sweep ended early: {proc.stderr.read().decode()}")
-        time.sleep(0.05)
-    time.sleep(0.3)
-    os.kill(proc.pid, signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        pytest.fail("SIGINT: the sweep did not stop within 30 s")
-    assert proc.returncode == 130, err.decode()
+    _, code, err = _signal_sweep_while_logging(study, tmp_path, signal.SIGINT, preexec_fn=_default_sigint)
+    assert code == 130, err.decode()
     assert b"Traceback" not in err, err.decode()
     logs = list((tmp_path / "points").glob("*.mcap"))
     assert len(logs) == 2
@@ -154,32 +156,15 @@ def test_sigterm_stops_a_batched_sweep_keeping_its_logs(tmp_path):
     study = tmp_path / "long.toml"
     study.write_text(LONG)
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=str(REPO), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
-    proc = subprocess.Popen([sys.executable, "-m", "rotormj.cli", "sweep", str(study), "--workers", "2", "--out", str(out),
-                             "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, start_new_session=True)
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 120:
-        ms = list((out / "points").glob("*.mcap")) if (out / "points").exists() else []
-        if len(ms) == 2 and all(m.stat().st_size > 0 for m in ms):
-            break
-        if proc.poll() is not None:
-            pytest.fail(f"sweep ended early: {proc.stderr.read().decode()}")
-        time.sleep(0.05)
-    time.sleep(0.3)
-    os.kill(proc.pid, signal.SIGTERM)
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        pytest.fail("SIGTERM: the sweep did not stop within 30 s")
-    assert proc.returncode == 143, err.decode()
+    pid, code, err = _signal_sweep_while_logging(study, out, signal.SIGTERM)
+    assert code == 143, err.decode()
     assert b"Traceback" not in err and b"interrupted (SIGTERM):" in err, err.decode()
     for m in (out / "points").glob("*.mcap"):
         log = read_log(m)
         assert 0 < log.n_samples < LONG_SAMPLES
         assert any("interrupted" in e.message for e in log.errors)
     time.sleep(0.5)
-    left = [int(d) for d in os.listdir("/proc") if d.isdigit() and _pgid(int(d)) == proc.pid]
+    left = [int(d) for d in os.listdir("/proc") if d.isdigit() and _pgid(int(d)) == pid]
     assert not left, left
 
 
